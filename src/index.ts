@@ -1,0 +1,2 @@
+// The public entry of speechface: everything a user imports comes from here.
+export { VERSION } from './version.ts';
