@@ -1,0 +1,2 @@
+export * from './fapTable.ts';
+export * from './fapFrame.ts';
