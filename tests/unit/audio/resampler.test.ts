@@ -1,0 +1,133 @@
+import { describe, expect, it } from 'vitest';
+import { resample, ResamplerError, StreamingResampler } from '../../../src/audio/index.ts';
+import { passbandReport, sine, stopbandReport } from './resampleMeasure.ts';
+
+/** Deterministic pseudo-random numbers in [0, 1) (mulberry32), so a failing chunking can be replayed. */
+function randomGenerator(seed: number): () => number {
+  let state = seed >>> 0;
+  return () => {
+    state = (state + 0x6d2b79f5) >>> 0;
+    let t = state;
+    t = Math.imul(t ^ (t >>> 15), t | 1);
+    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
+    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
+  };
+}
+
+function noise(length: number, seed: number): Float32Array {
+  const random = randomGenerator(seed);
+  return Float32Array.from({ length }, () => random() * 2 - 1);
+}
+
+/** Push `input` through a fresh resampler in random chunk sizes (0 to maxChunk samples), then flush. */
+function resampleInChunks(input: Float32Array, fromHz: number, toHz: number, seed: number, maxChunk: number) {
+  const random = randomGenerator(seed);
+  const resampler = new StreamingResampler(fromHz, toHz);
+  const pieces: number[] = [];
+  let position = 0;
+  while (position < input.length) {
+    const chunk = input.subarray(position, position + Math.floor(random() * (maxChunk + 1)));
+    position += chunk.length;
+    const output = new Float32Array(resampler.maxOutputLength(chunk.length));
+    const written = resampler.process(chunk, output);
+    pieces.push(...output.subarray(0, written));
+  }
+  const tail = new Float32Array(resampler.maxFlushLength());
+  pieces.push(...tail.subarray(0, resampler.flush(tail)));
+  return Float32Array.from(pieces);
+}
+
+// Rate pairs: the common AudioContext rates to both model rates, upsampling, a ratio with more than 512
+// distinct phases (the interpolated table), and the identity.
+const RATE_PAIRS: [number, number][] = [
+  [48000, 16000],
+  [44100, 16000],
+  [48000, 8040],
+  [44100, 8040],
+  [96000, 8040],
+  [8000, 16000],
+  [8000, 8040],
+  [44101, 16000],
+  [16000, 16000],
+];
+
+describe('StreamingResampler', () => {
+  it.each(RATE_PAIRS)('gives the same samples for any chunking, %i Hz to %i Hz', (fromHz, toHz) => {
+    const input = noise(9000, fromHz + toHz);
+    const oneShot = resample(input, fromHz, toHz);
+    expect(oneShot.length).toBe(Math.ceil((input.length * toHz) / fromHz));
+    for (const [seed, maxChunk] of [
+      [1, 3],
+      [2, 128],
+      [3, 5000],
+    ] as const) {
+      const chunked = resampleInChunks(input, fromHz, toHz, seed, maxChunk);
+      expect(chunked.length).toBe(oneShot.length);
+      // The same arithmetic in the same order: equal to float32 rounding, in practice bit for bit.
+      for (let i = 0; i < oneShot.length; i++)
+        expect(Math.abs((chunked[i] ?? NaN) - (oneShot[i] ?? NaN))).toBeLessThan(1e-7);
+    }
+  });
+
+  it.each(RATE_PAIRS.filter(([fromHz, toHz]) => fromHz !== toHz))(
+    'is flat within ±0.1 dB up to 0.9 × the lower Nyquist frequency, with aliases and images ≥ 60 dB down, %i Hz to %i Hz',
+    (fromHz, toHz) => {
+      const { rippleDb, residualDb } = passbandReport(fromHz, toHz);
+      expect(rippleDb).toBeLessThan(0.1);
+      expect(residualDb).toBeLessThan(-60);
+    },
+  );
+
+  it.each(RATE_PAIRS.filter(([fromHz, toHz]) => fromHz > toHz))(
+    'rejects everything from the output Nyquist frequency up by at least 60 dB, %i Hz to %i Hz',
+    (fromHz, toHz) => {
+      expect(stopbandReport(fromHz, toHz)).toBeLessThan(-60);
+    },
+  );
+
+  it('keeps a constant signal constant (DC gain exactly 1)', () => {
+    const output = resample(new Float32Array(4800).fill(0.25), 48000, 8040);
+    // Away from the zero padding at both ends (the filter is at most 0.02 s long each side).
+    for (let i = 200; i < output.length - 200; i++) expect(Math.abs((output[i] ?? NaN) - 0.25)).toBeLessThan(1e-6);
+  });
+
+  it('is time-aligned: an impulse at input sample k peaks at output time k / fromHz', () => {
+    const input = new Float32Array(4410);
+    input[2205] = 1; // 50 ms at 44.1 kHz
+    const output = resample(input, 44100, 16000);
+    let peak = 0;
+    for (let i = 1; i < output.length; i++) if ((output[i] ?? 0) > (output[peak] ?? 0)) peak = i;
+    expect(peak).toBe(800); // 50 ms at 16 kHz
+  });
+
+  it('emits an output sample once the input reaches halfTaps samples past its instant (the stated latency)', () => {
+    const resampler = new StreamingResampler(48000, 16000);
+    const { halfTaps } = resampler.filter;
+    expect(resampler.latencySeconds).toBeCloseTo(halfTaps / 48000, 12);
+    expect(resampler.latencySeconds).toBeLessThan(0.005);
+    const output = new Float32Array(resampler.maxOutputLength(1000));
+    // Output n sits at input sample 3n and needs samples up to 3n + halfTaps.
+    expect(resampler.process(new Float32Array(1000), output)).toBe(Math.floor((1000 - 1 - halfTaps) / 3) + 1);
+  });
+
+  it('keeps a sine at its level and phase across rates', () => {
+    const output = resample(sine(1000, 44100, 0.2), 44100, 8040);
+    const expected = sine(1000, 8040, 0.2);
+    for (let n = 400; n < 1200; n++) expect(Math.abs((output[n] ?? NaN) - (expected[n] ?? NaN))).toBeLessThan(1e-4);
+  });
+
+  it('rejects rates outside 8-96 kHz or not whole Hz with a typed error', () => {
+    expect(() => new StreamingResampler(7000, 16000)).toThrow(ResamplerError);
+    expect(() => new StreamingResampler(192000, 16000)).toThrow(/8000 to 96000 Hz/);
+    expect(() => new StreamingResampler(44100.5, 16000)).toThrow(/integer rate/);
+  });
+
+  it('refuses an output buffer too small, and use after flush, naming the fix', () => {
+    const resampler = new StreamingResampler(48000, 16000);
+    expect(() => resampler.process(new Float32Array(300), new Float32Array(10))).toThrow(/maxOutputLength/);
+    resampler.flush(new Float32Array(resampler.maxFlushLength()));
+    expect(() => resampler.process(new Float32Array(3), new Float32Array(10))).toThrow(/reset\(\)/);
+    resampler.reset();
+    expect(resampler.process(new Float32Array(3), new Float32Array(10))).toBe(0);
+  });
+});
