@@ -1,8 +1,80 @@
-import { defineConfig } from 'vite';
+import { existsSync, readFileSync } from 'node:fs';
+import { basename, dirname, relative, resolve, sep } from 'node:path';
+import { build, defineConfig, type Plugin, type Rolldown } from 'vite';
 
-// The npm package build: ESM into dist/, peer dependencies left to the user's bundler.
+// The npm package build: ESM into dist/, peer dependencies left to the user's bundler. How src/ names its assets,
+// and why, is in docs/packaging.md.
+
+const ROOT = dirname(new URL(import.meta.url).pathname);
+const PUBLIC_DIR = resolve(ROOT, 'public');
+const WORKLET_QUERY = '?worker&url';
+const WORKLET_PREFIX = '\0speechface-worklet:';
+/** Stands for "the URL of this file in dist/" until the chunk is rendered, out of reach of Vite's asset plugin. */
+const PLACEHOLDER = '__speechfaceShippedAssetUrl__';
+const LITERAL_URL = /new URL\(\s*(['"])([^'"`]+)\1\s*,\s*import\.meta\.url\s*\)/g;
+
+/**
+ * Library mode would inline `new URL('x', import.meta.url)` files as data: URLs and give `?worker&url` an absolute
+ * path. Instead: files under public/ are copied to the same path under dist/, the worklet is bundled alone into
+ * dist/NAME.js, and the code gets `new URL('./PATH?no-inline', import.meta.url)`, which the user's bundler finds
+ * (and Vite, told `?no-inline`, keeps as a file: a strict CSP forbids data: scripts).
+ */
+function shippedAssets(): Plugin {
+  return {
+    name: 'speechface:shipped-assets',
+    enforce: 'pre',
+    resolveId(source, importer) {
+      if (!source.endsWith(WORKLET_QUERY) || !importer) return null;
+      return WORKLET_PREFIX + resolve(dirname(importer), source.slice(0, -WORKLET_QUERY.length));
+    },
+    async load(id) {
+      if (!id.startsWith(WORKLET_PREFIX)) return null;
+      const entry = id.slice(WORKLET_PREFIX.length);
+      const fileName = basename(entry).replace(/\.ts$/, '.js');
+      const result = await build({
+        configFile: false,
+        logLevel: 'warn',
+        build: {
+          write: false,
+          minify: false,
+          target: 'es2022',
+          lib: { entry, formats: ['es'], fileName: () => fileName },
+        },
+      });
+      const outputs = (Array.isArray(result) ? result : [result]) as Rolldown.RolldownOutput[];
+      const chunks = outputs.flatMap((output) => output.output).filter((item) => item.type === 'chunk');
+      if (chunks.length !== 1 || !chunks[0]) throw new Error(`the worklet ${entry} must bundle into one file`);
+      this.emitFile({ type: 'asset', fileName, source: chunks[0].code });
+      return `export default ${PLACEHOLDER}(${JSON.stringify(fileName)}).href;`;
+    },
+    transform(code, id) {
+      if (!/\.[cm]?[jt]s$/.test(id) || id.includes(`${sep}node_modules${sep}`)) return null;
+      let changed = false;
+      const rewritten = code.replace(LITERAL_URL, (whole, _quote: string, path: string) => {
+        const file = resolve(dirname(id), path);
+        if (!file.startsWith(PUBLIC_DIR + sep)) return whole;
+        if (!existsSync(file)) this.error(`${relative(ROOT, id)} names ${relative(ROOT, file)}, which does not exist`);
+        const fileName = relative(PUBLIC_DIR, file).split(sep).join('/');
+        this.emitFile({ type: 'asset', fileName, source: readFileSync(file) });
+        changed = true;
+        return `${PLACEHOLDER}(${JSON.stringify(fileName)})`;
+      });
+      return changed ? { code: rewritten, map: null } : null;
+    },
+    renderChunk(code) {
+      const placeholder = new RegExp(`${PLACEHOLDER}\\("([^"]+)"\\)`, 'g');
+      if (!placeholder.test(code)) return null;
+      return code.replace(
+        placeholder,
+        (_whole, fileName: string) => `new URL('./${fileName}?no-inline', import.meta.url)`,
+      );
+    },
+  };
+}
+
 export default defineConfig({
   publicDir: false,
+  plugins: [shippedAssets()],
   build: {
     outDir: 'dist',
     emptyOutDir: true,
