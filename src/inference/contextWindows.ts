@@ -1,0 +1,131 @@
+// Context windows: the model input for output frame n is the normalised feature frames c_n − past … c_n + future,
+// indices clamped to the frames that exist (edge frames repeat). Batch and streaming give identical windows.
+import { centreFeatureFrame, readyOutputFrameCount, type WindowTiming } from './frameTiming.ts';
+
+export function windowFrameCount(timing: WindowTiming): number {
+  return timing.pastFrames + 1 + timing.futureFrames;
+}
+
+/**
+ * Writes the window of output frame `outputFrame` into `target` at `targetOffset`: `[windowFrames, dimension]`.
+ * `frame(i, out, offset)` copies feature frame `i` (already clamped to `[0, frameCount − 1]`).
+ */
+function writeWindow(
+  outputFrame: number,
+  frameCount: number,
+  timing: WindowTiming,
+  dimension: number,
+  copyFrame: (index: number, target: Float32Array, offset: number) => void,
+  target: Float32Array,
+  targetOffset: number,
+): void {
+  const centre = centreFeatureFrame(outputFrame, timing);
+  const frames = windowFrameCount(timing);
+  for (let k = 0; k < frames; k += 1) {
+    const index = Math.min(Math.max(centre - timing.pastFrames + k, 0), frameCount - 1);
+    copyFrame(index, target, targetOffset + k * dimension);
+  }
+}
+
+/**
+ * All windows of a whole signal: `features` is `[frameCount, dimension]` row-major (normalised); returns
+ * `[outputFrames, windowFrames, dimension]` row-major.
+ */
+export function assembleContextWindows(
+  features: Float32Array,
+  dimension: number,
+  outputFrames: number,
+  timing: WindowTiming,
+): Float32Array {
+  const frameCount = features.length / dimension;
+  if (!Number.isInteger(frameCount))
+    throw new RangeError(`features length ${features.length} is not a multiple of ${dimension}`);
+  const windowSize = windowFrameCount(timing) * dimension;
+  const windows = new Float32Array(outputFrames * windowSize);
+  if (frameCount === 0) return windows;
+  const copyFrame = (index: number, target: Float32Array, offset: number): void => {
+    target.set(features.subarray(index * dimension, (index + 1) * dimension), offset);
+  };
+  for (let n = 0; n < outputFrames; n += 1)
+    writeWindow(n, frameCount, timing, dimension, copyFrame, windows, n * windowSize);
+  return windows;
+}
+
+/**
+ * The streaming side: feature frames arrive one at a time; `takeReady` returns the windows of every output frame
+ * that is now complete. Holds only the frames a future window can still need (a ring buffer sized at creation).
+ */
+export class StreamingContextWindows {
+  private readonly ring: Float32Array; // [capacity, dimension]
+  private readonly capacity: number;
+  private frameCount = 0;
+  private nextOutputFrame = 0;
+
+  constructor(
+    private readonly timing: WindowTiming,
+    private readonly dimension: number,
+  ) {
+    const featureFramesPerOutputFrame = timing.sampleRateHz / timing.hopSamples / timing.outputFrameRateHz;
+    this.capacity = windowFrameCount(timing) + Math.ceil(featureFramesPerOutputFrame) + 4;
+    this.ring = new Float32Array(this.capacity * dimension);
+  }
+
+  /** Output frames emitted so far. */
+  get emittedOutputFrames(): number {
+    return this.nextOutputFrame;
+  }
+
+  /** Feature frames received so far. */
+  get receivedFeatureFrames(): number {
+    return this.frameCount;
+  }
+
+  /** Appends one normalised feature frame, `[dimension]`. */
+  push(frame: Float32Array): void {
+    if (frame.length !== this.dimension)
+      throw new RangeError(`a feature frame has ${frame.length} values, not ${this.dimension}`);
+    this.ring.set(frame, (this.frameCount % this.capacity) * this.dimension);
+    this.frameCount += 1;
+  }
+
+  /**
+   * Windows of the output frames that are ready, `[count, windowFrames, dimension]`, starting at `firstOutputFrame`.
+   * With `untilOutputFrame` (at flush: the batch frame count), emits every frame below it with edge clamping.
+   */
+  takeReady(untilOutputFrame?: number): { firstOutputFrame: number; count: number; windows: Float32Array } {
+    const firstOutputFrame = this.nextOutputFrame;
+    const end =
+      untilOutputFrame === undefined
+        ? readyOutputFrameCount(this.frameCount, this.timing)
+        : this.frameCount === 0
+          ? firstOutputFrame
+          : untilOutputFrame;
+    const count = Math.max(0, end - firstOutputFrame);
+    const windowSize = windowFrameCount(this.timing) * this.dimension;
+    const windows = new Float32Array(count * windowSize);
+    const oldestHeld = Math.max(0, this.frameCount - this.capacity);
+    const copyFrame = (index: number, target: Float32Array, offset: number): void => {
+      if (index < oldestHeld)
+        throw new RangeError(`feature frame ${index} left the ring buffer (bug: capacity too small)`);
+      const start = (index % this.capacity) * this.dimension;
+      target.set(this.ring.subarray(start, start + this.dimension), offset);
+    };
+    for (let k = 0; k < count; k += 1)
+      writeWindow(
+        firstOutputFrame + k,
+        this.frameCount,
+        this.timing,
+        this.dimension,
+        copyFrame,
+        windows,
+        k * windowSize,
+      );
+    this.nextOutputFrame = firstOutputFrame + count;
+    return { firstOutputFrame, count, windows };
+  }
+
+  reset(): void {
+    this.frameCount = 0;
+    this.nextOutputFrame = 0;
+  }
+}

@@ -1,0 +1,120 @@
+// The FAP stream: samples at the model's rate in, smoothed FAP frames at the model's rate out, stamped with their
+// time. Streaming and batch are the same code: `analyze` is push(all) + flush, so a live stream and the CLI agree.
+import type { FapFrame, FapValues } from '../fap/fapFrame.ts';
+import { createFapValues } from '../fap/fapFrame.ts';
+import { StreamingContextWindows, windowFrameCount } from './contextWindows.ts';
+import type { FeatureNormalizer, StreamingFeatures } from './featureSource.ts';
+import { outputFrameCount } from './frameTiming.ts';
+import type { LoadedModel } from './loadModel.ts';
+import { StreamingSmoother } from './smoothing.ts';
+
+export interface ModelFrame extends FapFrame {
+  /** Output frame index n since the stream began; `time = startTime + n / frameRateHz`. */
+  index: number;
+}
+
+export class FapStream {
+  /** Seconds on the caller's clock at which sample 0 of this stream plays (or was captured). */
+  startTime = 0;
+  private readonly windows: StreamingContextWindows;
+  private readonly smoother: StreamingSmoother;
+  private readonly faps: readonly number[];
+  private samplesReceived = 0;
+  private smoothedEmitted = 0;
+  private pending: Promise<unknown> = Promise.resolve();
+  private generation = 0;
+
+  constructor(
+    private readonly model: LoadedModel,
+    private readonly features: StreamingFeatures,
+    private readonly normalizer: FeatureNormalizer,
+  ) {
+    if (features.dimension !== model.sidecar.featureDimension)
+      throw new RangeError(
+        `features give ${features.dimension} values per frame, the model reads ${model.sidecar.featureDimension}`,
+      );
+    this.windows = new StreamingContextWindows(model.timing, model.sidecar.featureDimension);
+    this.faps = model.sidecar.output.faps;
+    this.smoother = new StreamingSmoother(this.faps, model.smoothing);
+  }
+
+  /** Samples pushed so far, at the model's rate. */
+  get receivedSamples(): number {
+    return this.samplesReceived;
+  }
+
+  /**
+   * Appends samples at the model's rate; resolves with the FAP frames that became complete. Calls are
+   * serialised: frames always come out in order even when pushes overlap.
+   */
+  push(samples: Float32Array): Promise<ModelFrame[]> {
+    this.samplesReceived += samples.length;
+    // Features are extracted synchronously so their order follows the calls; only inference waits.
+    this.addFeatureFrames(this.features.push(samples));
+    const ready = this.windows.takeReady();
+    return this.enqueue(ready, false);
+  }
+
+  /** End of the signal: resolves with the remaining frames (edges clamped), exactly the batch result. */
+  flush(): Promise<ModelFrame[]> {
+    this.addFeatureFrames(this.features.flush());
+    const total = outputFrameCount(this.samplesReceived, this.model.timing);
+    const ready = this.windows.takeReady(total);
+    return this.enqueue(ready, true);
+  }
+
+  /** Starts a new signal (after an interrupt): forgets samples, features, windows and smoothing. */
+  reset(startTime = 0): void {
+    this.features.reset();
+    this.normalizer.reset();
+    this.windows.reset();
+    this.smoother.reset();
+    this.samplesReceived = 0;
+    this.smoothedEmitted = 0;
+    this.startTime = startTime;
+    this.generation += 1;
+  }
+
+  private addFeatureFrames(frames: Float32Array): void {
+    const dimension = this.features.dimension;
+    for (let offset = 0; offset < frames.length; offset += dimension) {
+      const frame = frames.slice(offset, offset + dimension);
+      this.normalizer.normalizeInPlace(frame);
+      this.windows.push(frame);
+    }
+  }
+
+  /** Runs inference after every earlier call; a call from before a `reset` resolves with no frames. */
+  private enqueue(
+    ready: { firstOutputFrame: number; count: number; windows: Float32Array },
+    final: boolean,
+  ): Promise<ModelFrame[]> {
+    const generation = this.generation;
+    const run = this.pending.then(async (): Promise<ModelFrame[]> => {
+      if (generation !== this.generation) return [];
+      const outputs = await this.model.run(ready.windows, ready.count);
+      if (generation !== this.generation) return [];
+      const smoothed: FapValues[] = [];
+      const { decoder } = this.model;
+      for (let k = 0; k < ready.count; k += 1) {
+        const values = createFapValues();
+        decoder.decode(outputs.subarray(k * decoder.outputDimension, (k + 1) * decoder.outputDimension), values);
+        smoothed.push(...this.smoother.push(values));
+      }
+      if (final) smoothed.push(...this.smoother.flush());
+      const rate = this.model.sidecar.output.frameRateHz;
+      return smoothed.map((values) => {
+        const index = this.smoothedEmitted;
+        this.smoothedEmitted += 1;
+        return { index, time: this.startTime + index / rate, values };
+      });
+    });
+    this.pending = run.catch(() => undefined);
+    return run;
+  }
+}
+
+/** Input values per window, for callers sizing buffers. */
+export function windowValueCount(model: LoadedModel): number {
+  return windowFrameCount(model.timing) * model.sidecar.featureDimension;
+}

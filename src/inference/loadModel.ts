@@ -1,0 +1,170 @@
+// Loading a model: its sidecar (from a URL, a parsed object or JSON text) and its ONNX bytes (from the sidecar's
+// `modelFile` next to it, or an ArrayBuffer), checked against each other before any audio is analysed.
+import { SpeechFaceError } from '../errors.ts';
+import { createDecoder, type Decoder } from './decode.ts';
+import { featureTimingFromConfig } from './featureTiming.ts';
+import { type WindowTiming } from './frameTiming.ts';
+import { configureOnnxRuntime, ort, type OnnxRuntimeOptions } from './onnxRuntime.ts';
+import { parseSidecar, type ModelSidecar } from './sidecar.ts';
+import { parseSmoothing, type MovingAverage } from './smoothing.ts';
+import { windowFrameCount } from './contextWindows.ts';
+
+export type ModelSource =
+  /** URL of the sidecar `NAME.json`; the ONNX file is fetched from its `modelFile`, relative to it. */
+  | string
+  | URL
+  | {
+      /** The sidecar: parsed JSON, or its text. */
+      sidecar: unknown;
+      /** The ONNX model bytes. */
+      onnx: ArrayBuffer | Uint8Array;
+      /** A name for the model in error messages, e.g. its path. */
+      label?: string;
+    };
+
+export interface LoadedModel {
+  readonly sidecar: ModelSidecar;
+  readonly timing: WindowTiming;
+  readonly decoder: Decoder;
+  readonly smoothing: MovingAverage;
+  /**
+   * Runs the model on `[batch, windowFrames, featureDimension]` normalised windows; returns `[batch, outputDimension]`.
+   * Throws INFERENCE_FAILED if onnxruntime fails or any output is not finite (never NaN on a face).
+   */
+  run(windows: Float32Array, batch: number): Promise<Float32Array>;
+  dispose(): Promise<void>;
+}
+
+export interface LoadModelOptions extends OnnxRuntimeOptions {
+  /** The fetch to use (tests, custom headers); default the global fetch. */
+  fetch?: typeof fetch;
+}
+
+export async function loadModel(source: ModelSource, options: LoadModelOptions = {}): Promise<LoadedModel> {
+  const { sidecarJson, onnxBytes, label } = await readModelSource(source, options.fetch ?? globalThis.fetch);
+  const sidecar = parseSidecar(sidecarJson, label);
+  const timing = { ...featureTimingFromConfig(sidecar.features, label), ...windowContext(sidecar) };
+  const smoothing = parseSmoothing(sidecar.smoothing);
+  const decoder = createDecoder(sidecar.decode, sidecar.output.faps, sidecar.patterns);
+
+  configureOnnxRuntime(options);
+  let session: ort.InferenceSession;
+  try {
+    session = await ort.InferenceSession.create(onnxBytes, {
+      executionProviders: ['wasm'],
+      graphOptimizationLevel: 'all',
+    });
+  } catch (error) {
+    throw new SpeechFaceError(
+      'MODEL_LOAD_FAILED',
+      `onnxruntime-web could not open ${label}'s ONNX model: ${String(error)}`,
+      {
+        cause: error,
+      },
+    );
+  }
+  if (!session.inputNames.includes(sidecar.input.name) || !session.outputNames.includes(sidecar.output.name)) {
+    await session.release();
+    throw new SpeechFaceError(
+      'MODEL_INCOMPATIBLE',
+      `${label}: the ONNX model has inputs ${JSON.stringify(session.inputNames)} and outputs ` +
+        `${JSON.stringify(session.outputNames)}; the sidecar names "${sidecar.input.name}" and "${sidecar.output.name}"`,
+    );
+  }
+  const windowSize = windowFrameCount(timing) * sidecar.featureDimension;
+  let released = false;
+
+  return {
+    sidecar,
+    timing,
+    decoder,
+    smoothing,
+    async run(windows, batch) {
+      if (released) throw new SpeechFaceError('INVALID_STATE', `${label} was disposed; it cannot run`);
+      if (windows.length !== batch * windowSize)
+        throw new RangeError(`windows has ${windows.length} values; expected batch ${batch} × ${windowSize}`);
+      if (batch === 0) return new Float32Array(0);
+      let data: Float32Array;
+      try {
+        const input = new ort.Tensor('float32', windows, [batch, windowFrameCount(timing), sidecar.featureDimension]);
+        const results = await session.run({ [sidecar.input.name]: input });
+        const output = results[sidecar.output.name];
+        if (!output) throw new Error(`no output "${sidecar.output.name}"`);
+        data = output.data as Float32Array;
+        const expected = batch * decoder.outputDimension;
+        if (data.length !== expected) throw new Error(`output has ${data.length} values, expected ${expected}`);
+        input.dispose();
+        for (const tensor of Object.values(results)) if (tensor !== output) tensor.dispose();
+      } catch (error) {
+        throw new SpeechFaceError('INFERENCE_FAILED', `${label}: onnxruntime-web failed to run: ${String(error)}`, {
+          cause: error,
+        });
+      }
+      for (let i = 0; i < data.length; i += 1)
+        if (!Number.isFinite(data[i]!))
+          throw new SpeechFaceError(
+            'INFERENCE_FAILED',
+            `${label}: the model produced a non-finite output (${data[i]})`,
+          );
+      return data;
+    },
+    async dispose() {
+      if (released) return;
+      released = true;
+      await session.release();
+    },
+  };
+}
+
+function windowContext(sidecar: ModelSidecar): Pick<WindowTiming, 'pastFrames' | 'futureFrames' | 'outputFrameRateHz'> {
+  return {
+    pastFrames: sidecar.context.pastFrames,
+    futureFrames: sidecar.context.futureFrames,
+    outputFrameRateHz: sidecar.output.frameRateHz,
+  };
+}
+
+async function readModelSource(
+  source: ModelSource,
+  fetchFunction: typeof fetch,
+): Promise<{ sidecarJson: unknown; onnxBytes: Uint8Array; label: string }> {
+  if (typeof source === 'object' && !(source instanceof URL)) {
+    const label = source.label ?? 'the model';
+    let sidecarJson = source.sidecar;
+    if (typeof sidecarJson === 'string') {
+      try {
+        sidecarJson = JSON.parse(sidecarJson);
+      } catch (error) {
+        throw new SpeechFaceError('MODEL_LOAD_FAILED', `${label}'s sidecar is not valid JSON: ${String(error)}`);
+      }
+    }
+    const onnxBytes = source.onnx instanceof Uint8Array ? source.onnx : new Uint8Array(source.onnx);
+    if (onnxBytes.length === 0) throw new SpeechFaceError('MODEL_LOAD_FAILED', `${label}'s ONNX bytes are empty`);
+    return { sidecarJson, onnxBytes, label };
+  }
+  const sidecarUrl = new URL(String(source), (globalThis as { location?: Location }).location?.href);
+  const label = sidecarUrl.href;
+  const sidecarJson = JSON.parse(new TextDecoder().decode(await fetchBytes(sidecarUrl, fetchFunction, 'sidecar')));
+  const modelFile = (sidecarJson as { modelFile?: unknown } | null)?.modelFile;
+  if (typeof modelFile !== 'string')
+    throw new SpeechFaceError(
+      'MODEL_INCOMPATIBLE',
+      `${label}: "modelFile" must name the ONNX file next to the sidecar`,
+    );
+  const onnxBytes = await fetchBytes(new URL(modelFile, sidecarUrl), fetchFunction, 'ONNX model');
+  return { sidecarJson, onnxBytes, label };
+}
+
+async function fetchBytes(url: URL, fetchFunction: typeof fetch, what: string): Promise<Uint8Array> {
+  let response: Response;
+  try {
+    response = await fetchFunction(url);
+  } catch (error) {
+    throw new SpeechFaceError('MODEL_LOAD_FAILED', `fetching the ${what} ${url.href} failed: ${String(error)}`, {
+      cause: error,
+    });
+  }
+  if (!response.ok)
+    throw new SpeechFaceError('MODEL_LOAD_FAILED', `fetching the ${what} ${url.href} gave HTTP ${response.status}`);
+  return new Uint8Array(await response.arrayBuffer());
+}
