@@ -1,0 +1,300 @@
+"""Prepare a folder of talking-face videos into a prepared dataset (format: `video/prepared_dataset.py`).
+
+Every video is prepared on its own (`video/prepare_clip.py`) in a pool of worker processes; a file that cannot
+be prepared becomes a failure with a code and a reason, and the rest of the folder carries on. Results are cached
+per clip: a clip whose `clips/NAME.json` records the same settings hash and the same source size and mtime is
+skipped, so an interrupted run resumes where it stopped. Failures are cached the same way (`retry_failed`
+retries them). The manifest and README are rewritten from the per-clip records as the run goes and at its end.
+"""
+
+from __future__ import annotations
+
+import csv
+import hashlib
+import json
+import multiprocessing
+import os
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from speechface_training import __version__
+from speechface_training.video.decode import VIDEO_EXTENSIONS, VideoFileError
+from speechface_training.video.prepare_clip import PrepareSettings, prepare_clip
+from speechface_training.video.prepared_dataset import FAPU_NAMES, FORMAT_NAME, FORMAT_VERSION
+
+MANIFEST_EVERY_CLIPS = 50  # rewrite the manifest this often during a run, so others can read a partial set
+
+
+class PrepareError(Exception):
+    """The videos folder, split file or output folder is unusable."""
+
+
+@dataclass(frozen=True)
+class PrepareRun:
+    manifest: dict
+    prepared_now: int  # clips prepared by this run (not from the cache)
+    cached: int  # clips and failures taken from the cache
+    wall_time_s: float
+
+
+def find_videos(videos_dir: Path) -> list[Path]:
+    """Video files directly in `videos_dir`, sorted by name."""
+    if not videos_dir.is_dir():
+        raise PrepareError(f"--videos {videos_dir} is not a folder; give the folder that holds the video files")
+    return sorted(p for p in videos_dir.iterdir() if p.is_file() and p.suffix.lower() in VIDEO_EXTENSIONS)
+
+
+def read_split(path: Path) -> dict[str, str]:
+    """A split file: TSV with a header `clip<TAB>split`, one clip name (no extension) per row."""
+    with open(path, encoding="utf-8", newline="") as handle:
+        rows = list(csv.DictReader(handle, delimiter="\t"))
+    if not rows or "clip" not in rows[0] or "split" not in rows[0]:
+        raise PrepareError(f"split file {path} needs a header `clip<TAB>split` and one row per clip")
+    return {row["clip"]: row["split"] for row in rows}
+
+
+def default_split_file(videos_dir: Path) -> Path | None:
+    """GRID's layout: split.tsv beside the clips folder (or inside it)."""
+    for candidate in (videos_dir.parent / "split.tsv", videos_dir / "split.tsv"):
+        if candidate.is_file():
+            return candidate
+    return None
+
+
+def settings_hash(settings: PrepareSettings) -> str:
+    text = json.dumps({"settings": settings.to_json(), "formatVersion": FORMAT_VERSION}, sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def _cache_key(source: Path, hash_: str) -> dict:
+    stat = source.stat()
+    return {"settings_hash": hash_, "source_size": stat.st_size, "source_mtime_ns": stat.st_mtime_ns}
+
+
+def _read_json(path: Path) -> dict | None:
+    try:
+        return json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+
+
+def _write_json(path: Path, value: dict) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    partial = path.with_suffix(".partial.json")
+    partial.write_text(json.dumps(value, indent=1) + "\n", encoding="utf-8")
+    partial.replace(path)
+
+
+def _cached_record(out_dir: Path, name: str, key: dict, *, retry_failed: bool) -> dict | None:
+    record = _read_json(out_dir / "clips" / f"{name}.json")
+    if record and record.get("key") == key and (out_dir / "clips" / f"{name}.npz").is_file():
+        return record
+    record = _read_json(out_dir / "failures" / f"{name}.json")
+    if record and record.get("key") == key and not retry_failed:
+        return record
+    return None
+
+
+def _prepare_one(job: tuple[str, str, str, PrepareSettings, dict]) -> dict:
+    """Worker: prepare one file and write its record; never raises."""
+    source_text, out_text, name, settings, key = job
+    source, out_dir = Path(source_text), Path(out_text)
+    started = time.perf_counter()
+    try:
+        entry = prepare_clip(source, out_dir, name, settings)
+        record = {"status": "ok", "key": key, "entry": entry}
+        (out_dir / "failures" / f"{name}.json").unlink(missing_ok=True)
+        _write_json(out_dir / "clips" / f"{name}.json", record)
+    except VideoFileError as error:
+        record = {"status": "failed", "key": key, "failure": {"source": source.name, "code": error.code}}
+        record["failure"]["reason"] = error.reason
+    except Exception as error:  # noqa: BLE001 - one bad file must not stop the folder; the reason is recorded
+        record = {"status": "failed", "key": key, "failure": {"source": source.name, "code": "error"}}
+        record["failure"]["reason"] = f"unexpected {type(error).__name__}: {error}"
+    if record["status"] == "failed":
+        for leftover in (
+            out_dir / "clips" / f"{name}.npz",
+            out_dir / "clips" / f"{name}.json",
+            out_dir / "audio" / f"{name}.wav",
+        ):
+            leftover.unlink(missing_ok=True)
+        _write_json(out_dir / "failures" / f"{name}.json", record)
+    record["seconds"] = time.perf_counter() - started
+    return record
+
+
+def _worker_init() -> None:
+    os.environ.setdefault("GLOG_minloglevel", "2")
+    os.environ.setdefault("TF_CPP_MIN_LOG_LEVEL", "3")
+    try:
+        os.nice(0)
+    except OSError:
+        pass
+
+
+def build_manifest(
+    records: dict[str, dict], order: list[str], split: dict[str, str] | None, settings: PrepareSettings, run: dict
+) -> dict:
+    clips, failures = [], []
+    for name in order:
+        record = records.get(name)
+        if record is None:
+            continue
+        if record["status"] == "ok":
+            clips.append({**record["entry"], "split": split.get(name) if split else None})
+        else:
+            failures.append(record["failure"])
+    by_split: dict[str, int] = {}
+    for clip in clips:
+        by_split[str(clip["split"])] = by_split.get(str(clip["split"]), 0) + 1
+    return {
+        "format": FORMAT_NAME,
+        "formatVersion": FORMAT_VERSION,
+        "packageVersion": __version__,
+        "settings": settings.to_json(),
+        "settingsHash": settings_hash(settings),
+        "fap_ids": list(settings.fap_ids),
+        "fapu_names": list(FAPU_NAMES),
+        "counts": {
+            "clips": len(clips),
+            "frames": sum(clip["frames"] for clip in clips),
+            "valid_frames": sum(clip["valid_frames"] for clip in clips),
+            "failures": len(failures),
+            "by_split": by_split,
+        },
+        "run": run,
+        "clips": clips,
+        "failures": failures,
+    }
+
+
+def readme_text(manifest: dict) -> str:
+    counts = manifest["counts"]
+    lines = [
+        "# Prepared talking-face dataset",
+        "",
+        f"Written by `python -m speechface_training prepare` (speechface-training {manifest['packageVersion']}), "
+        f"format `{manifest['format']}` version {manifest['formatVersion']}; the format is documented in "
+        "`speechface_training/video/prepared_dataset.py`. Read it with "
+        "`speechface_training.video.iter_prepared(this_folder, split=...)`.",
+        "",
+        "| what | count |",
+        "| --- | --- |",
+        f"| clips prepared | {counts['clips']} |",
+        f"| frames | {counts['frames']} |",
+        f"| frames with a tracked face (valid) | {counts['valid_frames']} |",
+        f"| failures | {counts['failures']} |",
+    ]
+    lines += [f"| split `{name}` | {count} clips |" for name, count in sorted(counts["by_split"].items())]
+    lines += [
+        "",
+        f"FAPs per frame: {manifest['fap_ids']} (FAP units; FAPU per clip, measured on its neutral face).",
+        "",
+        "- `manifest.json`: settings, counts, clips (frames, fps, FAPU, split), failures with reasons",
+        "- `clips/NAME.npz`: faps, fap_ids, valid, confidence, frame_times_s, fapu, landmarks (cm, pose removed), ...",
+        "- `audio/NAME.wav`: mono 16-bit PCM at the video's original audio rate",
+    ]
+    run = manifest.get("run", {})
+    if run.get("wall_time_s") is not None:
+        lines += [
+            "",
+            f"Last run: {run.get('prepared_now', 0)} clips prepared and {run.get('cached', 0)} cached in "
+            f"{run['wall_time_s']:.0f} s with {run.get('workers')} workers.",
+        ]
+    if manifest["failures"]:
+        lines += ["", "## Failures", ""]
+        lines += [f"- `{f['source']}` ({f['code']}): {f['reason']}" for f in manifest["failures"]]
+    return "\n".join(lines) + "\n"
+
+
+def write_manifest(out_dir: Path, manifest: dict) -> None:
+    _write_json(out_dir / "manifest.json", manifest)
+    partial = out_dir / "README.partial.md"
+    partial.write_text(readme_text(manifest), encoding="utf-8")
+    partial.replace(out_dir / "README.md")
+
+
+def prepare_folder(
+    videos_dir: Path,
+    out_dir: Path,
+    *,
+    workers: int = 1,
+    split_file: Path | None = None,
+    settings: PrepareSettings | None = None,
+    retry_failed: bool = False,
+    progress: bool = True,
+) -> PrepareRun:
+    """Prepare every video of `videos_dir` into `out_dir`; returns the manifest written."""
+    from tqdm import tqdm
+
+    started = time.perf_counter()
+    settings = settings or PrepareSettings()
+    videos = find_videos(videos_dir)
+    if not videos:
+        raise PrepareError(f"{videos_dir} holds no video files ({', '.join(VIDEO_EXTENSIONS)})")
+    split_path = split_file or default_split_file(videos_dir)
+    split = read_split(split_path) if split_path else None
+    out_dir.mkdir(parents=True, exist_ok=True)
+    hash_ = settings_hash(settings)
+
+    records: dict[str, dict] = {}
+    order: list[str] = []
+    jobs = []
+    seen: dict[str, Path] = {}
+    for source in videos:
+        name = source.stem
+        if name in seen:
+            failure = {
+                "source": source.name,
+                "code": "error",
+                "reason": f"has the same name as {seen[name].name}; rename one (clips are keyed by name)",
+            }
+            records[source.name] = {"status": "failed", "failure": failure}
+            order.append(source.name)
+            continue
+        seen[name] = source
+        order.append(name)
+        key = _cache_key(source, hash_)
+        cached = _cached_record(out_dir, name, key, retry_failed=retry_failed)
+        if cached is not None:
+            records[name] = cached
+        else:
+            jobs.append((str(source), str(out_dir), name, settings, key))
+    cached_count = len(records)
+
+    def run_info(done: int) -> dict:
+        elapsed = time.perf_counter() - started
+        return {"workers": workers, "prepared_now": done, "cached": cached_count, "wall_time_s": elapsed}
+
+    done = 0
+    with tqdm(total=len(jobs), desc="prepare", unit="clip", disable=not progress or not jobs) as bar:
+        if workers <= 1 or len(jobs) <= 1:
+            results = map(_prepare_one, jobs)
+            pool = None
+        else:
+            pool = multiprocessing.get_context("spawn").Pool(processes=workers, initializer=_worker_init)
+            results = pool.imap_unordered(_prepare_one, jobs)
+        try:
+            for job, record in zip(jobs, results, strict=False):
+                del job  # imap_unordered: order differs; the record names its own file
+                name = Path(record.get("entry", {}).get("source") or record["failure"]["source"]).stem
+                records[name] = record
+                done += 1
+                bar.update(1)
+                if record["status"] == "failed":
+                    tqdm.write(f"skipped {record['failure']['source']}: {record['failure']['reason']}")
+                if done % MANIFEST_EVERY_CLIPS == 0:
+                    write_manifest(out_dir, build_manifest(records, order, split, settings, run_info(done)))
+        finally:
+            if pool is not None:
+                pool.close()
+                pool.join()
+    run = run_info(done)
+    prepared_now = sum(1 for job in jobs if records.get(job[2], {}).get("status") == "ok")
+    run["prepared_now"] = prepared_now
+    frames_now = sum(records[job[2]]["entry"]["frames"] for job in jobs if records[job[2]]["status"] == "ok")
+    run["frames_per_second"] = frames_now / run["wall_time_s"] if run["wall_time_s"] > 0 else None
+    manifest = build_manifest(records, order, split, settings, run)
+    write_manifest(out_dir, manifest)
+    return PrepareRun(manifest=manifest, prepared_now=prepared_now, cached=cached_count, wall_time_s=run["wall_time_s"])
