@@ -1,10 +1,15 @@
 // Shared helpers for the browser tests: Debian's Chromium driven by playwright-core (no downloaded browser),
 // and a Vite server for the demo site, both on this machine only.
-import { existsSync, mkdtempSync } from 'node:fs';
+import { existsSync, mkdtempSync, readFileSync, statSync } from 'node:fs';
+import { createServer as createHttpServer, type OutgoingHttpHeaders } from 'node:http';
+import type { AddressInfo } from 'node:net';
 import { tmpdir } from 'node:os';
-import { join } from 'node:path';
-import { chromium, type Browser, type BrowserContext } from 'playwright-core';
-import { createServer, type ViteDevServer } from 'vite';
+import { extname, join, normalize, resolve, sep } from 'node:path';
+import { chromium, type Browser, type BrowserContext, type Page } from 'playwright-core';
+import { build, createServer, type ViteDevServer } from 'vite';
+
+/** The repository root. */
+export const REPOSITORY_ROOT = resolve(new URL('../..', import.meta.url).pathname);
 
 const CHROMIUM_CANDIDATES = ['/usr/bin/chromium', '/usr/bin/chromium-browser'];
 
@@ -65,4 +70,91 @@ export async function startDemoServer(): Promise<{ url: string; server: ViteDevS
   return { url: address, server };
 }
 
-export type { Browser };
+/** What a page did wrong: console errors, uncaught exceptions, requests to anywhere but `origin`. */
+export interface PageProblems {
+  errors: string[];
+  foreignRequests: string[];
+}
+
+/** Starts recording a page's console errors, page errors and requests that leave `origin` (data: and blob: are local). */
+export function watchPage(page: Page, origin: string): PageProblems {
+  const problems: PageProblems = { errors: [], foreignRequests: [] };
+  const allowed = new URL(origin).origin;
+  page.on('console', (message) => {
+    if (message.type() === 'error') problems.errors.push(message.text());
+  });
+  page.on('pageerror', (error) => problems.errors.push(String(error)));
+  page.on('request', (request) => {
+    const url = request.url();
+    if (url.startsWith('data:') || url.startsWith('blob:')) return;
+    if (new URL(url).origin !== allowed) problems.foreignRequests.push(url);
+  });
+  return problems;
+}
+
+const CONTENT_TYPES: Record<string, string> = {
+  '.html': 'text/html; charset=utf-8',
+  '.js': 'text/javascript; charset=utf-8',
+  '.mjs': 'text/javascript; charset=utf-8',
+  '.css': 'text/css; charset=utf-8',
+  '.json': 'application/json',
+  '.wasm': 'application/wasm',
+  '.onnx': 'application/octet-stream',
+  '.glb': 'model/gltf-binary',
+  '.svg': 'image/svg+xml',
+  '.png': 'image/png',
+  '.wav': 'audio/wav',
+  '.mp4': 'video/mp4',
+};
+
+export interface StaticServer {
+  /** Base URL, ending in '/'. */
+  url: string;
+  /** Every path requested, in order. */
+  requests: string[];
+  close(): Promise<void>;
+}
+
+/**
+ * Serves a built site (e.g. `dist-demo/`) from a tiny local HTTP server, with extra response headers on every
+ * response (e.g. a Content-Security-Policy). Unknown paths get 404; `/` and folders get their index.html.
+ */
+export async function startStaticServer(root: string, headers: OutgoingHttpHeaders = {}): Promise<StaticServer> {
+  const base = resolve(root);
+  const requests: string[] = [];
+  const server = createHttpServer((request, response) => {
+    const path = decodeURIComponent(new URL(request.url ?? '/', 'http://localhost').pathname);
+    requests.push(path);
+    let file = normalize(join(base, path));
+    if (file !== base && !file.startsWith(base + sep)) {
+      response.writeHead(403).end();
+      return;
+    }
+    if (existsSync(file) && statSync(file).isDirectory()) file = join(file, 'index.html');
+    if (!existsSync(file)) {
+      response.writeHead(404, headers).end(`not found: ${path}`);
+      return;
+    }
+    const type = CONTENT_TYPES[extname(file)] ?? 'application/octet-stream';
+    response.writeHead(200, { ...headers, 'content-type': type, 'cache-control': 'no-store' });
+    response.end(readFileSync(file));
+  });
+  await new Promise<void>((done) => server.listen(0, '127.0.0.1', done));
+  const { port } = server.address() as AddressInfo;
+  return {
+    url: `http://127.0.0.1:${port}/`,
+    requests,
+    close: () => new Promise<void>((done) => server.close(() => done())),
+  };
+}
+
+/** Builds the demo site (vite.config.ts) into `outDir`. */
+export async function buildDemo(outDir: string): Promise<void> {
+  await build({
+    configFile: join(REPOSITORY_ROOT, 'vite.config.ts'),
+    logLevel: 'error',
+    build: { outDir, emptyOutDir: true },
+  });
+}
+
+export type { Browser, Page };
