@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Every test suite: TypeScript types and formatting, TypeScript unit tests, the Python training package,
-# and the browser end-to-end tests in headless Chromium. Installs what is missing first (idempotent).
+# and the browser end-to-end tests in headless Chromium. Installs what is missing first (idempotent), then
+# prints the test counts of each suite and the time it took.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
@@ -8,15 +9,37 @@ cd "$root"
 bash scripts/setup-system.sh
 [ -d node_modules ] || npm install --no-audit --no-fund
 
+logs="$(mktemp -d)"
+trap 'rm -rf "$logs"' EXIT
+summary=()
+
+# run NAME COMMAND...: runs one suite with its output shown and kept, and records its time.
+run() {
+  local name="$1"
+  shift
+  local started=$SECONDS
+  "$@" 2>&1 | tee "$logs/$name.log"
+  summary+=("$name|$((SECONDS - started))")
+}
+
 echo "== TypeScript: types and formatting"
 npx tsc --noEmit
 npx prettier --check . >/dev/null || { npx prettier --check .; exit 1; }
 
 echo "== TypeScript: unit tests"
-npx vitest run --project unit
+run unit npx vitest run --project unit
 
 echo "== Python: training package"
-bash scripts/test-python.sh
+run python bash scripts/test-python.sh
 
 echo "== Browser: end-to-end tests (headless Chromium)"
-npx vitest run --project e2e
+run e2e npx vitest run --project e2e
+
+# vitest ends with "Tests  N passed (N)", pytest with "N passed in Xs"; colour codes stripped first.
+echo "== Test counts"
+for entry in "${summary[@]}"; do
+  name="${entry%%|*}"
+  seconds="${entry##*|}"
+  counts="$(sed 's/\x1b\[[0-9;]*m//g' "$logs/$name.log" | grep -E '^ *Tests +[0-9]|^[0-9]+ passed|[0-9]+ (passed|failed|skipped).* in [0-9.]+s' | tail -1 | sed 's/^ *//')"
+  printf '%-7s %s (%ss)\n' "$name" "${counts:-no count found}" "$seconds"
+done
