@@ -1,0 +1,50 @@
+"""Train a speech-to-FAP model (preset paper or default) on a prepared dataset; writes checkpoint, run.json, loss.png.
+
+  nice -n 10 python -m speechface_training train --preset default --prepared work/grid-s1 --out work/runs/default
+  nice -n 10 python -m speechface_training train --preset paper --prepared work/grid-s1 --out work/runs/paper \\
+      --patterns reports/patterns-grid-s1.json
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from speechface_training.cli import Command
+
+
+def _add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--preset", choices=["paper", "default"], required=True)
+    parser.add_argument("--prepared", type=Path, required=True, help="a folder written by `prepare`")
+    parser.add_argument("--out", type=Path, required=True, help="the run folder to write")
+    parser.add_argument("--patterns", type=Path, help="paper: the pattern book from `cluster` (JSON)")
+    parser.add_argument("--cache", type=Path, help="feature cache folder (default: PREPARED/../cache)")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--epochs", type=int, default=0, help="maximum epochs (0: the preset's default)")
+    parser.add_argument("--augmented-copies", type=int, default=2, help="default: perturbed copies per clip")
+    parser.add_argument("--max-clips", type=int, help="only the first N train clips (N/4 val): quick runs")
+    parser.add_argument("--threads", type=int, default=2, help="torch threads")
+    parser.add_argument("--time-budget", type=float, default=1800.0, help="seconds of epochs before stopping")
+
+
+def _run(args: argparse.Namespace) -> int:
+    import json
+
+    from speechface_training.train import TrainConfig, train
+
+    config = TrainConfig(
+        preset=args.preset,
+        seed=args.seed,
+        max_epochs=args.epochs,
+        augmented_copies=args.augmented_copies,
+        max_clips=args.max_clips,
+        threads=args.threads,
+        time_budget_s=args.time_budget,
+    )
+    run = train(config, args.prepared, args.out, patterns_path=args.patterns, cache_dir=args.cache)
+    print(json.dumps({"metrics": run["metrics"], "seconds": run["seconds"]}, indent=2))
+    print(f"wrote {args.out}/checkpoint.pt, run.json, loss.png")
+    return 0
+
+
+COMMAND = Command(help=__doc__.strip().splitlines()[0], add_arguments=_add_arguments, run=_run)

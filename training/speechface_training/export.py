@@ -1,0 +1,302 @@
+"""ONNX export and the JSON sidecar (docs/contract.md, `formatVersion` 1).
+
+`export_model` writes `NAME.onnx` (one file, weights inside, opset 17, dynamic batch) and `NAME.json` side by side,
+then checks that onnxruntime reproduces torch on random windows to 1e-5 (relative: |onnx − torch| ≤ 1e-5·(1 + |torch|))
+and refuses to leave a model behind that does not.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+from torch import nn
+
+from speechface_training import __version__
+from speechface_training.decode import Smoothing
+
+SIDECAR_FORMAT = "speechface-model"
+SIDECAR_FORMAT_VERSION = 1
+ONNX_OPSET = 17
+INPUT_NAME = "features"
+OUTPUT_NAME = "output"
+# onnxruntime vs torch: |onnx − torch| ≤ 1e-5 · (1 + |torch|) per output. Relative beyond 1 because float32 itself
+# resolves only ~6e-5 at 500 FAP units; for bit probabilities in [0, 1] it is 1e-5 to 2e-5 absolute.
+TORCH_ONNX_TOLERANCE = 1e-5
+
+
+class ExportError(RuntimeError):
+    """The export could not produce a model that honours the contract; the message says why."""
+
+
+@dataclass(frozen=True)
+class ModelDescription:
+    """Everything the sidecar states about a model besides its weights."""
+
+    name: str  # file stem: NAME.onnx / NAME.json
+    preset: str  # "paper" or "default"
+    features: dict[str, Any]  # the FeatureConfig as features/config.py serialises it
+    feature_names: list[str]  # (D,)
+    normalization: dict[str, Any]  # {"kind": "global"|"causal", "mean": (D,), "std": (D,), ...}
+    past_frames: int  # feature frames before the centre frame
+    future_frames: int  # feature frames after it
+    feature_lookahead_s: float  # look-ahead inside one feature (beyond the frame's own window), seconds
+    output_frame_rate_hz: float  # model output frames per second
+    output_faps: list[int]  # (K,) FAP numbers, in output order
+    decode: dict[str, Any]  # {"kind": "direct"} or {"kind": "binary_pattern", "bits": 5}
+    smoothing: Smoothing
+    patterns: dict[str, Any] | None = None  # {"faps": (K,), "centroids": (P, K)} for binary_pattern
+    training: dict[str, Any] = field(default_factory=dict)
+    metrics: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def window_frames(self) -> int:
+        return self.past_frames + 1 + self.future_frames
+
+    @property
+    def output_dimension(self) -> int:
+        return int(self.decode["bits"]) if self.decode["kind"] == "binary_pattern" else len(self.output_faps)
+
+    def lookahead_seconds(self) -> float:
+        """Audio needed after an output frame's time t_n: the context's future frames, half a window, any look-ahead
+        inside a feature, and the smoothing's future model frames."""
+        sample_rate_hz = float(self.features["sampleRateHz"])
+        window = int(self.features["windowLengthSamples"])
+        hop = int(self.features["hopLengthSamples"])
+        context_s = (self.future_frames * hop + window / 2) / sample_rate_hz
+        smoothing_s = self.smoothing.lookahead_frames / self.output_frame_rate_hz
+        return context_s + self.feature_lookahead_s + smoothing_s
+
+
+def build_sidecar(description: ModelDescription) -> dict[str, Any]:
+    """The sidecar as a JSON-ready dict, validated for internal consistency."""
+    d = description
+    dimension = len(d.feature_names)
+    if d.decode["kind"] not in ("direct", "binary_pattern"):
+        raise ExportError(f"decode.kind must be 'direct' or 'binary_pattern', got {d.decode['kind']!r}")
+    for key in ("mean", "std"):
+        if len(d.normalization[key]) != dimension:
+            raise ExportError(f"normalization.{key} has {len(d.normalization[key])} entries, features have {dimension}")
+        if not all(math.isfinite(v) for v in d.normalization[key]):
+            raise ExportError(f"normalization.{key} has non-finite entries: recompute the statistics")
+    if min(d.normalization["std"]) <= 0:
+        raise ExportError("normalization.std must be > 0 everywhere (floor tiny deviations before exporting)")
+    sidecar: dict[str, Any] = {
+        "format": SIDECAR_FORMAT,
+        "formatVersion": SIDECAR_FORMAT_VERSION,
+        "name": d.name,
+        "preset": d.preset,
+        "modelFile": f"{d.name}.onnx",
+        "features": d.features,
+        "featureNames": list(d.feature_names),
+        "featureDimension": dimension,
+        "normalization": d.normalization,
+        "context": {"pastFrames": d.past_frames, "futureFrames": d.future_frames},
+        "lookaheadSeconds": round(d.lookahead_seconds(), 6),
+        "input": {"name": INPUT_NAME, "shape": ["batch", d.window_frames, dimension]},
+        "output": {
+            "name": OUTPUT_NAME,
+            "frameRateHz": d.output_frame_rate_hz,
+            "faps": list(d.output_faps),
+            "units": "FAP",
+        },
+        "decode": d.decode,
+        "smoothing": d.smoothing.to_json(),
+        "training": d.training,
+        "metrics": d.metrics,
+        "createdBy": f"speechface-training {__version__}",
+    }
+    if d.decode["kind"] == "binary_pattern":
+        if d.patterns is None:
+            raise ExportError("a binary_pattern model needs its pattern book (patterns.faps, patterns.centroids)")
+        centroids = np.asarray(d.patterns["centroids"], dtype=np.float64)
+        if centroids.ndim != 2 or centroids.shape[1] != len(d.output_faps):
+            raise ExportError(f"patterns.centroids must be [patterns, {len(d.output_faps)}], got {centroids.shape}")
+        if centroids.shape[0] > 2 ** int(d.decode["bits"]):
+            raise ExportError(f"{centroids.shape[0]} patterns do not fit in {d.decode['bits']} bits")
+        if list(d.patterns["faps"]) != list(d.output_faps):
+            raise ExportError("patterns.faps must equal output.faps (the centroids' columns are the output FAPs)")
+        sidecar["patterns"] = {"faps": list(d.output_faps), "centroids": centroids.round(4).tolist()}
+    return sidecar
+
+
+def export_onnx(model: nn.Module, *, window_frames: int, feature_dimension: int, path: Path) -> None:
+    """Write `model` as a single-file ONNX model: input `features` (batch, T, D) → `output` (batch, outputs)."""
+    model = model.eval()
+    example = torch.zeros(1, window_frames, feature_dimension)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    torch.onnx.export(
+        model,
+        (example,),
+        str(path),
+        input_names=[INPUT_NAME],
+        output_names=[OUTPUT_NAME],
+        dynamic_axes={INPUT_NAME: {0: "batch"}, OUTPUT_NAME: {0: "batch"}},
+        opset_version=ONNX_OPSET,
+        dynamo=False,  # the TorchScript exporter: one file, small graph, no onnxscript rewrite passes
+    )
+
+
+def max_torch_onnx_difference(
+    model: nn.Module, onnx_path: Path, *, window_frames: int, feature_dimension: int
+) -> float:
+    """Largest |onnx − torch| / (1 + |torch|) over the outputs of 64 seeded random windows."""
+    import onnxruntime
+
+    generator = torch.Generator().manual_seed(1234)
+    windows = torch.randn(64, window_frames, feature_dimension, generator=generator)  # (64, T, D)
+    with torch.no_grad():
+        expected = model.eval()(windows).numpy()  # (64, outputs)
+    session = onnxruntime.InferenceSession(str(onnx_path), providers=["CPUExecutionProvider"])
+    (actual,) = session.run([OUTPUT_NAME], {INPUT_NAME: windows.numpy()})
+    return float(np.max(np.abs(actual - expected) / (1.0 + np.abs(expected))))
+
+
+def export_model(model: nn.Module, description: ModelDescription, out_dir: Path) -> tuple[Path, Path]:
+    """Write NAME.onnx + NAME.json into `out_dir`; returns their paths. Raises ExportError if ONNX ≠ torch."""
+    sidecar = build_sidecar(description)
+    onnx_path = out_dir / f"{description.name}.onnx"
+    json_path = out_dir / f"{description.name}.json"
+    dimension = len(description.feature_names)
+    export_onnx(model, window_frames=description.window_frames, feature_dimension=dimension, path=onnx_path)
+    difference = max_torch_onnx_difference(
+        model, onnx_path, window_frames=description.window_frames, feature_dimension=dimension
+    )
+    if not difference <= TORCH_ONNX_TOLERANCE:
+        onnx_path.unlink(missing_ok=True)
+        raise ExportError(f"onnxruntime differs from torch by {difference:.3g} (> {TORCH_ONNX_TOLERANCE}): not written")
+    json_path.write_text(json.dumps(sidecar, indent=2) + "\n", encoding="utf-8")
+    return onnx_path, json_path
+
+
+RANDOM_FIXTURE_FAPS: tuple[int, ...] = (3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 16, 17, 19, 20, 31, 32, 33, 34, 48, 49, 50)
+
+
+def random_fixture(preset: str, *, seed: int = 0) -> tuple[nn.Module, ModelDescription]:
+    """A random-weight model with a real sidecar (real feature configuration; made-up normalisation statistics and,
+    for `paper`, a made-up pattern book, all declared in `training`), for developing and testing runtimes.
+
+    The paper fixture's output layer is scaled ×8 so its sigmoid outputs sit far from the 0.5 bit threshold on most
+    inputs: a runtime that differs by float rounding then decodes the same patterns.
+    """
+    from speechface_training.features.config import (
+        feature_lookahead_seconds,
+        feature_names,
+        preset_config,
+        preset_timing,
+    )
+
+    torch.manual_seed(seed)
+    rng = np.random.default_rng(seed)
+    config = preset_config(preset)
+    timing = preset_timing(preset)
+    names = feature_names(config)
+    dimension = len(names)
+    normalization = {
+        "kind": config.normalization.kind,
+        "mean": [round(0.1 * i, 4) for i in range(dimension)],  # made up: 0.1·i
+        "std": [round(1.0 + 0.05 * i, 4) for i in range(dimension)],  # made up: 1 + 0.05·i
+    }
+    training = {
+        "data": "none: RANDOM WEIGHTS, a fixture for runtime tests, not a model",
+        "seed": seed,
+        "normalization": "made up: mean_i = 0.1·i, std_i = 1 + 0.05·i",
+    }
+    faps = list(RANDOM_FIXTURE_FAPS)
+    if preset == "paper":
+        from speechface_training.models import PaperNet, PaperNetConfig
+
+        window = timing.pastFrames + 1 + timing.futureFrames
+        model: nn.Module = PaperNet(PaperNetConfig(context_frames=window, feature_dimension=dimension, output_bits=5))
+        with torch.no_grad():
+            model.output.weight.mul_(8.0)
+        centroids = rng.normal(0.0, 150.0, size=(29, len(faps))).round(1)  # (29, K) made-up FAP values
+        training["patterns"] = "made up: 29 centroids drawn from N(0, 150²) FAP units"
+        description = ModelDescription(
+            name="random-paper", preset=preset, features=config.to_dict(), feature_names=names,
+            normalization=normalization, past_frames=timing.pastFrames, future_frames=timing.futureFrames,
+            feature_lookahead_s=feature_lookahead_seconds(config), output_frame_rate_hz=timing.outputFrameRateHz,
+            output_faps=faps, decode={"kind": "binary_pattern", "bits": 5}, smoothing=Smoothing(3),
+            patterns={"faps": faps, "centroids": centroids.tolist()}, training=training,
+        )  # fmt: skip
+    elif preset == "default":
+        from speechface_training.models import DefaultNet, DefaultNetConfig
+
+        net_config = DefaultNetConfig(past_frames=timing.pastFrames, future_frames=timing.futureFrames,
+                                      feature_dimension=dimension, output_dimension=len(faps))  # fmt: skip
+        model = DefaultNet(net_config)
+        model.set_output_statistics(torch.zeros(len(faps)), torch.full((len(faps),), 100.0))  # ~100 FAP units
+        training["outputScale"] = "made up: outputs de-standardised with mean 0, std 100 FAP units"
+        description = ModelDescription(
+            name="random-default", preset=preset, features=config.to_dict(), feature_names=names,
+            normalization=normalization, past_frames=timing.pastFrames, future_frames=timing.futureFrames,
+            feature_lookahead_s=feature_lookahead_seconds(config), output_frame_rate_hz=timing.outputFrameRateHz,
+            output_faps=faps, decode={"kind": "direct"}, smoothing=Smoothing(1), training=training,
+        )  # fmt: skip
+    else:
+        raise ExportError(f"unknown preset {preset!r}: choose 'paper' or 'default'")
+    return model.eval(), description
+
+
+def renamed(description: ModelDescription, name: str) -> ModelDescription:
+    import dataclasses
+
+    return dataclasses.replace(description, name=name)
+
+
+def from_run(
+    run_dir: Path, *, name: str | None = None, metrics: dict | None = None
+) -> tuple[nn.Module, ModelDescription]:
+    """Rebuild a trained model from `train`'s output folder (run.json + checkpoint.pt) and describe it."""
+    from speechface_training.models import DefaultNet, DefaultNetConfig, PaperNet, PaperNetConfig
+
+    run_dir = Path(run_dir)
+    run_path = run_dir / "run.json"
+    if not run_path.is_file():
+        raise ExportError(f"{run_path} does not exist: pass the --out folder of a finished `train` run")
+    run = json.loads(run_path.read_text(encoding="utf-8"))
+    preset = run["preset"]
+    model_config = dict(run["model_config"])
+    if preset == "paper":
+        model: nn.Module = PaperNet(PaperNetConfig(**model_config))
+        bits = model_config["output_bits"]
+        decode = {"kind": "binary_pattern", "bits": bits}
+    else:
+        model_config["dilations"] = tuple(model_config["dilations"])
+        model = DefaultNet(DefaultNetConfig(**model_config))
+        decode = {"kind": "direct"}
+    model.load_state_dict(torch.load(run_dir / "checkpoint.pt", weights_only=True))
+    timing = run["timing"]
+    data = run["data"]
+    training = {
+        "data": f"{run.get('data_name', 'prepared data')} at {data['prepared']}: {data['train_clips']} train clips "
+        f"({data['augmented_copies']} augmented copies each), {data['val_clips']} validation clips",
+        "seed": run["config"]["seed"],
+        "epochs": run["metrics"]["epochs"],
+        "stoppedBy": run["metrics"]["stopped_by"],
+        "seconds": run["seconds"],
+        "validation": {k: v for k, v in run["metrics"].items() if k not in ("epochs", "stopped_by")},
+    }
+    description = ModelDescription(
+        name=name or preset,
+        preset=preset,
+        features=run["features"],
+        feature_names=run["feature_names"],
+        normalization=run["normalization"],
+        past_frames=timing["past_frames"],
+        future_frames=timing["future_frames"],
+        feature_lookahead_s=run["feature_lookahead_s"],
+        output_frame_rate_hz=timing["output_frame_rate_hz"],
+        output_faps=run["output_faps"],
+        decode=decode,
+        smoothing=Smoothing(run["smoothing_frames"]),
+        patterns=run["patterns"],
+        training=training,
+        metrics=metrics or {},
+    )
+    return model.eval(), description
