@@ -53,13 +53,17 @@ export function assembleContextWindows(
 
 /**
  * The streaming side: feature frames arrive one at a time; `takeReady` returns the windows of every output frame
- * that is now complete. Holds only the frames a future window can still need (a ring buffer sized at creation).
+ * that is complete. Holds only the frames a later window can still need (a ring buffer sized at creation): each
+ * window is copied out as soon as it is complete, so any number of pushes may come between two `takeReady`s.
  */
 export class StreamingContextWindows {
   private readonly ring: Float32Array; // [capacity, dimension]
   private readonly capacity: number;
+  private readonly windowSize: number;
   private frameCount = 0;
   private nextOutputFrame = 0;
+  private firstPendingOutputFrame = 0;
+  private pending: Float32Array[] = []; // complete windows not yet taken, each [windowFrames, dimension]
 
   constructor(
     private readonly timing: WindowTiming,
@@ -68,9 +72,10 @@ export class StreamingContextWindows {
     const featureFramesPerOutputFrame = timing.sampleRateHz / timing.hopSamples / timing.outputFrameRateHz;
     this.capacity = windowFrameCount(timing) + Math.ceil(featureFramesPerOutputFrame) + 4;
     this.ring = new Float32Array(this.capacity * dimension);
+    this.windowSize = windowFrameCount(timing) * dimension;
   }
 
-  /** Output frames emitted so far. */
+  /** Output frames whose windows are complete so far (taken or not). */
   get emittedOutputFrames(): number {
     return this.nextOutputFrame;
   }
@@ -80,52 +85,49 @@ export class StreamingContextWindows {
     return this.frameCount;
   }
 
-  /** Appends one normalised feature frame, `[dimension]`. */
+  /** Appends one normalised feature frame, `[dimension]`, and copies out the windows it completes. */
   push(frame: Float32Array): void {
     if (frame.length !== this.dimension)
       throw new RangeError(`a feature frame has ${frame.length} values, not ${this.dimension}`);
     this.ring.set(frame, (this.frameCount % this.capacity) * this.dimension);
     this.frameCount += 1;
+    this.collect(readyOutputFrameCount(this.frameCount, this.timing));
   }
 
   /**
-   * Windows of the output frames that are ready, `[count, windowFrames, dimension]`, starting at `firstOutputFrame`.
-   * With `untilOutputFrame` (at flush: the batch frame count), emits every frame below it with edge clamping.
+   * Windows completed since the last call, `[count, windowFrames, dimension]`, starting at `firstOutputFrame`.
+   * With `untilOutputFrame` (at flush: the batch frame count), first completes every frame below it with edge
+   * clamping.
    */
   takeReady(untilOutputFrame?: number): { firstOutputFrame: number; count: number; windows: Float32Array } {
-    const firstOutputFrame = this.nextOutputFrame;
-    const end =
-      untilOutputFrame === undefined
-        ? readyOutputFrameCount(this.frameCount, this.timing)
-        : this.frameCount === 0
-          ? firstOutputFrame
-          : untilOutputFrame;
-    const count = Math.max(0, end - firstOutputFrame);
-    const windowSize = windowFrameCount(this.timing) * this.dimension;
-    const windows = new Float32Array(count * windowSize);
-    const oldestHeld = Math.max(0, this.frameCount - this.capacity);
-    const copyFrame = (index: number, target: Float32Array, offset: number): void => {
-      if (index < oldestHeld)
-        throw new RangeError(`feature frame ${index} left the ring buffer (bug: capacity too small)`);
-      const start = (index % this.capacity) * this.dimension;
-      target.set(this.ring.subarray(start, start + this.dimension), offset);
-    };
-    for (let k = 0; k < count; k += 1)
-      writeWindow(
-        firstOutputFrame + k,
-        this.frameCount,
-        this.timing,
-        this.dimension,
-        copyFrame,
-        windows,
-        k * windowSize,
-      );
-    this.nextOutputFrame = firstOutputFrame + count;
+    if (untilOutputFrame !== undefined && this.frameCount > 0) this.collect(untilOutputFrame);
+    const firstOutputFrame = this.firstPendingOutputFrame;
+    const count = this.pending.length;
+    const windows = new Float32Array(count * this.windowSize);
+    this.pending.forEach((window, k) => windows.set(window, k * this.windowSize));
+    this.pending = [];
+    this.firstPendingOutputFrame = this.nextOutputFrame;
     return { firstOutputFrame, count, windows };
   }
 
   reset(): void {
     this.frameCount = 0;
     this.nextOutputFrame = 0;
+    this.firstPendingOutputFrame = 0;
+    this.pending = [];
+  }
+
+  private collect(end: number): void {
+    const oldestHeld = Math.max(0, this.frameCount - this.capacity);
+    const copyFrame = (index: number, target: Float32Array, offset: number): void => {
+      if (index < oldestHeld) throw new RangeError(`feature frame ${index} left the ring buffer (capacity too small)`);
+      const start = (index % this.capacity) * this.dimension;
+      target.set(this.ring.subarray(start, start + this.dimension), offset);
+    };
+    for (; this.nextOutputFrame < end; this.nextOutputFrame += 1) {
+      const window = new Float32Array(this.windowSize);
+      writeWindow(this.nextOutputFrame, this.frameCount, this.timing, this.dimension, copyFrame, window, 0);
+      this.pending.push(window);
+    }
   }
 }

@@ -1,10 +1,12 @@
-// The three FeatureConfig fields the window arithmetic needs, read from a sidecar's `features`
-// (training/speechface_training/features/config.py names them sampleRateHz, windowSamples, hopSamples).
+// The three FeatureConfig fields the window arithmetic needs, read from a sidecar's `features`. config.py
+// (`FeatureConfig.to_dict()`) names them sampleRateHz, windowLengthSamples, hopLengthSamples; the shorter
+// windowSamples / hopSamples of docs/contract.md are accepted too.
 import { SpeechFaceError } from '../errors.ts';
 import type { FeatureTiming } from './frameTiming.ts';
 
 export function featureTimingFromConfig(features: Record<string, unknown>, label = 'the sidecar'): FeatureTiming {
-  const integer = (field: 'sampleRateHz' | 'windowSamples' | 'hopSamples'): number => {
+  const integer = (...fields: string[]): number => {
+    const field = fields.find((name) => features[name] !== undefined) ?? fields[0]!;
     const value = features[field];
     if (typeof value !== 'number' || !Number.isInteger(value) || value <= 0)
       throw new SpeechFaceError(
@@ -15,7 +17,7 @@ export function featureTimingFromConfig(features: Record<string, unknown>, label
   };
   return {
     sampleRateHz: integer('sampleRateHz'),
-    windowSamples: integer('windowSamples'),
-    hopSamples: integer('hopSamples'),
+    windowSamples: integer('windowLengthSamples', 'windowSamples'),
+    hopSamples: integer('hopLengthSamples', 'hopSamples'),
   };
 }

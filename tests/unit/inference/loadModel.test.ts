@@ -1,7 +1,10 @@
-import { describe, expect, it } from 'vitest';
+import { describe, expect, it, vi } from 'vitest';
 import { loadModel } from '../../../src/inference/loadModel.ts';
 import { isSpeechFaceError } from '../../../src/errors.ts';
 import { tinyModel } from './helpers/tinyModels.ts';
+
+// The first test exports the tiny models with Python (a few seconds).
+vi.setConfig({ testTimeout: 30_000 });
 
 describe('loading and running a model with onnxruntime-web', () => {
   it('gives what Python onnxruntime gives on the same windows (1e-5 absolute)', async () => {

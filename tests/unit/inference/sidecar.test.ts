@@ -1,6 +1,9 @@
-import { describe, expect, it } from 'vitest';
+import { describe, expect, it, vi } from 'vitest';
 import { parseSidecar } from '../../../src/inference/sidecar.ts';
 import { tinyModel } from './helpers/tinyModels.ts';
+
+// The first test exports the tiny models with Python (a few seconds).
+vi.setConfig({ testTimeout: 30_000 });
 
 describe('sidecar parsing', () => {
   it('reads an exported sidecar', () => {

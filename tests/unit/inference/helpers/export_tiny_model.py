@@ -41,7 +41,7 @@ def export(name: str, outputs: int, sigmoid: bool, sidecar_extra: dict) -> None:
         "name": name,
         "preset": "test",
         "modelFile": f"{name}.onnx",
-        "features": {"sampleRateHz": 8000, "windowSamples": 160, "hopSamples": 80},
+        "features": {"sampleRateHz": 8000, "windowLengthSamples": 160, "hopLengthSamples": 80},
         "featureNames": [f"f{i}" for i in range(dim)],
         "featureDimension": dim,
         "normalization": {"kind": "global", "mean": [0.0] * dim, "std": [1.0] * dim},

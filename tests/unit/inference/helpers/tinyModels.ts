@@ -1,7 +1,8 @@
 // Tiny random-weight ONNX models + sidecars exported by the venv's torch (helpers/export_tiny_model.py), with the
-// outputs Python onnxruntime gives on fixed inputs. Exported once per test run into a temporary folder.
+// outputs Python onnxruntime gives on fixed inputs. Exported once into a temporary folder named by the script's hash.
 import { execFileSync } from 'node:child_process';
-import { existsSync, mkdtempSync, readFileSync } from 'node:fs';
+import { createHash } from 'node:crypto';
+import { existsSync, mkdirSync, readFileSync, renameSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 
@@ -19,9 +20,19 @@ export interface TinyModel {
 
 export function tinyModel(name: 'tiny-direct' | 'tiny-pattern'): TinyModel {
   if (!folder) {
-    folder = mkdtempSync(join(tmpdir(), 'speechface-tiny-'));
-    if (!existsSync(PYTHON)) throw new Error(`no Python venv at ${PYTHON}: run bash scripts/setup-python.sh`);
-    execFileSync(PYTHON, ['-W', 'ignore', SCRIPT, folder], { stdio: 'pipe' });
+    const hash = createHash('sha256').update(readFileSync(SCRIPT)).digest('hex').slice(0, 12);
+    folder = join(tmpdir(), `speechface-tiny-${hash}`);
+    if (!existsSync(folder)) {
+      if (!existsSync(PYTHON)) throw new Error(`no Python venv at ${PYTHON}: run bash scripts/setup-python.sh`);
+      const partial = `${folder}.${process.pid}`;
+      mkdirSync(partial, { recursive: true });
+      execFileSync(PYTHON, ['-W', 'ignore', SCRIPT, partial], { stdio: 'pipe' });
+      try {
+        renameSync(partial, folder);
+      } catch (error) {
+        if (!existsSync(folder)) throw error; // another test file exported it first
+      }
+    }
   }
   return {
     sidecar: JSON.parse(readFileSync(join(folder, `${name}.json`), 'utf8')) as Record<string, unknown>,
