@@ -1,0 +1,159 @@
+"""The evaluation report: Markdown tables (the paper's Table 2 and ours), JSON, and the paper's Fig. 6 plot."""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from speechface_training.evaluate import ClipData, Predictor, truth_at
+
+CLOSED_SPLIT = "train"
+OPEN_SPLIT = "test"
+UPPER_LIP = ((4, -1.0), (51, -1.0))  # upper-lip height = -FAP 4, or -FAP 51
+
+
+def _number(value: float | None, digits: int = 3) -> str:
+    return "n/a" if value is None else f"{value:.{digits}f}"
+
+
+def _split_label(split: str, results: Sequence[dict]) -> str:
+    clips = max((result["splits"].get(split, {}).get("clips", 0) for result in results), default=0)
+    name = {CLOSED_SPLIT: "closed set", OPEN_SPLIT: "open set"}.get(split, "clips")
+    return f"{name} (`{split}`, {clips} clips)"
+
+
+def report_markdown(results: Sequence[dict], *, data: dict, eval_faps: Sequence[int], pattern_source: str) -> str:
+    splits = [split for split in (CLOSED_SPLIT, OPEN_SPLIT) if any(split in r["splits"] for r in results)]
+    splits += sorted({s for r in results for s in r["splits"]} - set(splits) - {"val"})
+    lines = [
+        f"# Evaluation on {data['name']}",
+        "",
+        f"Prepared data: `{data['prepared']}` ({data['clips']} clips scored). Every figure below comes from "
+        "`python -m speechface_training evaluate`; definitions in `speechface_training/evaluate.py`. Each predictor "
+        "is scored at its own output rate on valid frames only; baselines at the first model's rate.",
+        "",
+        f"## Table 2: equation (1), ||X - Y||_F / ||X||_F, on the FAPs {list(eval_faps)}",
+        "",
+        "| predictor | " + " | ".join(_split_label(split, results) for split in splits) + " |",
+        "| --- | " + " | ".join("---" for _ in splits) + " |",
+    ]
+    for result in results:
+        cells = [_number(result["splits"].get(split, {}).get("error_square"), 4) for split in splits]
+        lines.append(f"| {result['name']} ({result['kind']}) | " + " | ".join(cells) + " |")
+    lines += [
+        "",
+        "The paper's Table 2 (five sentences each, its own error scale): closed set 1.209910, open set 3.258232. "
+        "0 is perfect; 1 is what the neutral face (all FAPs 0) scores.",
+        "",
+    ]
+    for split in splits:
+        lines += [
+            f"## Details, {_split_label(split, results)}",
+            "",
+            "| predictor | rate (Hz) | eq. (1) | RMS frame error (FAP units) | eq. (1) on all its FAPs "
+            "| mouth opening r (mean / median) | mouth width r (mean / median) | pattern accuracy "
+            "| offset (ms, + = face lags) |",
+            "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+        ]
+        for result in results:
+            metrics = result["splits"].get(split)
+            if metrics is None:
+                continue
+            opening, width = metrics["mouth_opening_r"], metrics["mouth_width_r"]
+            lines.append(
+                f"| {result['name']} | {result['frame_rate_hz']:g} | {_number(metrics['error_square'], 4)} "
+                f"| {_number(metrics['rms_frame_error_fap'], 1)} | {_number(metrics['error_square_own_faps'], 4)} "
+                f"| {_number(opening['mean'])} / {_number(opening['median'])} "
+                f"| {_number(width['mean'])} / {_number(width['median'])} "
+                f"| {_number(metrics['pattern_accuracy'])} | {_number(metrics['offset_ms'], 0)} |"
+            )
+        lines.append("")
+    split = OPEN_SPLIT if OPEN_SPLIT in splits else (splits[0] if splits else None)
+    if split is not None:
+        faps = sorted({int(fap) for r in results for fap in r["splits"].get(split, {}).get("rmse_per_fap", {})})
+        lines += [
+            f"## Per-FAP RMSE, {_split_label(split, results)}, FAP units",
+            "",
+            "| FAP | " + " | ".join(result["name"] for result in results) + " |",
+            "| --- | " + " | ".join("---" for _ in results) + " |",
+        ]
+        for fap in faps:
+            cells = [
+                _number(result["splits"].get(split, {}).get("rmse_per_fap", {}).get(str(fap)), 1) for result in results
+            ]
+            lines.append(f"| {fap} | " + " | ".join(cells) + " |")
+        lines.append("")
+    lines += [f"Pattern book for pattern accuracy: {pattern_source}.", ""]
+    return "\n".join(lines)
+
+
+def write_report(
+    out_dir: Path, results: Sequence[dict], *, data: dict, eval_faps: Sequence[int], pattern_source: str, stem: str
+) -> list[Path]:
+    out_dir.mkdir(parents=True, exist_ok=True)
+    markdown_path, json_path = out_dir / f"{stem}.md", out_dir / f"{stem}.json"
+    markdown_path.write_text(
+        report_markdown(results, data=data, eval_faps=eval_faps, pattern_source=pattern_source), encoding="utf-8"
+    )
+    payload = {"data": data, "evalFaps": list(eval_faps), "patternBook": pattern_source, "predictors": list(results)}
+    json_path.write_text(json.dumps(payload, indent=2) + "\n", encoding="utf-8")
+    return [markdown_path, json_path]
+
+
+def _upper_lip(values: np.ndarray, fap_ids: Sequence[int]) -> tuple[np.ndarray, int] | None:
+    for fap, sign in UPPER_LIP:
+        if fap in fap_ids:
+            return sign * values[:, list(fap_ids).index(fap)], fap
+    return None
+
+
+def plot_fig6(path: Path, clips: Sequence[ClipData], predictors: Sequence[Predictor]) -> bool:
+    """Upper-lip height, tracked and predicted, for one train and one test clip (the first of each by name).
+
+    Returns False (and writes nothing) when no clip or no predictor has an upper-lip FAP.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    chosen = []
+    for split in (CLOSED_SPLIT, OPEN_SPLIT):
+        candidates = sorted((clip for clip in clips if clip.split == split), key=lambda clip: clip.name)
+        if candidates:
+            chosen.append(candidates[0])
+    if not chosen:
+        chosen = sorted(clips, key=lambda clip: clip.name)[:1]
+    if not chosen or _upper_lip(np.zeros((1, len(chosen[0].fap_ids))), chosen[0].fap_ids) is None:
+        return False
+    figure, axes = plt.subplots(len(chosen), 1, figsize=(8.0, 2.8 * len(chosen)), squeeze=False)
+    for axis, clip in zip(axes[:, 0], chosen, strict=True):
+        tracked, fap = _upper_lip(np.nan_to_num(clip.faps), clip.fap_ids)
+        tracked = np.where(clip.valid, tracked, np.nan)
+        axis.plot(clip.frame_times_s, tracked, color="black", linewidth=2, label=f"tracked (video, {fap=})")
+        for predictor in predictors:
+            if fap not in predictor.fap_ids:
+                continue
+            prediction = predictor.predict(clip)
+            predicted, _ = _upper_lip(prediction.values, prediction.fap_ids)
+            _, valid = truth_at(clip, prediction.times_s, [fap])
+            axis.plot(
+                prediction.times_s,
+                np.where(valid, predicted, np.nan),
+                linewidth=1.2,
+                label=f"{predictor.name} ({predictor.frame_rate_hz:g} Hz)",
+            )
+        kind = {CLOSED_SPLIT: "training clip (closed set)", OPEN_SPLIT: "test clip (open set)"}.get(
+            str(clip.split), "clip"
+        )
+        axis.set_title(f"{kind}: {clip.name}", fontsize=9)
+        axis.set_xlabel("time (s)")
+        axis.set_ylabel(f"upper-lip height, -FAP {fap}\n(MNS/1024)")
+        axis.legend(fontsize=7, loc="upper right")
+    figure.tight_layout()
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+    return True

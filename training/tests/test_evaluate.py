@@ -1,0 +1,161 @@
+import json
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+from synthetic_prepared import FAP_IDS, write_synthetic_prepared
+
+from speechface_training.cli import main
+from speechface_training.evaluate import (
+    ClipData,
+    EvaluationError,
+    Prediction,
+    evaluate_predictor,
+    evaluation_faps,
+    fit_baselines,
+    output_times,
+    truth_at,
+)
+from speechface_training.video import iter_prepared
+
+FIXTURE_MODELS = Path(__file__).resolve().parents[2] / "tests" / "fixtures" / "models"
+RATE_HZ = 25.0
+
+
+def _clips(prepared: Path) -> list[ClipData]:
+    clips = []
+    for clip in iter_prepared(prepared):
+        samples, rate = clip.load_audio()
+        clips.append(
+            ClipData(
+                clip.name,
+                clip.split,
+                clip.frame_times_s,
+                tuple(int(f) for f in clip.fap_ids),
+                clip.faps,
+                clip.valid,
+                samples,
+                float(rate),
+            )
+        )
+    return clips
+
+
+@pytest.fixture(scope="module")
+def clips(tmp_path_factory) -> list[ClipData]:
+    prepared = tmp_path_factory.mktemp("prepared")
+    write_synthetic_prepared(prepared, clips=10, splits=("train",) * 6 + ("test",) * 4, with_audio=True)
+    return _clips(prepared)
+
+
+@dataclass
+class Oracle:
+    """Predicts the tracked FAPs themselves, `lead_frames` output frames early."""
+
+    lead_frames: int = 0
+    name: str = "oracle"
+    kind: str = "test"
+    frame_rate_hz: float = RATE_HZ
+    fap_ids: tuple = FAP_IDS
+
+    def predict(self, clip: ClipData) -> Prediction:
+        times = output_times(clip.duration_s, self.frame_rate_hz)
+        values, _ = truth_at(clip, times + self.lead_frames / self.frame_rate_hz, self.fap_ids)
+        return Prediction(times, self.fap_ids, values)
+
+
+def test_truth_is_interpolated_between_video_frames_and_invalid_next_to_an_invalid_frame():
+    faps = np.array([[0.0], [10.0], [np.nan], [30.0]])
+    clip = ClipData(
+        "c",
+        "test",
+        np.array([0.0, 0.04, 0.08, 0.12]),
+        (3,),
+        faps,
+        np.array([True, True, False, True]),
+        np.zeros(10),
+        100.0,
+    )
+    values, valid = truth_at(clip, np.array([0.0, 0.02, 0.06, 0.12, 0.2]), [3])
+    np.testing.assert_allclose(values[:2, 0], [0.0, 5.0], atol=1e-9)
+    assert valid.tolist() == [True, True, False, True, False]
+
+
+def test_a_perfect_predictor_scores_zero_error_r_one_full_pattern_accuracy_and_no_offset(clips):
+    book = {"faps": [3, 4, 5], "centroids": [[0, 0, 0], [400, -150, -350], [120, -40, -90]]}
+    result = evaluate_predictor(Oracle(), clips, eval_faps=[3, 4, 5, 51, 52, 53, 54], pattern_book=book)
+    test = result["splits"]["test"]
+    assert test["error_square"] == pytest.approx(0.0, abs=1e-9)
+    assert test["mouth_opening_r"]["mean"] == pytest.approx(1.0, abs=1e-9)
+    assert test["mouth_width_r"]["mean"] == pytest.approx(1.0, abs=1e-9)
+    assert test["pattern_accuracy"] == pytest.approx(1.0)
+    assert test["offset_ms"] is None  # the synthetic clips have invalid frames: no contiguous clip
+    assert result["splits"]["train"]["clips"] == 6 and test["clips"] == 4
+
+
+def test_a_face_lagging_the_prediction_by_two_frames_reads_as_plus_two_frames(clips):
+    contiguous = [replace(clip, faps=np.nan_to_num(clip.faps), valid=np.ones_like(clip.valid)) for clip in clips]
+    result = evaluate_predictor(Oracle(lead_frames=2), contiguous, eval_faps=[3, 4, 5], pattern_book=None)
+    assert result["splits"]["test"]["offset_ms"] == pytest.approx(2 * 1000.0 / RATE_HZ)
+
+
+def test_baselines_beat_what_they_should_and_nothing_they_should_not(clips):
+    train = [clip for clip in clips if clip.split == "train"]
+    mean_face, energy_jaw = fit_baselines(train, FAP_IDS, frame_rate_hz=RATE_HZ)
+    eval_faps = [3, 4, 5, 51, 52]
+    scores = {
+        predictor.name: evaluate_predictor(predictor, clips, eval_faps=eval_faps, pattern_book=None)["splits"]["test"]
+        for predictor in (mean_face, energy_jaw, Oracle())
+    }
+    # The synthetic audio is louder when the mouth is open: the energy jaw must beat the mean face there...
+    assert scores["energy jaw"]["error_square"] < 0.8 * scores["mean face"]["error_square"]
+    assert scores["energy jaw"]["mouth_opening_r"]["mean"] > 0.5
+    # ...and nothing beats the truth; a constant face has no correlation.
+    assert scores["oracle"]["error_square"] < scores["energy jaw"]["error_square"]
+    assert scores["mean face"]["mouth_opening_r"]["clips"] == 0
+
+
+def test_the_energy_jaw_gains_nothing_when_the_audio_is_unrelated_to_the_face(clips):
+    # Each clip gets the next clip's audio: real loudness, unrelated to this face.
+    unrelated = [replace(clip, samples=clips[(index + 1) % len(clips)].samples) for index, clip in enumerate(clips)]
+    train = [clip for clip in unrelated if clip.split == "train"]
+    mean_face, energy_jaw = fit_baselines(train, FAP_IDS, frame_rate_hz=RATE_HZ)
+    mean_error = evaluate_predictor(mean_face, unrelated, eval_faps=[3, 4, 5], pattern_book=None)
+    energy_error = evaluate_predictor(energy_jaw, unrelated, eval_faps=[3, 4, 5], pattern_book=None)
+    assert energy_error["splits"]["test"]["error_square"] > mean_error["splits"]["test"]["error_square"] - 0.02
+
+
+def test_evaluation_faps_are_those_every_model_predicts_and_the_data_tracks():
+    models = [Oracle(fap_ids=(3, 4, 5, 48)), Oracle(fap_ids=(4, 5, 48, 51))]
+    assert evaluation_faps(models, [3, 4, 5, 48, 51], None) == [4, 5, 48]
+    with pytest.raises(EvaluationError, match="not tracked"):
+        evaluation_faps(models, [3, 4], [19])
+
+
+def test_the_evaluate_command_scores_baselines_and_models_and_writes_the_report(tmp_path):
+    prepared, out = tmp_path / "prepared", tmp_path / "report"
+    write_synthetic_prepared(prepared, clips=4, splits=("train", "train", "test", "test"), with_audio=True)
+    argv = ["evaluate", "--prepared", str(prepared), "--out", str(out)]
+    argv += [
+        "--model",
+        str(FIXTURE_MODELS / "random-paper.json"),
+        "--model",
+        str(FIXTURE_MODELS / "random-default.json"),
+    ]
+    assert main(argv) == 0
+    report = json.loads((out / "evaluation.json").read_text())
+    assert [p["name"] for p in report["predictors"]][:2] == ["mean face", "energy jaw"]
+    assert len(report["predictors"]) == 4
+    assert report["evalFaps"] == [3, 4, 5, 31, 48]
+    for predictor in report["predictors"]:
+        assert set(predictor["splits"]) == {"train", "test"}
+        assert np.isfinite(predictor["splits"]["test"]["error_square"])
+    markdown = (out / "evaluation.md").read_text()
+    assert "Table 2" in markdown and "energy jaw" in markdown
+    assert (out / "fig6.png").stat().st_size > 0
+
+
+def test_the_evaluate_command_refuses_a_missing_prepared_folder(tmp_path, capsys):
+    assert main(["evaluate", "--prepared", str(tmp_path / "none"), "--out", str(tmp_path / "o")]) == 2
+    assert "prepare" in capsys.readouterr().out
