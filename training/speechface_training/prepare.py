@@ -18,6 +18,8 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 from speechface_training import __version__
 from speechface_training.video.decode import VIDEO_EXTENSIONS, VideoFileError
 from speechface_training.video.prepare_clip import PrepareSettings, prepare_clip
@@ -148,6 +150,12 @@ def build_manifest(
     by_split: dict[str, int] = {}
     for clip in clips:
         by_split[str(clip["split"])] = by_split.get(str(clip["split"]), 0) + 1
+    fapu_summary = {}
+    for fapu_name in FAPU_NAMES:
+        values = np.asarray([clip["fapu"][fapu_name] for clip in clips])
+        if values.size:
+            low, median, high = np.percentile(values, [5, 50, 95])
+            fapu_summary[fapu_name] = {"p5_cm": low, "median_cm": median, "p95_cm": high}
     return {
         "format": FORMAT_NAME,
         "formatVersion": FORMAT_VERSION,
@@ -163,6 +171,7 @@ def build_manifest(
             "failures": len(failures),
             "by_split": by_split,
         },
+        "fapu_across_clips": fapu_summary,
         "run": run,
         "clips": clips,
         "failures": failures,
@@ -195,17 +204,36 @@ def readme_text(manifest: dict) -> str:
         "- `clips/NAME.npz`: faps, fap_ids, valid, confidence, frame_times_s, fapu, landmarks (cm, pose removed), ...",
         "- `audio/NAME.wav`: mono 16-bit PCM at the video's original audio rate",
     ]
-    run = manifest.get("run", {})
-    if run.get("wall_time_s") is not None:
+    if manifest.get("fapu_across_clips"):
+        lines += ["", "FAPU0 across clips (each measured on its clip's neutral face), cm:", ""]
+        lines += ["| FAPU0 | 5th percentile | median | 95th percentile |", "| --- | --- | --- | --- |"]
+        lines += [
+            f"| {name} | {row['p5_cm']:.3f} | {row['median_cm']:.3f} | {row['p95_cm']:.3f} |"
+            for name, row in manifest["fapu_across_clips"].items()
+        ]
+    runs = [*manifest.get("earlier_runs", []), manifest.get("run", {})]
+    timed = [run for run in runs if run.get("frames_per_second")]
+    if timed:
+        run = timed[-1]
         lines += [
             "",
-            f"Last run: {run.get('prepared_now', 0)} clips prepared and {run.get('cached', 0)} cached in "
-            f"{run['wall_time_s']:.0f} s with {run.get('workers')} workers.",
+            f"Last run that prepared clips (started {run.get('started_utc')}): {run['prepared_now']} clips, "
+            f"{run.get('frames_prepared_now', '?')} frames in {run['wall_time_s']:.0f} s wall time "
+            f"({run['frames_per_second']:.1f} frames/s) with {run['workers']} worker(s).",
         ]
     if manifest["failures"]:
         lines += ["", "## Failures", ""]
         lines += [f"- `{f['source']}` ({f['code']}): {f['reason']}" for f in manifest["failures"]]
     return "\n".join(lines) + "\n"
+
+
+def _earlier_runs(out_dir: Path, keep: int = 20) -> list[dict]:
+    """The previous manifest's runs (most recent last), so a cached re-run does not erase the timing of the real one."""
+    previous = _read_json(out_dir / "manifest.json") or {}
+    runs = list(previous.get("earlier_runs", []))
+    if previous.get("run") and previous["run"].get("frames_per_second") is not None:
+        runs.append(previous["run"])
+    return runs[-keep:]
 
 
 def write_manifest(out_dir: Path, manifest: dict) -> None:
@@ -229,6 +257,7 @@ def prepare_folder(
     from tqdm import tqdm
 
     started = time.perf_counter()
+    started_utc = time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())
     settings = settings or PrepareSettings()
     videos = find_videos(videos_dir)
     if not videos:
@@ -265,7 +294,13 @@ def prepare_folder(
 
     def run_info(done: int) -> dict:
         elapsed = time.perf_counter() - started
-        return {"workers": workers, "prepared_now": done, "cached": cached_count, "wall_time_s": elapsed}
+        return {
+            "started_utc": started_utc,
+            "workers": workers,
+            "prepared_now": done,
+            "cached": cached_count,
+            "wall_time_s": elapsed,
+        }
 
     done = 0
     with tqdm(total=len(jobs), desc="prepare", unit="clip", disable=not progress or not jobs) as bar:
@@ -294,7 +329,9 @@ def prepare_folder(
     prepared_now = sum(1 for job in jobs if records.get(job[2], {}).get("status") == "ok")
     run["prepared_now"] = prepared_now
     frames_now = sum(records[job[2]]["entry"]["frames"] for job in jobs if records[job[2]]["status"] == "ok")
-    run["frames_per_second"] = frames_now / run["wall_time_s"] if run["wall_time_s"] > 0 else None
+    run["frames_prepared_now"] = frames_now
+    run["frames_per_second"] = frames_now / run["wall_time_s"] if frames_now and run["wall_time_s"] > 0 else None
     manifest = build_manifest(records, order, split, settings, run)
+    manifest["earlier_runs"] = _earlier_runs(out_dir)
     write_manifest(out_dir, manifest)
     return PrepareRun(manifest=manifest, prepared_now=prepared_now, cached=cached_count, wall_time_s=run["wall_time_s"])
