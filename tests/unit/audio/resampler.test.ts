@@ -1,33 +1,16 @@
 import { describe, expect, it } from 'vitest';
 import { resample, ResamplerError, StreamingResampler } from '../../../src/audio/index.ts';
+import { randomChunkSizes, whiteNoise } from '../features/testSignals.ts';
 import { passbandReport, sine, stopbandReport } from './resampleMeasure.ts';
-
-/** Deterministic pseudo-random numbers in [0, 1) (mulberry32), so a failing chunking can be replayed. */
-function randomGenerator(seed: number): () => number {
-  let state = seed >>> 0;
-  return () => {
-    state = (state + 0x6d2b79f5) >>> 0;
-    let t = state;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
-
-function noise(length: number, seed: number): Float32Array {
-  const random = randomGenerator(seed);
-  return Float32Array.from({ length }, () => random() * 2 - 1);
-}
 
 /** Push `input` through a fresh resampler in random chunk sizes (0 to maxChunk samples), then flush. */
 function resampleInChunks(input: Float32Array, fromHz: number, toHz: number, seed: number, maxChunk: number) {
-  const random = randomGenerator(seed);
   const resampler = new StreamingResampler(fromHz, toHz);
   const pieces: number[] = [];
   let position = 0;
-  while (position < input.length) {
-    const chunk = input.subarray(position, position + Math.floor(random() * (maxChunk + 1)));
-    position += chunk.length;
+  for (const size of randomChunkSizes(input.length, seed, maxChunk)) {
+    const chunk = input.subarray(position, position + size);
+    position += size;
     const output = new Float32Array(resampler.maxOutputLength(chunk.length));
     const written = resampler.process(chunk, output);
     pieces.push(...output.subarray(0, written));
@@ -53,7 +36,7 @@ const RATE_PAIRS: [number, number][] = [
 
 describe('StreamingResampler', () => {
   it.each(RATE_PAIRS)('gives the same samples for any chunking, %i Hz to %i Hz', (fromHz, toHz) => {
-    const input = noise(9000, fromHz + toHz);
+    const input = whiteNoise(9000, fromHz + toHz);
     const oneShot = resample(input, fromHz, toHz);
     expect(oneShot.length).toBe(Math.ceil((input.length * toHz) / fromHz));
     for (const [seed, maxChunk] of [

@@ -1,0 +1,155 @@
+import { describe, expect, it } from 'vitest';
+import {
+  CausalNormalizer,
+  causalNormalize,
+  computeFeatures,
+  FeatureError,
+  type FeatureFrames,
+  globalNormalize,
+  parseFeatureConfig,
+  StreamingFeatureExtractor,
+} from '../../../src/features/index.ts';
+import { readSidecarFeatures } from './goldenFiles.ts';
+import { randomChunkSizes, whiteNoise } from './testSignals.ts';
+
+/** A vowel-like test signal: a 140 Hz pulse train through two resonances, noise bursts, a pause. [samples] */
+function speechLike(sampleRateHz: number, seconds: number): Float32Array {
+  const length = Math.round(sampleRateHz * seconds);
+  const noise = whiteNoise(length, 4, 0.05);
+  const out = new Float32Array(length);
+  let y1 = 0;
+  let y2 = 0;
+  for (let n = 0; n < length; n++) {
+    const t = n / sampleRateHz;
+    const pulse = n % Math.round(sampleRateHz / 140) === 0 ? 1 : 0;
+    const excitation = t % 0.6 < 0.35 ? pulse : t % 0.6 < 0.45 ? (noise[n] ?? 0) : 0;
+    const y = excitation + 1.6 * y1 - 0.8 * y2;
+    y2 = y1;
+    y1 = y;
+    out[n] = 0.1 * y;
+  }
+  return out;
+}
+
+function concatenate(parts: FeatureFrames[], dimension: number): FeatureFrames {
+  const frames = parts.reduce((sum, part) => sum + part.frames, 0);
+  const data = new Float32Array(frames * dimension);
+  let offset = 0;
+  for (const part of parts) {
+    data.set(part.data, offset);
+    offset += part.data.length;
+  }
+  return { frames, dimension, data };
+}
+
+function expectSameFrames(actual: FeatureFrames, expected: FeatureFrames, tolerance: number): void {
+  expect(actual.frames).toBe(expected.frames);
+  expect(actual.dimension).toBe(expected.dimension);
+  let worst = 0;
+  expected.data.forEach((value, i) => (worst = Math.max(worst, Math.abs((actual.data[i] ?? NaN) - value))));
+  expect(worst).toBeLessThanOrEqual(tolerance);
+}
+
+describe.each(['paper', 'default'] as const)('StreamingFeatureExtractor, %s preset', (preset) => {
+  const config = parseFeatureConfig(readSidecarFeatures(preset));
+  const signal = speechLike(config.sampleRateHz, 1.3);
+  const batch = computeFeatures(signal, config);
+
+  it('gives the batch frames exactly for random chunkings (sizes 0 to 7, 0 to 300, 0 to 5000)', () => {
+    expect(batch.frames).toBeGreaterThan(100);
+    for (const [seed, maxChunk] of [
+      [1, 7],
+      [2, 300],
+      [3, 5000],
+    ] as const) {
+      const extractor = new StreamingFeatureExtractor(config);
+      const parts: FeatureFrames[] = [];
+      let position = 0;
+      for (const size of randomChunkSizes(signal.length, seed, maxChunk)) {
+        parts.push(extractor.push(signal.subarray(position, position + size)));
+        position += size;
+      }
+      parts.push(extractor.flush());
+      // The same float64 arithmetic in the same order: identical float32 results.
+      expectSameFrames(concatenate(parts, batch.dimension), batch, 0);
+    }
+  });
+
+  it('starts a new signal after reset', () => {
+    const extractor = new StreamingFeatureExtractor(config);
+    extractor.push(whiteNoise(3000, 1, 0.5));
+    extractor.reset();
+    expectSameFrames(extractor.push(signal), batch, 0);
+  });
+
+  it('never gives a non-finite feature, even for silence and full-scale square waves', () => {
+    const length = Math.round(config.sampleRateHz);
+    const square = Float32Array.from({ length }, (_, n) => (Math.floor(n / 20) % 2 ? 1 : -1));
+    for (const samples of [new Float32Array(length), square]) {
+      computeFeatures(samples, config).data.forEach((value) => expect(Number.isFinite(value)).toBe(true));
+    }
+  });
+
+  it('gives no frames for a signal shorter than one window', () => {
+    expect(computeFeatures(new Float32Array(config.windowLengthSamples - 1), config).frames).toBe(0);
+  });
+
+  it('refuses NaN samples with a typed error naming the sample', () => {
+    const bad = new Float32Array(500);
+    bad[321] = NaN;
+    expect(() => computeFeatures(bad, config)).toThrow(FeatureError);
+    const extractor = new StreamingFeatureExtractor(config);
+    extractor.push(new Float32Array(1000));
+    expect(() => extractor.push(bad)).toThrow(/sample 1321 is NaN/);
+  });
+});
+
+describe('CausalNormalizer', () => {
+  const config = parseFeatureConfig(readSidecarFeatures('default'));
+  const raw = computeFeatures(speechLike(config.sampleRateHz, 1.0), config);
+  const priorMean = Array.from({ length: raw.dimension }, (_, d) => d - 10);
+  const priorStd = Array.from({ length: raw.dimension }, (_, d) => 1 + d / 10);
+
+  it('gives the batch result when fed in chunks of frames', () => {
+    const batch = causalNormalize(raw, config, priorMean, priorStd);
+    const normalizer = new CausalNormalizer(config, priorMean, priorStd);
+    const parts: FeatureFrames[] = [];
+    let frame = 0;
+    for (const size of randomChunkSizes(raw.frames, 7, 9)) {
+      const data = raw.data.subarray(frame * raw.dimension, (frame + size) * raw.dimension);
+      parts.push(normalizer.normalize({ frames: size, dimension: raw.dimension, data }));
+      frame += size;
+    }
+    expectSameFrames(concatenate(parts, raw.dimension), batch, 0);
+  });
+
+  it('follows the update equations: the first frame against the prior alone', () => {
+    const alpha = Math.exp(-(config.hopLengthSamples / config.sampleRateHz) / config.normalization.timeConstantSeconds);
+    const weight0 = (config.normalization.priorWeightSeconds * config.sampleRateHz) / config.hopLengthSamples;
+    const out = causalNormalize(raw, config, priorMean, priorStd);
+    const x = raw.data[0] ?? NaN;
+    const weight = alpha * weight0 + 1;
+    const mean = (priorMean[0] ?? NaN) + (x - (priorMean[0] ?? NaN)) / weight;
+    const scatter = alpha * (priorStd[0] ?? NaN) ** 2 * weight0 + (x - (priorMean[0] ?? NaN)) * (x - mean);
+    expect(out.data[0]).toBeCloseTo((x - mean) / Math.sqrt(scatter / weight), 5);
+  });
+
+  it('sends a constant feature to 0 with no NaN (the std floor)', () => {
+    const constant = { frames: 50, dimension: 2, data: new Float32Array(100).fill(3) };
+    const out = new CausalNormalizer(config, [3, 3], [0, 0]).normalize(constant);
+    out.data.forEach((value) => expect(value).toBe(0));
+  });
+
+  it('refuses statistics of the wrong length, naming the fix', () => {
+    expect(() => new CausalNormalizer(config, [0, 0], [1])).toThrow(/check the sidecar/);
+    expect(() => new CausalNormalizer(config, [0, 0], [1, 1]).normalize(raw)).toThrow(/featureDimension/);
+  });
+});
+
+describe('globalNormalize', () => {
+  it('computes (x − mean) / max(std, stdFloor)', () => {
+    const config = parseFeatureConfig(readSidecarFeatures('paper'));
+    const out = globalNormalize({ frames: 1, dimension: 2, data: Float32Array.of(3, 5) }, config, [1, 5], [2, 0]);
+    expect([...out.data]).toEqual([1, 0]);
+  });
+});
