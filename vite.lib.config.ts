@@ -82,11 +82,11 @@ export default defineConfig({
     minify: false,
     target: 'es2022',
     lib: {
-      entry: { index: 'src/index.ts' },
+      entry: { index: 'src/index.ts', cli: 'src/cli/index.ts' },
       formats: ['es'],
     },
     rollupOptions: {
-      external: [/^three(\/.*)?$/, /^onnxruntime-web(\/.*)?$/],
+      external: [/^three(\/.*)?$/, /^onnxruntime-web(\/.*)?$/, /^node:/],
     },
   },
 });

@@ -33,6 +33,9 @@ export class FapStream {
       throw new RangeError(
         `features give ${features.dimension} values per frame, the model reads ${model.sidecar.featureDimension}`,
       );
+    // Feature code handed in may have seen another signal: start it clean.
+    features.reset();
+    normalizer.reset();
     this.windows = new StreamingContextWindows(model.timing, model.sidecar.featureDimension);
     this.faps = model.sidecar.output.faps;
     this.smoother = new StreamingSmoother(this.faps, model.smoothing);

@@ -1,0 +1,32 @@
+#!/usr/bin/env node
+// `npx speechface analyze IN.wav [--model M] [--format csv|json]`. The installed package runs the built
+// dist/cli.js; a source checkout without a build runs src/cli/ through Vite's module runner (a dev dependency).
+import { existsSync } from 'node:fs';
+import { readFile, writeFile } from 'node:fs/promises';
+import { fileURLToPath } from 'node:url';
+
+const root = fileURLToPath(new URL('..', import.meta.url));
+const defaultModel = [`${root}public/models/default.json`, `${root}dist/models/default.json`].find((path) =>
+  existsSync(path),
+);
+const io = {
+  stdout: (text) => process.stdout.write(text),
+  stderr: (text) => process.stderr.write(text),
+  defaultModel: defaultModel ?? `${root}public/models/default.json`,
+  readFile: async (path) => new Uint8Array(await readFile(path)),
+  writeFile: (path, text) => writeFile(path, text),
+};
+
+async function loadCli() {
+  const built = new URL('../dist/cli.js', import.meta.url);
+  if (existsSync(fileURLToPath(built))) return import(built.href);
+  const { runnerImport } = await import('vite');
+  const { module } = await runnerImport(fileURLToPath(new URL('../src/cli/index.ts', import.meta.url)), {
+    configFile: false,
+    logLevel: 'error',
+  });
+  return module;
+}
+
+const { runCli } = await loadCli();
+process.exitCode = await runCli(process.argv.slice(2), io);

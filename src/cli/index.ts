@@ -1,0 +1,3 @@
+export * from './formatFrames.ts';
+export * from './parseArguments.ts';
+export * from './runCli.ts';
