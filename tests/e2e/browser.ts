@@ -22,6 +22,8 @@ export function chromiumPath(): string {
 export interface LaunchOptions {
   /** A WAV file (16-bit PCM) that the fake microphone plays in a loop. */
   fakeMicrophoneWav?: string;
+  /** More Chromium flags, e.g. `--deny-permission-prompts`. */
+  extraArgs?: string[];
 }
 
 /** Launches headless Chromium with a fresh profile, networking features off, WebGL via SwiftShader. */
@@ -47,6 +49,7 @@ export async function launchChromium(
       `--use-file-for-fake-audio-capture=${options.fakeMicrophoneWav}`,
     );
   }
+  args.push(...(options.extraArgs ?? []));
   const userDataDir = mkdtempSync(join(tmpdir(), 'speechface-chromium-'));
   const browser = await chromium.launchPersistentContext(userDataDir, {
     executablePath: chromiumPath(),
@@ -106,6 +109,23 @@ const CONTENT_TYPES: Record<string, string> = {
   '.wav': 'audio/wav',
   '.mp4': 'video/mp4',
 };
+
+/**
+ * A strict Content-Security-Policy for built pages: everything from the page's own origin only, no inline script or
+ * style, no eval; WebAssembly needs 'wasm-unsafe-eval'. `blob:` media is for files the user picks.
+ */
+export const STRICT_CSP = [
+  "default-src 'self'",
+  "script-src 'self' 'wasm-unsafe-eval'",
+  "style-src 'self'",
+  "connect-src 'self'",
+  "img-src 'self' data: blob:",
+  "media-src 'self' blob:",
+  "worker-src 'self'",
+  "object-src 'none'",
+  "base-uri 'none'",
+  "frame-ancestors 'none'",
+].join('; ');
 
 export interface StaticServer {
   /** Base URL, ending in '/'. */
