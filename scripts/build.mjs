@@ -1,7 +1,27 @@
-// `npm run build`: the library bundle (Vite, library mode) and its type declarations (tsc) into dist/.
+// `npm run build`: the library bundle (Vite, library mode: vite.lib.config.ts) and its type declarations (tsc) into
+// dist/, then a check that what a user's bundler needs is there: the entry, its types, and every file the code
+// names with `new URL('./…', import.meta.url)` (the worklet, the default model; see docs/packaging.md).
 import { execFileSync } from 'node:child_process';
+import { existsSync, readFileSync, statSync } from 'node:fs';
+import { dirname, join } from 'node:path';
 import { build } from 'vite';
 
-await build({ configFile: new URL('../vite.lib.config.ts', import.meta.url).pathname, logLevel: 'warn' });
-execFileSync('npx', ['tsc', '-p', 'tsconfig.build.json'], { stdio: 'inherit' });
-console.log('build: dist/ written');
+const root = join(dirname(new URL(import.meta.url).pathname), '..');
+const dist = join(root, 'dist');
+
+await build({ configFile: join(root, 'vite.lib.config.ts'), logLevel: 'warn' });
+execFileSync('npx', ['tsc', '-p', 'tsconfig.build.json'], { cwd: root, stdio: 'inherit' });
+
+const missing = ['index.js', 'index.d.ts'].filter((file) => !existsSync(join(dist, file)));
+const code = readFileSync(join(dist, 'index.js'), 'utf8');
+const assets = [...code.matchAll(/new URL\(\s*['"]\.\/([^'"?]+)(?:\?[^'"]*)?['"]\s*,\s*import\.meta\.url\s*\)/g)].map(
+  (match) => match[1],
+);
+for (const asset of assets) if (!existsSync(join(dist, asset))) missing.push(asset);
+if (missing.length > 0) {
+  console.error(`build: dist/ lacks ${missing.join(', ')}`);
+  process.exit(1);
+}
+const kilobytes = (file) => `${Math.round(statSync(join(dist, file)).size / 1024)} KiB`;
+console.log(`build: dist/ written; index.js ${kilobytes('index.js')}`);
+for (const asset of new Set(assets)) console.log(`build:   asset ${asset} (${kilobytes(asset)})`);
