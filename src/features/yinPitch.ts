@@ -32,8 +32,9 @@ export function yinNormalizedDifference(
   normalized[0] = 1;
   for (let lag = 1; lag <= maxLag + 1; lag++) {
     let difference = 0;
-    for (let j = 0; j < windowLength; j++) {
-      const delta = (historyFrame[history + j] ?? 0) - (historyFrame[history + j - lag] ?? 0);
+    // Hot loop (≈ 100k multiply-adds a frame at 16 kHz): indices are in range by construction.
+    for (let j = history; j < history + windowLength; j++) {
+      const delta = historyFrame[j]! - historyFrame[j - lag]!;
       difference += delta * delta;
     }
     cumulative += difference;

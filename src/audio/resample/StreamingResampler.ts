@@ -163,7 +163,8 @@ export class StreamingResampler {
     if (exactPhases) {
       const row = remainder * taps;
       let sum = 0;
-      for (let m = 0; m < taps; m++) sum += (coefficients[row + m] ?? 0) * (buffer[first + m] ?? 0);
+      // Hot loop: indices are in range by construction.
+      for (let m = 0; m < taps; m++) sum += coefficients[row + m]! * buffer[first + m]!;
       return sum;
     }
     const position = (remainder * (phaseCount - 1)) / phaseDenominator;
@@ -173,8 +174,8 @@ export class StreamingResampler {
     const rowB = rowA + taps;
     let sum = 0;
     for (let m = 0; m < taps; m++) {
-      const coefficient = (coefficients[rowA + m] ?? 0) * (1 - weight) + (coefficients[rowB + m] ?? 0) * weight;
-      sum += coefficient * (buffer[first + m] ?? 0);
+      const coefficient = coefficients[rowA + m]! * (1 - weight) + coefficients[rowB + m]! * weight;
+      sum += coefficient * buffer[first + m]!;
     }
     return sum;
   }
