@@ -1,0 +1,163 @@
+"""Golden vectors of the audio features, for the TypeScript port (`tests/fixtures/golden/`, format in its README).
+
+For each preset and each fixture signal, one JSON file `features-<preset>-<signal>.json` holds the input samples
+at the preset's rate (so feature parity is tested apart from resampling), the raw features (frames, dim) and the
+causally and globally normalised features, with the normalisation statistics used. Arrays are base64 of
+little-endian float32 (`encode_array` / `decode_array`). The features are computed from the float32 samples as
+stored, so a port that reads the stored samples must reproduce them to the README's tolerance.
+
+Signals (all deterministic):
+  speech       GRID s1 clip bbaf3s (test split), 3 s, from tests/fixtures/audio/grid-s1-bbaf3s.wav (16 kHz 16-bit)
+  silence      1 s of digital zeros
+  white-noise  1 s of Gaussian noise, σ = 0.1, numpy default_rng(seed 20031401)
+  sine-sweep   1 s exponential sweep 100 Hz → 0.45·fs, amplitude 0.5
+  clipped      the speech clip from 0.7 s to 1.7 s, gain ×4, hard-clipped to [−1, 1]
+
+Other fixture files (`model-*.json`, written by `export --model-goldens`) may share the folder.
+"""
+
+from __future__ import annotations
+
+import base64
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import soundfile
+
+from speechface_training.features import (
+    PRESET_NAMES,
+    FeatureError,
+    causal_normalize,
+    extract_features_at_rate,
+    feature_dimension,
+    feature_names,
+    feature_statistics,
+    global_normalize,
+    preset_config,
+    resample_to_rate,
+)
+
+GOLDEN_FORMAT = "speechface-golden-features"
+GOLDEN_FORMAT_VERSION = 1
+GOLDEN_SIGNAL_NAMES: tuple[str, ...] = ("speech", "silence", "white-noise", "sine-sweep", "clipped")
+NOISE_SEED = 20031401  # fixed seed of the white-noise signal
+# Tolerance the TypeScript features must meet against these files: |ts − golden| ≤ RTOL·|golden| + ATOL
+RELATIVE_TOLERANCE = 1e-4
+ABSOLUTE_TOLERANCE = 1e-4
+
+REPOSITORY_ROOT = Path(__file__).resolve().parents[2]
+SPEECH_WAV = REPOSITORY_ROOT / "tests" / "fixtures" / "audio" / "grid-s1-bbaf3s.wav"
+
+
+def encode_array(values: np.ndarray) -> dict[str, Any]:
+    """{"dtype": "float32", "shape": [...], "data": base64 of the little-endian float32 bytes, C order}."""
+    array = np.ascontiguousarray(np.asarray(values, dtype="<f4"))
+    return {"dtype": "float32", "shape": list(array.shape), "data": base64.b64encode(array.tobytes()).decode()}
+
+
+def decode_array(encoded: dict[str, Any]) -> np.ndarray:
+    """Inverse of `encode_array` → float32 array of the stored shape."""
+    if encoded.get("dtype") != "float32":
+        raise FeatureError("bad_golden", f"golden arrays are float32, got {encoded.get('dtype')!r}")
+    flat = np.frombuffer(base64.b64decode(encoded["data"]), dtype="<f4")
+    return flat.reshape(encoded["shape"]).astype(np.float32)
+
+
+def load_speech_clip(path: Path = SPEECH_WAV) -> tuple[np.ndarray, float]:
+    """The fixture speech clip: (N,) float64 in [−1, 1] (16-bit PCM / 32768) and its rate, Hz."""
+    if not path.is_file():
+        raise FeatureError("missing_fixture", f"{path} not found: run from a repository checkout (tests/fixtures)")
+    pcm, rate_hz = soundfile.read(str(path), dtype="int16")
+    return pcm.astype(np.float64) / 32768.0, float(rate_hz)
+
+
+def golden_signal(name: str, sample_rate_hz: float, *, speech_path: Path = SPEECH_WAV) -> np.ndarray:
+    """Fixture signal `name` at `sample_rate_hz`: (N,) float32 (the exact samples stored in the golden file)."""
+    if name in ("speech", "clipped"):
+        speech, rate_hz = load_speech_clip(speech_path)
+        if name == "clipped":
+            speech = np.clip(4.0 * speech[int(0.7 * rate_hz) : int(1.7 * rate_hz)], -1.0, 1.0)
+        signal = resample_to_rate(speech, rate_hz, sample_rate_hz)
+        return np.clip(signal, -1.0, 1.0).astype(np.float32)  # resampling may overshoot full scale a little
+    count = int(round(sample_rate_hz))  # 1 s
+    if name == "silence":
+        return np.zeros(count, dtype=np.float32)
+    if name == "white-noise":
+        return (0.1 * np.random.default_rng(NOISE_SEED).standard_normal(count)).astype(np.float32)
+    if name == "sine-sweep":
+        start_hz, end_hz, duration_s = 100.0, 0.45 * sample_rate_hz, 1.0
+        t = np.arange(count) / sample_rate_hz
+        rate = np.log(end_hz / start_hz)
+        phase = 2.0 * np.pi * start_hz * duration_s / rate * (np.exp(t / duration_s * rate) - 1.0)
+        return (0.5 * np.sin(phase)).astype(np.float32)
+    raise FeatureError("unknown_signal", f"no golden signal {name!r}; choose one of {list(GOLDEN_SIGNAL_NAMES)}")
+
+
+def normalization_statistics(preset: str, *, speech_path: Path = SPEECH_WAV) -> tuple[np.ndarray, np.ndarray]:
+    """The statistics the goldens normalise with: mean and std of the speech clip's raw features, float32-rounded
+    (so the JSON lists are exact), std floored at 1e-3 before rounding."""
+    config = preset_config(preset)
+    raw = extract_features_at_rate(golden_signal("speech", config.sampleRateHz, speech_path=speech_path), config)
+    mean, std = feature_statistics([raw])
+    return mean.astype(np.float32).astype(np.float64), np.maximum(std, 1e-3).astype(np.float32).astype(np.float64)
+
+
+def compute_golden(
+    preset: str, signal_name: str, *, statistics: tuple[np.ndarray, np.ndarray], speech_path: Path = SPEECH_WAV
+) -> dict[str, Any]:
+    """The golden record of one preset and one signal (JSON-ready)."""
+    config = preset_config(preset)
+    samples = golden_signal(signal_name, config.sampleRateHz, speech_path=speech_path)  # (N,) float32
+    raw = extract_features_at_rate(samples.astype(np.float64), config)  # (frames, dim)
+    mean, std = statistics
+    causal, _ = causal_normalize(raw, config, prior_mean=mean, prior_std=std)
+    return {
+        "format": GOLDEN_FORMAT,
+        "formatVersion": GOLDEN_FORMAT_VERSION,
+        "generator": "python -m speechface_training golden --out tests/fixtures/golden",
+        "preset": preset,
+        "signal": signal_name,
+        "features": config.to_dict(),
+        "featureNames": feature_names(config),
+        "featureDimension": feature_dimension(config),
+        "sampleRateHz": config.sampleRateHz,
+        "sampleCount": int(samples.shape[0]),
+        "frameCount": int(raw.shape[0]),
+        "tolerance": {"relative": RELATIVE_TOLERANCE, "absolute": ABSOLUTE_TOLERANCE},
+        "normalization": {"mean": mean.tolist(), "std": std.tolist()},
+        "samples": encode_array(samples),
+        "raw": encode_array(raw),
+        "causalNormalized": encode_array(causal),
+        "globalNormalized": encode_array(global_normalize(raw, config, mean=mean, std=std)),
+    }
+
+
+def golden_file_name(preset: str, signal_name: str) -> str:
+    """`features-<preset>-<signal>.json`."""
+    return f"features-{preset}-{signal_name}.json"
+
+
+def write_goldens(out_dir: Path, *, speech_path: Path = SPEECH_WAV) -> list[Path]:
+    """Write every preset × signal golden into `out_dir` (created if needed); returns the paths written."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    written = []
+    for preset in PRESET_NAMES:
+        statistics = normalization_statistics(preset, speech_path=speech_path)
+        for signal_name in GOLDEN_SIGNAL_NAMES:
+            record = compute_golden(preset, signal_name, statistics=statistics, speech_path=speech_path)
+            path = out_dir / golden_file_name(preset, signal_name)
+            path.write_text(json.dumps(record, indent=1) + "\n", encoding="utf-8")
+            written.append(path)
+    return written
+
+
+def read_golden(path: Path) -> dict[str, Any]:
+    """Read a golden file, with its arrays decoded to float32 numpy arrays."""
+    record = json.loads(Path(path).read_text(encoding="utf-8"))
+    if record.get("format") != GOLDEN_FORMAT or record.get("formatVersion") != GOLDEN_FORMAT_VERSION:
+        raise FeatureError("bad_golden", f"{path} is not a {GOLDEN_FORMAT} v{GOLDEN_FORMAT_VERSION} file")
+    for key in ("samples", "raw", "causalNormalized", "globalNormalized"):
+        record[key] = decode_array(record[key])
+    return record
