@@ -1,6 +1,6 @@
 #!/usr/bin/env node
-// `npx speechface analyze IN.wav [--model M] [--format csv|json]`. The installed package runs the built
-// dist/cli.js; a source checkout without a build runs src/cli/ through Vite's module runner (a dev dependency).
+// `npx speechface analyze IN.wav [--model M] [--format csv|json]`. The installed package (no src/) runs the built
+// dist/cli.js; a source checkout runs src/cli/ through Vite's module runner (a dev dependency), never a stale build.
 import { existsSync } from 'node:fs';
 import { readFile, writeFile } from 'node:fs/promises';
 import { fileURLToPath } from 'node:url';
@@ -18,13 +18,10 @@ const io = {
 };
 
 async function loadCli() {
-  const built = new URL('../dist/cli.js', import.meta.url);
-  if (existsSync(fileURLToPath(built))) return import(built.href);
+  const source = fileURLToPath(new URL('../src/cli/index.ts', import.meta.url));
+  if (!existsSync(source)) return import(new URL('../dist/cli.js', import.meta.url).href);
   const { runnerImport } = await import('vite');
-  const { module } = await runnerImport(fileURLToPath(new URL('../src/cli/index.ts', import.meta.url)), {
-    configFile: false,
-    logLevel: 'error',
-  });
+  const { module } = await runnerImport(source, { configFile: false, logLevel: 'error' });
   return module;
 }
 

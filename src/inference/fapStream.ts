@@ -78,13 +78,12 @@ export class FapStream {
     this.generation += 1;
   }
 
-  private addFeatureFrames(frames: Float32Array): void {
+  private addFeatureFrames(raw: Float32Array): void {
+    if (raw.length === 0) return;
     const dimension = this.features.dimension;
-    for (let offset = 0; offset < frames.length; offset += dimension) {
-      const frame = frames.slice(offset, offset + dimension);
-      this.normalizer.normalizeInPlace(frame);
-      this.windows.push(frame);
-    }
+    const normalized = this.normalizer.normalize(raw);
+    for (let offset = 0; offset < normalized.length; offset += dimension)
+      this.windows.push(normalized.subarray(offset, offset + dimension));
   }
 
   /** Runs inference after every earlier call; a call from before a `reset` resolves with no frames. */

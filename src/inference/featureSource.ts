@@ -13,17 +13,11 @@ export interface StreamingFeatures {
 }
 
 export interface FeatureNormalizer {
-  /** Normalises one raw frame `[dimension]` in place (a causal normaliser also updates its running statistics). */
-  normalizeInPlace(frame: Float32Array): void;
+  /**
+   * Normalises raw frames `[frames, dimension]` in order into a new array of the same shape (a causal normaliser
+   * also updates its running statistics).
+   */
+  normalize(frames: Float32Array): Float32Array;
+  /** Back to the state before the first frame of a signal. */
   reset(): void;
-}
-
-/** `(x − mean) / std` per dimension: the sidecar's `normalization.kind = "global"`. */
-export function createGlobalNormalizer(mean: Float32Array, std: Float32Array): FeatureNormalizer {
-  return {
-    normalizeInPlace(frame) {
-      for (let d = 0; d < frame.length; d += 1) frame[d] = (frame[d]! - mean[d]!) / std[d]!;
-    },
-    reset() {},
-  };
 }

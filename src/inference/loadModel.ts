@@ -8,6 +8,7 @@ import { configureOnnxRuntime, ort, type OnnxRuntimeOptions } from './onnxRuntim
 import { parseSidecar, type ModelSidecar } from './sidecar.ts';
 import { parseSmoothing, type MovingAverage } from './smoothing.ts';
 import { windowFrameCount } from './contextWindows.ts';
+import { modelFeatureConfig } from './modelFeatures.ts';
 
 export type ModelSource =
   /** URL of the sidecar `NAME.json`; the ONNX file is fetched from its `modelFile`, relative to it. */
@@ -38,6 +39,8 @@ export interface LoadedModel {
 export interface LoadModelOptions extends OnnxRuntimeOptions {
   /** The fetch to use (tests, custom headers); default the global fetch. */
   fetch?: typeof fetch;
+  /** Accept a feature configuration this runtime cannot compute (tests that bring their own feature code). */
+  skipFeatureCheck?: boolean;
 }
 
 export async function loadModel(source: ModelSource, options: LoadModelOptions = {}): Promise<LoadedModel> {
@@ -46,6 +49,7 @@ export async function loadModel(source: ModelSource, options: LoadModelOptions =
   const timing = { ...featureTimingFromConfig(sidecar.features, label), ...windowContext(sidecar) };
   const smoothing = parseSmoothing(sidecar.smoothing);
   const decoder = createDecoder(sidecar.decode, sidecar.output.faps, sidecar.patterns);
+  if (!options.skipFeatureCheck) modelFeatureConfig(sidecar, label);
 
   configureOnnxRuntime(options);
   let session: ort.InferenceSession;

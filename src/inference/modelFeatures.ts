@@ -1,21 +1,61 @@
 // The feature code a sidecar asks for: src/features/'s streaming extractor for its FeatureConfig, and the
-// normaliser its `normalization` names.
+// normaliser its `normalization` names (causal: running statistics from the sidecar's prior; global: fixed).
 import { SpeechFaceError } from '../errors.ts';
-import { createGlobalNormalizer, type FeatureNormalizer, type StreamingFeatures } from './featureSource.ts';
+import {
+  CausalNormalizer,
+  featureDimension,
+  globalNormalize,
+  parseFeatureConfig,
+  StreamingFeatureExtractor,
+  type FeatureConfig,
+} from '../features/index.ts';
+import type { FeatureNormalizer, StreamingFeatures } from './featureSource.ts';
 import type { ModelSidecar } from './sidecar.ts';
+
+/** Parses the sidecar's FeatureConfig; throws MODEL_INCOMPATIBLE naming what this runtime does not implement. */
+export function modelFeatureConfig(sidecar: ModelSidecar, label = 'the sidecar'): FeatureConfig {
+  let config: FeatureConfig;
+  try {
+    config = parseFeatureConfig(sidecar.features);
+  } catch (error) {
+    throw new SpeechFaceError(
+      'MODEL_INCOMPATIBLE',
+      `${label}: ${error instanceof Error ? error.message : String(error)}`,
+      {
+        cause: error,
+      },
+    );
+  }
+  const dimension = featureDimension(config);
+  if (dimension !== sidecar.featureDimension)
+    throw new SpeechFaceError(
+      'MODEL_INCOMPATIBLE',
+      `${label}: its feature configuration gives ${dimension} features per frame but featureDimension is ${sidecar.featureDimension}`,
+    );
+  return config;
+}
 
 export function createModelFeatures(sidecar: ModelSidecar): {
   features: StreamingFeatures;
   normalizer: FeatureNormalizer;
 } {
-  if (sidecar.normalization.kind !== 'global')
-    throw new SpeechFaceError(
-      'MODEL_INCOMPATIBLE',
-      `normalization.kind "${sidecar.normalization.kind}" is not wired in yet`,
-    );
-  const normalizer = createGlobalNormalizer(sidecar.normalization.mean, sidecar.normalization.std);
-  throw new SpeechFaceError(
-    'MODEL_INCOMPATIBLE',
-    `the feature configuration of preset "${sidecar.preset}" has no streaming extractor in this build (${normalizer ? 'src/features' : ''})`,
-  );
+  const config = modelFeatureConfig(sidecar);
+  const extractor = new StreamingFeatureExtractor(config);
+  const { dimension } = extractor;
+  const features: StreamingFeatures = {
+    dimension,
+    push: (samples) => extractor.push(samples).data,
+    flush: () => extractor.flush().data,
+    reset: () => extractor.reset(),
+  };
+  const { mean, std, kind } = sidecar.normalization;
+  const frames = (data: Float32Array) => ({ frames: data.length / dimension, dimension, data });
+  let normalizer: FeatureNormalizer;
+  if (kind === 'causal') {
+    const causal = new CausalNormalizer(config, mean, std);
+    normalizer = { normalize: (data) => causal.normalize(frames(data)).data, reset: () => causal.reset() };
+  } else {
+    normalizer = { normalize: (data) => globalNormalize(frames(data), config, mean, std).data, reset() {} };
+  }
+  return { features, normalizer };
 }

@@ -1,38 +1,25 @@
+import { execFileSync } from 'node:child_process';
 import { readFile, writeFile } from 'node:fs/promises';
 import { mkdtempSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { describe, expect, it, vi } from 'vitest';
-import { encodeWav } from '../../../src/audio/wavFile.ts';
+import { decodeWav, encodeWav } from '../../../src/audio/wavFile.ts';
 import { runCli, type CliIo } from '../../../src/cli/runCli.ts';
 import { parseArguments } from '../../../src/cli/parseArguments.ts';
 import { analyzeAudio } from '../../../src/inference/analyzeAudio.ts';
 import { loadModel } from '../../../src/inference/loadModel.ts';
-import { frameStatistics, identityNormalizer } from '../inference/helpers/testFeatures.ts';
-import { tinyModel } from '../inference/helpers/tinyModels.ts';
+import { resample } from '../../../src/audio/resample/resample.ts';
 
-// The first test exports the tiny models with Python (a few seconds).
+// The parity tests run the Python reference runtime (a few seconds each).
 vi.setConfig({ testTimeout: 30_000 });
 
 const folder = mkdtempSync(join(tmpdir(), 'speechface-cli-'));
-
-/** Writes the tiny model's files and a 1.1 s stereo 24-bit WAV at 22.05 kHz; returns their paths. */
-async function fixtures(): Promise<{ model: string; wav: string; samples: Float32Array }> {
-  const { sidecar, onnx } = tinyModel('tiny-direct');
-  await writeFile(join(folder, 'tiny-direct.json'), JSON.stringify(sidecar));
-  await writeFile(join(folder, 'tiny-direct.onnx'), onnx);
-  const frames = 24_255;
-  const stereo = new Float32Array(frames * 2);
-  const mono = new Float32Array(frames);
-  for (let i = 0; i < frames; i += 1) {
-    const value = (i % 8000 < 4000 ? 0.4 : 0.01) * Math.sin(i / 9);
-    stereo[2 * i] = value;
-    stereo[2 * i + 1] = value;
-    mono[i] = value;
-  }
-  await writeFile(join(folder, 'in.wav'), encodeWav(stereo, 22050, { channels: 2, bitsPerSample: 24 }));
-  return { model: join(folder, 'tiny-direct.json'), wav: join(folder, 'in.wav'), samples: mono };
-}
+const root = new URL('../../../', import.meta.url).pathname;
+// The training package's fixture model (random weights, real sidecar) and a real GRID s1 clip (16 kHz mono).
+const MODEL = join(root, 'tests/fixtures/models/random-default.json');
+const GRID_WAV = join(root, 'tests/fixtures/audio/grid-s1-bbaf3s.wav');
+const PYTHON = join(root, 'training/.venv/bin/python');
 
 function capture(): CliIo & { out: string; err: string } {
   const io = {
@@ -43,55 +30,102 @@ function capture(): CliIo & { out: string; err: string } {
     defaultModel: join(folder, 'missing-default.json'),
     readFile: async (path: string) => new Uint8Array(await readFile(path)),
     writeFile: (path: string, text: string) => writeFile(path, text),
-    analyzeOptions: { features: { features: frameStatistics(160, 80), normalizer: identityNormalizer } },
   };
   return io;
 }
 
+function parseCsv(text: string): { header: string[]; rows: number[][] } {
+  const [header, ...rows] = text.trimEnd().split('\n');
+  return { header: header!.split(','), rows: rows.map((row) => row.split(',').map(Number)) };
+}
+
+/** The GRID clip as a 44.1 kHz stereo 24-bit WAV: resampling, mixdown and 24-bit reading all take part. */
+async function gridAt44k(): Promise<string> {
+  const { samples, sampleRateHz } = decodeWav(await readFile(GRID_WAV));
+  const resampled = resample(samples, sampleRateHz, 44100);
+  const stereo = new Float32Array(resampled.length * 2);
+  resampled.forEach((value, i) => {
+    stereo[2 * i] = value * 0.9;
+    stereo[2 * i + 1] = value * 0.9;
+  });
+  const path = join(folder, 'grid-44k-stereo.wav');
+  await writeFile(path, encodeWav(stereo, 44100, { channels: 2, bitsPerSample: 24 }));
+  return path;
+}
+
 describe('speechface analyze', () => {
   it('writes a CSV header then one row per model frame, equal to analyzeAudio', async () => {
-    const { model, wav } = await fixtures();
     const io = capture();
-    expect(await runCli(['analyze', wav, '--model', model], io)).toBe(0);
-    const [header, ...rows] = io.out.trimEnd().split('\n');
-    expect(header).toBe('time,fap3,fap4,fap5');
-    const { sidecar, onnx } = tinyModel('tiny-direct');
-    const loaded = await loadModel({ sidecar, onnx });
-    const { samples } = (await import('../../../src/audio/wavFile.ts')).decodeWav(await readFile(wav));
-    const expected = await analyzeAudio(loaded, samples, 22050, io.analyzeOptions);
-    expect(rows.length).toBe(expected.length);
-    expect(rows.length).toBe(Math.ceil((24_255 / 22050) * 25)); // 28 frames at 25 fps
-    rows.forEach((row, n) => {
-      const [time, ...values] = row.split(',').map(Number);
-      expect(time).toBeCloseTo(n / 25, 6);
-      values.forEach((value, k) => expect(value).toBeCloseTo(expected[n]!.values[[3, 4, 5][k]!]!, 3));
+    expect(await runCli(['analyze', GRID_WAV, '--model', MODEL], io)).toBe(0);
+    const { header, rows } = parseCsv(io.out);
+    const model = await loadModel({
+      sidecar: JSON.parse(await readFile(MODEL, 'utf8')),
+      onnx: await readFile(MODEL.replace('.json', '.onnx')),
     });
-    await loaded.dispose();
+    expect(header).toEqual(['time', ...model.sidecar.output.faps.map((fap) => `fap${fap}`)]);
+    const { samples, sampleRateHz } = decodeWav(await readFile(GRID_WAV));
+    const expected = await analyzeAudio(model, samples, sampleRateHz);
+    expect(rows.length).toBe(Math.ceil((samples.length / sampleRateHz) * model.sidecar.output.frameRateHz - 1e-9));
+    expect(rows.length).toBe(expected.length);
+    rows.forEach(([time, ...values], n) => {
+      expect(time).toBeCloseTo(n / model.sidecar.output.frameRateHz, 6);
+      values.forEach((value, k) =>
+        expect(Math.abs(value - expected[n]!.values[model.sidecar.output.faps[k]!]!)).toBeLessThan(1e-4),
+      );
+    });
+    await model.dispose();
   });
 
+  // Tolerance: at the model's rate (no resampling) both runtimes agree to float32 rounding, and the CSV rounds to
+  // 1e-4; resampled input goes through different (both anti-aliased) resamplers, scipy's resample_poly and ours,
+  // which differ by ~1e-3 of full scale near the band edge: 0.1 FAP units on values of ±200 allows for it.
+  for (const [label, tolerance, wav] of [
+    ['16 kHz mono 16-bit', 2e-4, async () => GRID_WAV],
+    ['44.1 kHz stereo 24-bit', 0.1, gridAt44k],
+  ] as const) {
+    it(`gives the Python reference runtime's FAPs on a GRID clip (${label})`, async () => {
+      const path = await wav();
+      const io = capture();
+      expect(await runCli(['analyze', path, '--model', MODEL], io)).toBe(0);
+      const { rows } = parseCsv(io.out);
+      const reference = JSON.parse(
+        execFileSync(PYTHON, [join(root, 'tests/unit/cli/helpers/predict_reference.py'), MODEL, path], {
+          encoding: 'utf8',
+          maxBuffer: 64 * 1024 * 1024,
+        }),
+      ) as { times: number[]; values: number[][] };
+      expect(rows.length).toBe(reference.times.length);
+      let worst = 0;
+      rows.forEach(([time, ...values], n) => {
+        expect(time).toBeCloseTo(reference.times[n]!, 6);
+        values.forEach((value, k) => (worst = Math.max(worst, Math.abs(value - reference.values[n]![k]!))));
+      });
+      expect(worst).toBeLessThan(tolerance);
+    });
+  }
+
   it('writes JSON with the FAP numbers and frames', async () => {
-    const { model, wav } = await fixtures();
     const io = capture();
-    expect(await runCli(['analyze', wav, `--model=${model}`, '--format', 'json'], io)).toBe(0);
+    expect(await runCli(['analyze', GRID_WAV, `--model=${MODEL}`, '--format', 'json'], io)).toBe(0);
     const json = JSON.parse(io.out) as { faps: number[]; frameRateHz: number; frames: { values: number[] }[] };
-    expect(json.faps).toEqual([3, 4, 5]);
+    expect(json.faps.length).toBeGreaterThan(0);
     expect(json.frameRateHz).toBe(25);
-    expect(json.frames.length).toBe(28);
-    expect(json.frames.every((frame) => frame.values.length === 3 && frame.values.every(Number.isFinite))).toBe(true);
+    expect(json.frames.length).toBe(75); // 3 s at 25 frames/s
+    expect(
+      json.frames.every((frame) => frame.values.length === json.faps.length && frame.values.every(Number.isFinite)),
+    ).toBe(true);
   });
 
   it('reports a missing input on stderr with exit code 1', async () => {
-    const { model } = await fixtures();
     const io = capture();
-    expect(await runCli(['analyze', join(folder, 'nope.wav'), '--model', model], io)).toBe(1);
+    expect(await runCli(['analyze', join(folder, 'nope.wav'), '--model', MODEL], io)).toBe(1);
     expect(io.err).toMatch(/UNSUPPORTED_INPUT: the input .*nope\.wav does not exist/);
     expect(io.out).toBe('');
   });
 
   it('reports a missing default model with MODEL_LOAD_FAILED', async () => {
-    const { wav } = await fixtures();
     const io = capture();
-    expect(await runCli(['analyze', wav], io)).toBe(1);
+    expect(await runCli(['analyze', GRID_WAV], io)).toBe(1);
     expect(io.err).toMatch(/MODEL_LOAD_FAILED: the model sidecar .*missing-default\.json does not exist/);
   });
 

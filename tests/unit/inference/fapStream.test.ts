@@ -22,7 +22,7 @@ describe('the FAP stream', () => {
   for (const name of ['tiny-direct', 'tiny-pattern'] as const) {
     it(`gives the batch frames whatever the chunking (${name})`, async () => {
       const { sidecar, onnx } = tinyModel(name);
-      const model = await loadModel({ sidecar, onnx });
+      const model = await loadModel({ sidecar, onnx }, { skipFeatureCheck: true });
       const samples = signal();
       const batch = await analyzeAudio(model, samples, 8000, { features: testFeatures() });
       expect(batch.length).toBe(outputFrameCount(samples.length, model.timing));
@@ -49,7 +49,7 @@ describe('the FAP stream', () => {
 
   it('emits a frame only once its look-ahead has arrived', async () => {
     const { sidecar, onnx } = tinyModel('tiny-direct');
-    const model = await loadModel({ sidecar, onnx });
+    const model = await loadModel({ sidecar, onnx }, { skipFeatureCheck: true });
     const stream = createFapStream(model, { features: testFeatures() });
     // 0.5 s = 4000 samples = 49 frames; frame n needs c_n + 2 <= 48, c_n = round((320 n − 80)/80) → n <= 11.
     const frames = await stream.push(signal().subarray(0, 4000));
@@ -59,7 +59,7 @@ describe('the FAP stream', () => {
 
   it('refuses audio outside [-1, 1] with UNSUPPORTED_INPUT', async () => {
     const { sidecar, onnx } = tinyModel('tiny-direct');
-    const model = await loadModel({ sidecar, onnx });
+    const model = await loadModel({ sidecar, onnx }, { skipFeatureCheck: true });
     const loud = Float32Array.from([0, 0.5, 3]);
     await expect(analyzeAudio(model, loud, 8000, { features: testFeatures() })).rejects.toThrow(
       /UNSUPPORTED_INPUT: the audio: sample 2 is 3/,

@@ -10,7 +10,7 @@ describe('loading and running a model with onnxruntime-web', () => {
   it('gives what Python onnxruntime gives on the same windows (1e-5 absolute)', async () => {
     for (const name of ['tiny-direct', 'tiny-pattern'] as const) {
       const { sidecar, onnx, io } = tinyModel(name);
-      const model = await loadModel({ sidecar, onnx, label: name });
+      const model = await loadModel({ sidecar, onnx, label: name }, { skipFeatureCheck: true });
       const outputs = await model.run(Float32Array.from(io.inputs), io.batch);
       expect(outputs.length).toBe(io.outputs.length);
       outputs.forEach((value, i) => expect(Math.abs(value - io.outputs[i]!)).toBeLessThan(1e-5));
@@ -20,14 +20,16 @@ describe('loading and running a model with onnxruntime-web', () => {
 
   it('fails with MODEL_LOAD_FAILED on bytes that are not ONNX', async () => {
     const { sidecar } = tinyModel('tiny-direct');
-    const error = await loadModel({ sidecar, onnx: new Uint8Array([1, 2, 3, 4]) }).catch((e: unknown) => e);
+    const error = await loadModel({ sidecar, onnx: new Uint8Array([1, 2, 3, 4]) }, { skipFeatureCheck: true }).catch(
+      (e: unknown) => e,
+    );
     expect(isSpeechFaceError(error, 'MODEL_LOAD_FAILED')).toBe(true);
   });
 
   it('fails with MODEL_INCOMPATIBLE when the sidecar names another input', async () => {
     const { sidecar, onnx } = tinyModel('tiny-direct');
     const renamed = { ...sidecar, input: { name: 'audio', shape: ['batch', 6, 4] } };
-    const error = await loadModel({ sidecar: renamed, onnx }).catch((e: unknown) => e);
+    const error = await loadModel({ sidecar: renamed, onnx }, { skipFeatureCheck: true }).catch((e: unknown) => e);
     expect(isSpeechFaceError(error, 'MODEL_INCOMPATIBLE')).toBe(true);
     expect(String(error)).toMatch(/"audio"/);
   });
@@ -40,7 +42,10 @@ describe('loading and running a model with onnxruntime-web', () => {
       const body = String(url).endsWith('.json') ? JSON.stringify(sidecar) : new Blob([onnx.slice()]);
       return new Response(body);
     }) as typeof fetch;
-    const model = await loadModel('https://example.test/models/tiny-direct.json', { fetch: fakeFetch });
+    const model = await loadModel('https://example.test/models/tiny-direct.json', {
+      fetch: fakeFetch,
+      skipFeatureCheck: true,
+    });
     expect(requested).toEqual([
       'https://example.test/models/tiny-direct.json',
       'https://example.test/models/tiny-direct.onnx',

@@ -19,7 +19,12 @@ faps = [3, 4, 5]
 
 
 def export(name: str, outputs: int, sigmoid: bool, sidecar_extra: dict) -> None:
-    layers = [torch.nn.Flatten(), torch.nn.Linear(window * dim, 8), torch.nn.Tanh(), torch.nn.Linear(8, outputs)]
+    layers = [
+        torch.nn.Flatten(),
+        torch.nn.Linear(window * dim, 8),
+        torch.nn.Tanh(),
+        torch.nn.Linear(8, outputs),
+    ]
     if sigmoid:
         layers.append(torch.nn.Sigmoid())
     model = torch.nn.Sequential(*layers).eval()
@@ -41,7 +46,11 @@ def export(name: str, outputs: int, sigmoid: bool, sidecar_extra: dict) -> None:
         "name": name,
         "preset": "test",
         "modelFile": f"{name}.onnx",
-        "features": {"sampleRateHz": 8000, "windowLengthSamples": 160, "hopLengthSamples": 80},
+        "features": {
+            "sampleRateHz": 8000,
+            "windowLengthSamples": 160,
+            "hopLengthSamples": 80,
+        },
         "featureNames": [f"f{i}" for i in range(dim)],
         "featureDimension": dim,
         "normalization": {"kind": "global", "mean": [0.0] * dim, "std": [1.0] * dim},
@@ -55,17 +64,28 @@ def export(name: str, outputs: int, sigmoid: bool, sidecar_extra: dict) -> None:
     (out / f"{name}.json").write_text(json.dumps(sidecar, indent=1))
     rng = np.random.default_rng(1)
     inputs = rng.standard_normal((5, window, dim)).astype(np.float32)  # (B, T, D)
-    session = onnxruntime.InferenceSession(str(path), providers=["CPUExecutionProvider"])
+    session = onnxruntime.InferenceSession(
+        str(path), providers=["CPUExecutionProvider"]
+    )
     outputs_np = session.run(["output"], {"features": inputs})[0]  # (B, outputs)
-    io = {"inputs": inputs.reshape(-1).tolist(), "outputs": outputs_np.reshape(-1).tolist(), "batch": 5}
+    io = {
+        "inputs": inputs.reshape(-1).tolist(),
+        "outputs": outputs_np.reshape(-1).tolist(),
+        "batch": 5,
+    }
     (out / f"{name}-io.json").write_text(json.dumps(io))
 
 
 export("tiny-direct", len(faps), False, {"decode": {"kind": "direct"}})
-centroids = np.random.default_rng(2).uniform(-100, 100, (5, len(faps))).round(3).tolist()
+centroids = (
+    np.random.default_rng(2).uniform(-100, 100, (5, len(faps))).round(3).tolist()
+)
 export(
     "tiny-pattern",
     3,
     True,
-    {"decode": {"kind": "binary_pattern", "bits": 3}, "patterns": {"faps": faps, "centroids": centroids}},
+    {
+        "decode": {"kind": "binary_pattern", "bits": 3},
+        "patterns": {"faps": faps, "centroids": centroids},
+    },
 )

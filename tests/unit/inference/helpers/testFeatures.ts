@@ -39,4 +39,4 @@ export function frameStatistics(window: number, hop: number): StreamingFeatures 
   };
 }
 
-export const identityNormalizer: FeatureNormalizer = { normalizeInPlace() {}, reset() {} };
+export const identityNormalizer: FeatureNormalizer = { normalize: (frames) => frames.slice(), reset() {} };

@@ -1,0 +1,129 @@
+// The capture AudioWorklet: mixes its input to mono, resamples it to the model's rate (the library's streaming
+// resampler, the same code as offline analysis) and posts fixed-size chunks to the main thread. Everything is
+// allocated in the constructor; buffers are transferred and come back through the port, so `process()` allocates
+// nothing while the pool lasts (a miss allocates once and is counted, never drops audio).
+import { StreamingResampler } from './resample/StreamingResampler.ts';
+import {
+  CAPTURE_PROCESSOR_NAME,
+  type CaptureCommand,
+  type CaptureMessage,
+  type CaptureProcessorOptions,
+} from './captureProtocol.ts';
+
+// The AudioWorkletGlobalScope, which TypeScript's DOM library does not describe.
+declare const sampleRate: number;
+declare const currentTime: number;
+declare class AudioWorkletProcessor {
+  readonly port: MessagePort;
+}
+declare function registerProcessor(
+  name: string,
+  processor: new (options: { processorOptions: unknown }) => unknown,
+): void;
+
+/** Largest render quantum we size for up front; a larger one (not in today's browsers) grows the scratch once. */
+const MAX_QUANTUM = 1024;
+
+class CaptureProcessor extends AudioWorkletProcessor {
+  private readonly resampler: StreamingResampler;
+  private readonly chunkSamples: number;
+  private readonly pool: Float32Array[] = [];
+  private mono = new Float32Array(MAX_QUANTUM);
+  private resampled: Float32Array;
+  private chunk: Float32Array;
+  private filled = 0;
+  private firstSample = 0;
+  private captureStartTime = -1;
+  private poolMisses = 0;
+
+  constructor(options: { processorOptions: unknown }) {
+    super();
+    const { targetRateHz, chunkSamples, poolSize } = options.processorOptions as CaptureProcessorOptions;
+    this.resampler = new StreamingResampler(sampleRate, targetRateHz);
+    this.chunkSamples = chunkSamples;
+    this.resampled = new Float32Array(this.resampler.maxOutputLength(MAX_QUANTUM) + this.resampler.maxFlushLength());
+    for (let i = 0; i < poolSize; i += 1) this.pool.push(new Float32Array(chunkSamples));
+    this.chunk = this.takeBuffer();
+    this.port.onmessage = (event: MessageEvent<CaptureCommand>) => {
+      const command = event.data;
+      if (command.kind === 'recycle') {
+        if (command.buffer.length === this.chunkSamples) this.pool.push(command.buffer);
+      } else if (command.kind === 'flush') this.flush();
+    };
+  }
+
+  process(inputs: Float32Array[][]): boolean {
+    const channels = inputs[0];
+    if (!channels || channels.length === 0) return true; // nothing connected yet
+    const length = channels[0]!.length;
+    if (this.captureStartTime < 0) this.captureStartTime = currentTime;
+    if (length > this.mono.length) {
+      this.mono = new Float32Array(length);
+      this.resampled = new Float32Array(this.resampler.maxOutputLength(length) + this.resampler.maxFlushLength());
+    }
+    const mono = this.mono.subarray(0, length);
+    mono.set(channels[0]!);
+    for (let c = 1; c < channels.length; c += 1) {
+      const channel = channels[c]!;
+      for (let i = 0; i < length; i += 1) mono[i]! += channel[i]!;
+    }
+    const scale = 1 / channels.length;
+    for (let i = 0; i < length; i += 1) mono[i] = Math.max(-1, Math.min(1, mono[i]! * scale));
+    this.append(this.resampler.process(mono, this.resampled));
+    return true;
+  }
+
+  /** Moves `count` resampled samples into chunks, posting each full one. */
+  private append(count: number): void {
+    let offset = 0;
+    while (offset < count) {
+      const copied = Math.min(count - offset, this.chunkSamples - this.filled);
+      this.chunk.set(this.resampled.subarray(offset, offset + copied), this.filled);
+      this.filled += copied;
+      offset += copied;
+      if (this.filled === this.chunkSamples) this.post();
+    }
+  }
+
+  private post(): void {
+    const message: CaptureMessage = {
+      kind: 'audio',
+      samples: this.chunk,
+      firstSample: this.firstSample,
+      captureStartTime: this.captureStartTime,
+      postedAtTime: currentTime,
+      poolMisses: this.poolMisses,
+    };
+    this.port.postMessage(message, [this.chunk.buffer]);
+    this.firstSample += this.chunkSamples;
+    this.chunk = this.takeBuffer();
+    this.filled = 0;
+  }
+
+  private flush(): void {
+    const tail = this.resampler.flush(this.resampled);
+    const samples = new Float32Array(this.filled + tail); // once per flush, not per block
+    samples.set(this.chunk.subarray(0, this.filled));
+    samples.set(this.resampled.subarray(0, tail), this.filled);
+    const message: CaptureMessage = {
+      kind: 'flushed',
+      samples,
+      firstSample: this.firstSample,
+      captureStartTime: this.captureStartTime,
+    };
+    this.port.postMessage(message, [samples.buffer]);
+    this.resampler.reset();
+    this.filled = 0;
+    this.firstSample = 0;
+    this.captureStartTime = -1;
+  }
+
+  private takeBuffer(): Float32Array {
+    const buffer = this.pool.pop();
+    if (buffer) return buffer;
+    this.poolMisses += 1;
+    return new Float32Array(this.chunkSamples);
+  }
+}
+
+registerProcessor(CAPTURE_PROCESSOR_NAME, CaptureProcessor);
