@@ -93,14 +93,14 @@ function benchResampler(fromHz: number, toHz: number): void {
       resampler.process(input.subarray(start, start + BLOCK_SAMPLES), output);
     }
   });
-  const { rippleDb, residualDb } = passbandReport(fromHz, toHz);
+  const { rippleDb, residualDb } = passbandReport(fromHz, toHz, 0.95);
   const stopband = fromHz > toHz ? `, stopband (≥ ${toHz / 2} Hz) ${stopbandReport(fromHz, toHz).toFixed(1)} dB` : '';
   const { halfTaps, phaseCount, exactPhases } = resampler.filter;
   console.log(
     `resampler ${fromHz} → ${toHz} Hz: ${(input.length / (ms / 1000) / 1e6).toFixed(2)} M input samples/s ` +
       `(${((ms / 1000 / SIGNAL_SECONDS) * 100).toFixed(2)} % of real time), ${2 * halfTaps} taps × ${phaseCount} ` +
       `phases${exactPhases ? '' : ' (interpolated)'}, latency ${(resampler.latencySeconds * 1000).toFixed(2)} ms, ` +
-      `passband ripple ±${rippleDb.toFixed(4)} dB to ${0.9 * (Math.min(fromHz, toHz) / 2)} Hz, ` +
+      `passband ripple ±${rippleDb.toFixed(4)} dB to ${0.95 * (Math.min(fromHz, toHz) / 2)} Hz, ` +
       `worst alias/image ${residualDb.toFixed(1)} dB${stopband}`,
   );
 }

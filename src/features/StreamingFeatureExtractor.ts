@@ -93,7 +93,7 @@ export class StreamingFeatureExtractor {
     const span = history + windowLength;
     while (this.nextFrame * hop + windowLength <= this.bufferStart + this.bufferLength) {
       const first = this.nextFrame * hop - history - this.bufferStart;
-      this.historyFrame.set(this.buffer.subarray(first, first + span));
+      for (let i = 0; i < span; i++) this.historyFrame[i] = this.buffer[first + i]!;
       this.analyzer.analyze(this.historyFrame, this.rasta, data, written * this.dimension);
       written++;
       this.nextFrame++;

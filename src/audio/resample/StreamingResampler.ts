@@ -127,7 +127,8 @@ export class StreamingResampler {
     let consumed = 0;
     while (consumed < length && written < limit) {
       const copied = Math.min(length - consumed, this.buffer.length - this.bufferLength);
-      this.buffer.set(input.subarray(consumed, consumed + copied), this.bufferLength);
+      // A loop, not set(subarray()): no view object allocated per audio block.
+      for (let i = 0; i < copied; i++) this.buffer[this.bufferLength + i] = input[consumed + i]!;
       this.bufferLength += copied;
       consumed += copied;
       const lastAvailable = this.bufferStart + this.bufferLength - 1;

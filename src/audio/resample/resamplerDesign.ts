@@ -7,7 +7,10 @@ import { RESAMPLER_ERROR_CODES, ResamplerError } from './resamplerError.ts';
  * from `stopbandEdge` on, so nothing at or above the output Nyquist frequency aliases back audibly.
  */
 export interface ResamplerSpec {
-  /** Passband edge, fraction of the lower Nyquist frequency (default 0.9). */
+  /**
+   * Passband edge, fraction of the lower Nyquist frequency (default 0.95: flat to 7600 Hz at 16 kHz, the top of
+   * the `default` preset's mel bands, as the training side's scipy resample_poly is).
+   */
   passbandEdge: number;
   /** Stopband edge, fraction of the lower Nyquist frequency (default 1.0: alias-free). */
   stopbandEdge: number;
@@ -16,7 +19,7 @@ export interface ResamplerSpec {
 }
 
 export const DEFAULT_RESAMPLER_SPEC: Readonly<ResamplerSpec> = {
-  passbandEdge: 0.9,
+  passbandEdge: 0.95,
   stopbandEdge: 1.0,
   stopbandAttenuationDb: 80,
 };

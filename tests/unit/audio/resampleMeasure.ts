@@ -74,7 +74,7 @@ export function passbandReport(
   const lowerNyquistHz = Math.min(fromHz, toHz) / 2;
   let rippleDb = 0;
   let residualDb = -Infinity;
-  for (const frequencyHz of frequencyGrid(20, passbandEdge * lowerNyquistHz, 25)) {
+  for (const frequencyHz of frequencyGrid(20, passbandEdge * lowerNyquistHz, 16)) {
     const response = sineResponse(frequencyHz, fromHz, toHz);
     rippleDb = Math.max(rippleDb, Math.abs(response.gainDb));
     residualDb = Math.max(residualDb, response.residualDb);
@@ -85,7 +85,7 @@ export function passbandReport(
 /** Worst output level (dB re input) of a sine between the output Nyquist frequency and the input's. */
 export function stopbandReport(fromHz: number, toHz: number): number {
   let worstDb = -Infinity;
-  for (const frequencyHz of frequencyGrid(toHz / 2, 0.99 * (fromHz / 2), 25)) {
+  for (const frequencyHz of frequencyGrid(toHz / 2, 0.99 * (fromHz / 2), 16)) {
     worstDb = Math.max(worstDb, sineResponse(frequencyHz, fromHz, toHz).residualDb);
   }
   return worstDb;

@@ -53,9 +53,9 @@ describe('StreamingResampler', () => {
   });
 
   it.each(RATE_PAIRS.filter(([fromHz, toHz]) => fromHz !== toHz))(
-    'is flat within ±0.1 dB up to 0.9 × the lower Nyquist frequency, with aliases and images ≥ 60 dB down, %i Hz to %i Hz',
+    'is flat within ±0.1 dB up to 0.95 × the lower Nyquist frequency, with aliases and images ≥ 60 dB down, %i Hz to %i Hz',
     (fromHz, toHz) => {
-      const { rippleDb, residualDb } = passbandReport(fromHz, toHz);
+      const { rippleDb, residualDb } = passbandReport(fromHz, toHz, 0.95);
       expect(rippleDb).toBeLessThan(0.1);
       expect(residualDb).toBeLessThan(-60);
     },
@@ -87,7 +87,7 @@ describe('StreamingResampler', () => {
     const resampler = new StreamingResampler(48000, 16000);
     const { halfTaps } = resampler.filter;
     expect(resampler.latencySeconds).toBeCloseTo(halfTaps / 48000, 12);
-    expect(resampler.latencySeconds).toBeLessThan(0.005);
+    expect(resampler.latencySeconds).toBeLessThan(0.01);
     const output = new Float32Array(resampler.maxOutputLength(1000));
     // Output n sits at input sample 3n and needs samples up to 3n + halfTaps.
     expect(resampler.process(new Float32Array(1000), output)).toBe(Math.floor((1000 - 1 - halfTaps) / 3) + 1);

@@ -1,0 +1,133 @@
+// A live input (microphone, MediaStream, media element) through the capture AudioWorklet into the FAP stream.
+// The audio thread captures, resamples and frames; the main thread extracts features and runs the model on
+// chunks of about 10 ms, and measures how late each frame is.
+import { SpeechFaceError } from '../errors.ts';
+import { createFapStream } from '../inference/analyzeAudio.ts';
+import type { LoadedModel } from '../inference/loadModel.ts';
+import { SpeechActivityDetector, type SpeechActivityOptions } from '../inference/speechActivity.ts';
+import {
+  CAPTURE_PROCESSOR_NAME,
+  type CaptureCommand,
+  type CaptureMessage,
+  type CaptureProcessorOptions,
+} from './captureProtocol.ts';
+import type { FrameSink } from './frameSink.ts';
+import { StreamingResampler } from './resample/StreamingResampler.ts';
+
+const loadedWorklets = new WeakMap<BaseAudioContext, Map<string, Promise<void>>>();
+
+/** Adds the capture worklet module to `context` once per URL. */
+export function loadCaptureWorklet(context: BaseAudioContext, url: string): Promise<void> {
+  let byUrl = loadedWorklets.get(context);
+  if (!byUrl) loadedWorklets.set(context, (byUrl = new Map()));
+  let loading = byUrl.get(url);
+  if (!loading) {
+    loading = context.audioWorklet.addModule(url).catch((error: unknown) => {
+      byUrl.delete(url);
+      throw new SpeechFaceError(
+        'INVALID_OPTIONS',
+        `the capture worklet ${url} failed to load (${String(error)}); check options.workletUrl`,
+        { cause: error },
+      );
+    });
+    byUrl.set(url, loading);
+  }
+  return loading;
+}
+
+/** Samples per worklet message at the model's rate: whole hops, about 10 ms. */
+export function captureChunkSamples(model: LoadedModel): number {
+  const { hopSamples, sampleRateHz } = model.timing;
+  return hopSamples * Math.max(1, Math.round((0.01 * sampleRateHz) / hopSamples));
+}
+
+/** Seconds between a sound at the input and the earliest moment its FAP frame can exist, before processing. */
+export function liveAlgorithmicSeconds(model: LoadedModel, contextRateHz: number): number {
+  const resampler = new StreamingResampler(contextRateHz, model.timing.sampleRateHz);
+  const chunkSeconds = captureChunkSamples(model) / model.timing.sampleRateHz;
+  const quantumSeconds = 128 / contextRateHz;
+  return model.sidecar.lookaheadSeconds + resampler.latencySeconds + chunkSeconds + quantumSeconds;
+}
+
+export class LiveCapture {
+  private constructor(
+    private readonly node: AudioWorkletNode,
+    private readonly keepAlive: GainNode,
+    private readonly input: AudioNode,
+  ) {}
+
+  static async start(
+    context: AudioContext,
+    input: AudioNode,
+    model: LoadedModel,
+    workletUrl: string,
+    sink: FrameSink,
+    speech: SpeechActivityOptions,
+  ): Promise<LiveCapture> {
+    await loadCaptureWorklet(context, workletUrl);
+    const processorOptions: CaptureProcessorOptions = {
+      targetRateHz: model.timing.sampleRateHz,
+      chunkSamples: captureChunkSamples(model),
+      poolSize: 16,
+    };
+    const node = new AudioWorkletNode(context, CAPTURE_PROCESSOR_NAME, {
+      numberOfInputs: 1,
+      numberOfOutputs: 1,
+      outputChannelCount: [1],
+      processorOptions,
+    });
+    // The worklet writes silence; routing it to the destination keeps the graph pulling it in every browser.
+    const keepAlive = context.createGain();
+    keepAlive.gain.value = 0;
+    node.connect(keepAlive).connect(context.destination);
+
+    const stream = createFapStream(model);
+    const activity = new SpeechActivityDetector(model.timing.sampleRateHz, speech);
+    let started = false;
+    node.port.onmessage = (event: MessageEvent<CaptureMessage>) => {
+      const message = event.data;
+      if (!started) {
+        stream.reset(message.captureStartTime);
+        started = true;
+      }
+      const arrivedAt = performance.now();
+      let pending;
+      try {
+        pending = stream.push(message.samples); // features are computed now, synchronously
+        sink.addSpeechEvents(activity.push(message.samples, stream.startTime));
+      } catch (error) {
+        sink.reportError(error);
+        return;
+      }
+      if (message.kind === 'audio') {
+        const command: CaptureCommand = { kind: 'recycle', buffer: message.samples };
+        node.port.postMessage(command, [message.samples.buffer]);
+      }
+      pending.then(
+        (frames) => {
+          sink.addFrames(frames);
+          const newest = frames[frames.length - 1];
+          sink.reportTiming(
+            (performance.now() - arrivedAt) / 1000,
+            newest ? context.currentTime - newest.time : undefined,
+          );
+        },
+        (error: unknown) => sink.reportError(error),
+      );
+    };
+    input.connect(node);
+    return new LiveCapture(node, keepAlive, input);
+  }
+
+  stop(): void {
+    this.node.port.onmessage = null;
+    try {
+      this.input.disconnect(this.node);
+    } catch {
+      // already disconnected
+    }
+    this.node.disconnect();
+    this.keepAlive.disconnect();
+    this.node.port.close();
+  }
+}
