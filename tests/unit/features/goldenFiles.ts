@@ -1,6 +1,6 @@
 // Readers of the fixtures the Python package writes: the sidecars of the fixture models (their `features` is
 // FeatureConfig.to_dict()) and the golden vectors in tests/fixtures/golden/.
-import { readFileSync } from 'node:fs';
+import { existsSync, readdirSync, readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 
 const FIXTURES = fileURLToPath(new URL('../../fixtures/', import.meta.url));
@@ -13,4 +13,66 @@ export function readSidecarFeatures(preset: 'paper' | 'default'): unknown {
 
 export function fixturePath(relative: string): string {
   return `${FIXTURES}${relative}`;
+}
+
+/** A float32 array as the golden files store it: base64 of little-endian bytes, row-major. */
+interface EncodedArray {
+  dtype: 'float32';
+  shape: number[];
+  data: string;
+}
+
+/** One `features-<preset>-<signal>.json` (format in tests/fixtures/golden/README.md), arrays decoded. */
+export interface FeatureGolden {
+  file: string;
+  preset: string;
+  signal: string;
+  features: unknown;
+  featureNames: string[];
+  featureDimension: number;
+  frameCount: number;
+  samples: Float32Array;
+  /** [frames, featureDimension] row-major, as are the two below. */
+  raw: Float32Array;
+  causalNormalized: Float32Array;
+  globalNormalized: Float32Array;
+  normalization: { mean: number[]; std: number[] };
+  tolerance: { relative: number; absolute: number };
+}
+
+function decodeArray(encoded: EncodedArray, where: string): Float32Array {
+  if (encoded.dtype !== 'float32') throw new Error(`${where}: dtype ${encoded.dtype}, expected float32`);
+  const bytes = Buffer.from(encoded.data, 'base64');
+  const array = new Float32Array(bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength));
+  const expected = encoded.shape.reduce((product, size) => product * size, 1);
+  if (array.length !== expected) throw new Error(`${where}: ${array.length} values for shape ${encoded.shape}`);
+  return array;
+}
+
+/** Every feature golden file, sorted by name; an empty list means the fixtures are missing (a failure). */
+export function readFeatureGoldens(): FeatureGolden[] {
+  const folder = `${FIXTURES}golden/`;
+  if (!existsSync(folder)) return [];
+  return readdirSync(folder)
+    .filter((name) => name.startsWith('features-') && name.endsWith('.json'))
+    .sort()
+    .map((file) => {
+      const json = JSON.parse(readFileSync(folder + file, 'utf8')) as Record<string, unknown> & {
+        samples: EncodedArray;
+        raw: EncodedArray;
+        causalNormalized: EncodedArray;
+        globalNormalized: EncodedArray;
+      };
+      if (json['format'] !== 'speechface-golden-features' || json['formatVersion'] !== 1) {
+        throw new Error(`${file}: not a speechface-golden-features v1 file; regenerate the goldens`);
+      }
+      return {
+        ...(json as unknown as FeatureGolden),
+        file,
+        samples: decodeArray(json.samples, `${file} samples`),
+        raw: decodeArray(json.raw, `${file} raw`),
+        causalNormalized: decodeArray(json.causalNormalized, `${file} causalNormalized`),
+        globalNormalized: decodeArray(json.globalNormalized, `${file} globalNormalized`),
+      };
+    });
 }
