@@ -19,8 +19,12 @@ Layout of an output folder `OUT/`:
       "fap_ids": [3, 4, ...],             # FAP numbers, the column order of every clip's `faps`
       "fapu_names": ["IRISD0", "ES0", "ENS0", "MNS0", "MW0"],
       "counts": {"clips": N, "frames": N, "valid_frames": N, "failures": N, "by_split": {"train": N, ...}},
+      "fapu_across_clips": {"IRISD0": {"p5_cm", "median_cm", "p95_cm"}, ...},
+      "run": {"started_utc", "workers", "prepared_now", "cached", "wall_time_s", "frames_per_second", ...},
+      "earlier_runs": [...],              # earlier runs' "run", so a cached re-run keeps the real timing
       "clips": [ {"name", "source", "split", "frames", "valid_frames", "fps", "duration_s",
-                  "audio_sample_rate_hz", "audio_samples", "fapu": {"IRISD0": cm, ...}, "npz", "wav"} ],
+                  "audio_sample_rate_hz", "audio_samples", "fapu": {"IRISD0": cm, ...},
+                  "neutral_method", "neutral_frame_count", "median_confidence", "npz", "wav"} ],
       "failures": [ {"source", "code", "reason"} ]   # code: no_audio | no_face | several_faces |
                                                      #       variable_frame_rate | corrupt | too_few_frames | error
     }
