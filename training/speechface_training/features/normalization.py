@@ -12,6 +12,8 @@ S_0 = prior std²·W_0):
     y_t = (x_t − m_t) / max(sqrt(S_t / W_t), stdFloor)
 With time constant 2 s the statistics are those of the last few seconds: the speaker's level and pitch register
 and the microphone's colouring are removed within a sentence, while a pause of silence does not erase them.
+The variance is pooled with the prior's, so a speaker far from the prior (k prior stds away) reads as extra
+variance until the prior is forgotten (its weight falls as α^t: 5 % after 3 time constants).
 
 Global: y_t = (x_t − mean) / max(std, stdFloor).
 """
