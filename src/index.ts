@@ -2,3 +2,8 @@
 export { VERSION } from './version.ts';
 export * from './fap/index.ts';
 export * from './features/index.ts';
+// The runtime: typed errors, audio sources, model inference, the SpeechFace factory.
+export * from './errors.ts';
+export * from './audio/index.ts';
+export * from './inference/index.ts';
+export * from './speechface.ts';

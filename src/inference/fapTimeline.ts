@@ -73,6 +73,11 @@ export class FapTimeline {
     return true;
   }
 
+  /** Frames with `after < time <= until`, oldest first. */
+  framesBetween(after: number, until: number): ModelFrame[] {
+    return this.frames.filter((frame) => frame.time > after && frame.time <= until);
+  }
+
   private dropBefore(time: number): void {
     let drop = 0;
     while (drop < this.frames.length - 1 && this.frames[drop + 1]!.time < time) drop += 1;

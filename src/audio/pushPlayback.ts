@@ -1,0 +1,127 @@
+// The push (TTS) source: PCM chunks at any rate are scheduled back to back on the context and analysed as they
+// arrive, ahead of their playback; FAP frames are stamped with the context time their audio will play at.
+// An utterance is one continuous run of chunks at one rate: a rate change, an underrun (the queue ran dry) or
+// `flush()` ends it, and the next chunk starts a new one.
+import { checkAudio, createFapStream } from '../inference/analyzeAudio.ts';
+import type { FapStream, ModelFrame } from '../inference/fapStream.ts';
+import type { LoadedModel } from '../inference/loadModel.ts';
+import { SpeechActivityDetector, type SpeechActivityOptions } from '../inference/speechActivity.ts';
+import type { FrameSink } from './frameSink.ts';
+import { StreamingResampler } from './resample/StreamingResampler.ts';
+import type { PushTarget } from './sources.ts';
+
+interface Utterance {
+  rateHz: number;
+  resampler: StreamingResampler;
+  stream: FapStream;
+  activity: SpeechActivityDetector;
+}
+
+export class PushPlayback implements PushTarget {
+  /** Context time at which the next appended sample will play, seconds. */
+  private nextPlayTime = 0;
+  private utterance: Utterance | undefined;
+  private readonly nodes = new Set<AudioBufferSourceNode>();
+  private generation = 0;
+  private work: Promise<unknown> = Promise.resolve();
+
+  /**
+   * @param leadSeconds how far ahead of "now" a new utterance starts playing: covers the model's look-ahead, so
+   *   every frame is computed before its audio is heard when chunks arrive faster than real time
+   */
+  constructor(
+    private readonly context: AudioContext,
+    private readonly model: LoadedModel,
+    private readonly sink: FrameSink,
+    private readonly speech: SpeechActivityOptions,
+    private readonly leadSeconds = Math.max(0.1, model.sidecar.lookaheadSeconds + 0.05),
+  ) {}
+
+  append(samples: Float32Array, sampleRateHz: number): Promise<void> {
+    checkAudio(samples, sampleRateHz, 'the pushed chunk');
+    const generation = this.generation;
+    const now = this.context.currentTime;
+    if (this.utterance && (this.utterance.rateHz !== sampleRateHz || this.nextPlayTime < now)) this.endUtterance();
+    if (!this.utterance) {
+      this.nextPlayTime = Math.max(this.nextPlayTime, now + this.leadSeconds);
+      const stream = createFapStream(this.model);
+      stream.reset(this.nextPlayTime);
+      this.utterance = {
+        rateHz: sampleRateHz,
+        resampler: new StreamingResampler(sampleRateHz, this.model.timing.sampleRateHz),
+        stream,
+        activity: new SpeechActivityDetector(sampleRateHz, this.speech),
+      };
+    }
+    const utterance = this.utterance;
+    if (samples.length === 0) return this.work.then(() => undefined);
+    const buffer = this.context.createBuffer(1, samples.length, sampleRateHz);
+    buffer.getChannelData(0).set(samples);
+    const node = this.context.createBufferSource();
+    node.buffer = buffer;
+    node.connect(this.context.destination);
+    node.onended = () => {
+      this.nodes.delete(node);
+      if (this.nodes.size === 0 && !this.utterance) this.sink.sourceEnded();
+    };
+    node.start(this.nextPlayTime);
+    this.nodes.add(node);
+    this.nextPlayTime += samples.length / sampleRateHz;
+
+    this.sink.addSpeechEvents(utterance.activity.push(samples, utterance.stream.startTime));
+    const resampled = new Float32Array(utterance.resampler.maxOutputLength(samples.length));
+    const count = utterance.resampler.process(samples, resampled);
+    return this.deliver(utterance.stream.push(resampled.subarray(0, count)), generation);
+  }
+
+  flush(): Promise<void> {
+    this.endUtterance();
+    return this.work.then(() => undefined);
+  }
+
+  interrupt(): void {
+    this.generation += 1;
+    for (const node of this.nodes) {
+      node.onended = null;
+      try {
+        node.stop();
+      } catch {
+        // not started
+      }
+      node.disconnect();
+    }
+    this.nodes.clear();
+    this.utterance = undefined;
+    this.nextPlayTime = 0;
+    this.sink.truncateFrom(this.context.currentTime - 1); // nothing queued may still show
+  }
+
+  queuedSeconds(): number {
+    return Math.max(0, this.nextPlayTime - this.context.currentTime);
+  }
+
+  /** Ends the current utterance: the resampler's tail and the stream's last frames. */
+  private endUtterance(): void {
+    const utterance = this.utterance;
+    if (!utterance) return;
+    this.utterance = undefined;
+    const tail = new Float32Array(utterance.resampler.maxFlushLength());
+    const count = utterance.resampler.flush(tail);
+    const generation = this.generation;
+    const pushed = utterance.stream.push(tail.subarray(0, count));
+    this.deliver(pushed, generation);
+    this.deliver(utterance.stream.flush(), generation);
+    this.sink.addSpeechEvents(utterance.activity.flush(utterance.stream.startTime));
+  }
+
+  private deliver(frames: Promise<ModelFrame[]>, generation: number): Promise<void> {
+    const done = frames.then(
+      (ready) => {
+        if (generation === this.generation) this.sink.addFrames(ready);
+      },
+      (error: unknown) => this.sink.reportError(error),
+    );
+    this.work = this.work.then(() => done);
+    return done;
+  }
+}

@@ -1,0 +1,14 @@
+export * from './analyzeAudio.ts';
+export * from './contextWindows.ts';
+export * from './decode.ts';
+export * from './fapStream.ts';
+export * from './fapTimeline.ts';
+export * from './featureSource.ts';
+export * from './featureTiming.ts';
+export * from './frameTiming.ts';
+export * from './loadModel.ts';
+export * from './modelFeatures.ts';
+export { configureOnnxRuntime, defaultThreadCount, type OnnxRuntimeOptions } from './onnxRuntime.ts';
+export * from './sidecar.ts';
+export * from './smoothing.ts';
+export * from './speechActivity.ts';
