@@ -8,11 +8,12 @@ Choices written down (the paper leaves them open):
 - Frames: the valid frames of the `train` split (all clips when the data has no split); the paper clustered 6,200
   frames, so we draw 6,200 (`sample_frames`) of them uniformly without replacement with a fixed seed.
 - Table 1: for each minimum class size (32, 20, 10, 5, 3) ISODATA runs on a grid of P in [0.5, 1] and C in [1, 1.5]
-  (the paper "tuned the other parameters by hand" within those ranges); the row reports the run with the lowest
-  equation (1) error, and the spread of class counts and errors over the grid.
-- The choice, the paper's "where the error curve flattens": among rows with at most `max_patterns` classes (32: the
-  paper's 5 binary outputs code at most 32 patterns), the row with the fewest classes whose error is within
-  `flat_tolerance` (5 %) of the lowest error of those rows.
+  (the paper "tuned the other parameters by hand" within those ranges); the row reports the lowest-error run among
+  those with at most `max_patterns` classes (32: the paper's 5 binary outputs code at most 32 patterns; the row
+  falls back to the lowest-error run overall, marked not codable, when every run has more), and the spread of
+  class counts and errors over the grid. Every run is in the JSON and the plot.
+- The choice, the paper's "where the error curve flattens": among codable rows, the row with the fewest classes
+  whose error is within `flat_tolerance` (5 %) of the lowest error of those rows.
 - Errors are equation (1) (`metrics.error_square`) of the clustered frames against their class centres, and the
   same on all train frames mapped to their nearest pattern.
 """
@@ -128,17 +129,19 @@ def run_sweep(samples: np.ndarray, config: SweepConfig) -> tuple[list[SweepRun],
 
 
 def table_rows(runs: Sequence[SweepRun], config: SweepConfig) -> list[dict]:
-    """One Table 1 row per minimum class size: its best run (lowest error) and the grid's spread."""
+    """One Table 1 row per minimum class size: its best codable run (module docstring) and the grid's spread."""
     rows = []
     for min_samples in config.min_samples_rows:
         grid = [run for run in runs if run.min_samples_per_class == min_samples]
-        best = min(grid, key=lambda run: (run.error_square, run.classes))
+        codable = [run for run in grid if run.classes <= config.max_patterns]
+        best = min(codable or grid, key=lambda run: (run.error_square, run.classes))
         rows.append(
             {
                 "min_samples_per_class": min_samples,
                 "split_parameter": best.split_parameter,
                 "merge_parameter": best.merge_parameter,
                 "classes": best.classes,
+                "codable": best.classes <= config.max_patterns,
                 "error_square": best.error_square,
                 "rms_frame_error_fap": best.rms_frame_error_fap,
                 "grid_classes_range": [min(run.classes for run in grid), max(run.classes for run in grid)],

@@ -19,7 +19,8 @@ def sweep_markdown(rows: Sequence[dict], chosen: dict, *, config: SweepConfig, d
         f"valid frames of {data['clips']} `{data['split']}` clips ({data['faps_count']} FAPs, FAP units); "
         f"expected classes {config.expected_classes}, at most {config.max_iterations} iterations, seed {config.seed}. "
         f"Each row is the lowest-error run of a grid P in {list(config.split_parameters)} x "
-        f"C in {list(config.merge_parameters)}; the grid's spread is shown too. Error: equation (1) read as "
+        f"C in {list(config.merge_parameters)} with at most {config.max_patterns} classes (what 5 output bits code); "
+        "the grid's spread is shown too. Error: equation (1) read as "
         "||X - Y||_F / ||X||_F (see `metrics.py`): 0 is perfect, 1 is the neutral face.",
         "",
         "| row | min samples per class | P / C (best) | classes | error square, eq. (1) | RMS frame error (FAP units) "
@@ -27,7 +28,7 @@ def sweep_markdown(rows: Sequence[dict], chosen: dict, *, config: SweepConfig, d
         "| --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for number, row in enumerate(rows, start=1):
-        marker = " **(chosen)**" if row is chosen else ""
+        marker = " **(chosen)**" if row is chosen else ("" if row["codable"] else " (over 32: not codable)")
         lines.append(
             f"| {number} | {row['min_samples_per_class']} | P={row['split_parameter']}, C={row['merge_parameter']} "
             f"| {row['classes']}{marker} | {row['error_square']:.4f} | {row['rms_frame_error_fap']:.1f} "

@@ -6,12 +6,13 @@ This module is the algorithm alone: numpy arrays in, centres and labels out; `cl
 
 Our reading of the parameters, which the paper does not define (written down because it changes the result):
 - Distances are Euclidean in the caller's units (FAP units for `cluster`, the units equation (1) measures in).
-  For the thresholds the data is divided by one global scale, s = sqrt(mean over dimensions of the variance),
-  the data's RMS per-dimension standard deviation; centres are returned in the caller's units. (Standardising each
-  dimension separately was tried and rejected: a dimension that carries only tracker noise then has a class
-  spread equal to the data's and every class splits on noise.)
+  For the thresholds the data is divided by one global scale, s = the data's largest per-dimension standard
+  deviation; centres are returned in the caller's units. Two other scales were tried and rejected: standardising
+  each dimension separately (a dimension carrying only tracker noise then has a class spread equal to the data's,
+  and every class splits on noise), and the RMS per-dimension standard deviation (on GRID s1 FAPs the lip and lid
+  dimensions are 2-3 times that, so classes kept splitting to 74-189 classes; the paper found 18-33).
 - Split threshold theta_S = P * s: a class is loose when its largest per-dimension standard deviation exceeds P
-  times the data's typical spread. P in [0.5, 1] thus means "spread more than half to all of the typical spread".
+  times the data's largest spread. P in [0.5, 1] thus means "spread more than half to all of the data's spread".
 - Merge threshold theta_C = C * (mean distance of samples to their class centre, over all samples), recomputed each
   iteration: two centres closer than C class radii do not describe distinct classes.
 - A split moves the two new centres by +/- `split_step` times the largest standard deviation along that one
@@ -155,7 +156,7 @@ def isodata(
         )
 
     offset = data.mean(axis=0)  # (D,)
-    scale = float(np.sqrt(np.mean(data.var(axis=0))))  # s, in the caller's units
+    scale = float(np.max(data.std(axis=0)))  # s, in the caller's units
     scale = scale if scale > 0 else 1.0
     x = (data - offset) / scale  # (N, D), in units of s
 
