@@ -78,3 +78,15 @@ def test_impossible_parameter_is_refused_on_load():
 def test_unknown_preset_names_the_choices():
     with pytest.raises(FeatureError, match="paper"):
         preset_config("fast")
+
+
+@pytest.mark.parametrize(
+    ("block", "key", "value"),
+    [(None, "windowLengthSamples", 156.5), (None, "sampleRateHz", "8040"), ("pitch", "includeVoicing", 1),
+     ("rastaPlp", "rastaNumerator", [0.2, "x"]), ("lpc", "order", True)],
+)  # fmt: skip
+def test_field_of_the_wrong_type_is_refused_with_its_path(block, key, value):
+    data = preset_config("paper").to_dict()
+    (data if block is None else data[block])[key] = value
+    with pytest.raises(FeatureError, match=key):
+        FeatureConfig.from_dict(data)

@@ -185,11 +185,28 @@ def _from_json_value(cls: type, data: dict[str, Any], where: str) -> Any:
         raw = data[field.name]
         if cls is FeatureConfig and field.name in _SUB_CONFIGS:
             values[field.name] = None if raw is None else _from_json_value(_SUB_CONFIGS[field.name], raw, field.name)
-        elif isinstance(raw, list):
-            values[field.name] = tuple(float(item) for item in raw)
         else:
-            values[field.name] = raw
+            values[field.name] = _checked_value(raw, str(field.type), f"{where}.{field.name}")
     return cls(**values)
+
+
+def _checked_value(raw: Any, type_name: str, where: str) -> Any:
+    """`raw` as the field's type ('int', 'float', 'str', 'bool', 'tuple[float, ...]'), or a typed error."""
+
+    def is_number(value: Any) -> bool:
+        return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+    if type_name == "int" and isinstance(raw, int) and not isinstance(raw, bool):
+        return raw
+    if type_name == "float" and is_number(raw):
+        return float(raw)
+    if type_name == "str" and isinstance(raw, str):
+        return raw
+    if type_name == "bool" and isinstance(raw, bool):
+        return raw
+    if type_name.startswith("tuple") and isinstance(raw, list) and all(is_number(item) for item in raw):
+        return tuple(float(item) for item in raw)
+    raise FeatureError("bad_feature_config", f"{where} must be of type {type_name}, got {raw!r}")
 
 
 def validate_config(config: FeatureConfig) -> None:
