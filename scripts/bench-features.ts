@@ -4,7 +4,12 @@
 // directly; the .mjs loads this file through Vite's module runner). Single-threaded; figures are CPU time on one core.
 import { readFileSync } from 'node:fs';
 import os from 'node:os';
-import { StreamingResampler } from '../src/audio/index.ts';
+import {
+  ANTI_ALIASED_RESAMPLER_SPEC,
+  type ResamplerSpec,
+  SCIPY_RESAMPLE_POLY_SPEC,
+  StreamingResampler,
+} from '../src/audio/index.ts';
 import {
   CausalNormalizer,
   computeFeatures,
@@ -19,7 +24,7 @@ const BLOCK_SAMPLES = 128;
 const SIGNAL_SECONDS = 10;
 
 function presetConfig(preset: 'paper' | 'default'): FeatureConfig {
-  const path = new URL(`../tests/fixtures/models/random-${preset}.json`, import.meta.url);
+  const path = new URL(`../tests/fixtures/golden/features-${preset}-speech.json`, import.meta.url);
   return parseFeatureConfig((JSON.parse(readFileSync(path, 'utf8')) as { features: unknown }).features);
 }
 
@@ -83,8 +88,9 @@ function benchFeatures(preset: 'paper' | 'default'): void {
   );
 }
 
-function benchResampler(fromHz: number, toHz: number): void {
-  const resampler = new StreamingResampler(fromHz, toHz);
+function benchResampler(fromHz: number, toHz: number, spec: ResamplerSpec): void {
+  const resampler = new StreamingResampler(fromHz, toHz, spec);
+  const passbandEdge = spec.kind === 'kaiser' ? spec.passbandEdge : 0.75;
   const input = testSignal(fromHz, SIGNAL_SECONDS);
   const output = new Float32Array(resampler.maxOutputLength(BLOCK_SAMPLES));
   const ms = medianMs(5, () => {
@@ -93,14 +99,15 @@ function benchResampler(fromHz: number, toHz: number): void {
       resampler.process(input.subarray(start, start + BLOCK_SAMPLES), output);
     }
   });
-  const { rippleDb, residualDb } = passbandReport(fromHz, toHz, 0.95);
-  const stopband = fromHz > toHz ? `, stopband (≥ ${toHz / 2} Hz) ${stopbandReport(fromHz, toHz).toFixed(1)} dB` : '';
+  const { rippleDb, residualDb } = passbandReport(fromHz, toHz, passbandEdge, spec);
+  const stopband =
+    fromHz > toHz ? `, stopband (≥ ${toHz / 2} Hz) ${stopbandReport(fromHz, toHz, 1, spec).toFixed(1)} dB` : '';
   const { halfTaps, phaseCount, exactPhases } = resampler.filter;
   console.log(
-    `resampler ${fromHz} → ${toHz} Hz: ${(input.length / (ms / 1000) / 1e6).toFixed(2)} M input samples/s ` +
+    `resampler ${spec.kind} ${fromHz} → ${toHz} Hz: ${(input.length / (ms / 1000) / 1e6).toFixed(2)} M input samples/s ` +
       `(${((ms / 1000 / SIGNAL_SECONDS) * 100).toFixed(2)} % of real time), ${2 * halfTaps} taps × ${phaseCount} ` +
       `phases${exactPhases ? '' : ' (interpolated)'}, latency ${(resampler.latencySeconds * 1000).toFixed(2)} ms, ` +
-      `passband ripple ±${rippleDb.toFixed(4)} dB to ${0.95 * (Math.min(fromHz, toHz) / 2)} Hz, ` +
+      `passband ripple ±${rippleDb.toFixed(4)} dB to ${passbandEdge * (Math.min(fromHz, toHz) / 2)} Hz, ` +
       `worst alias/image ${residualDb.toFixed(1)} dB${stopband}`,
   );
 }
@@ -119,6 +126,7 @@ export function main(): void {
     [96000, 8040],
     [8000, 16000],
   ] as const) {
-    benchResampler(fromHz, toHz);
+    benchResampler(fromHz, toHz, ANTI_ALIASED_RESAMPLER_SPEC);
+    benchResampler(fromHz, toHz, SCIPY_RESAMPLE_POLY_SPEC);
   }
 }

@@ -2,15 +2,14 @@ import { kaiserBeta, kaiserOrder, kaiserWindowAt } from './kaiserWindow.ts';
 import { RESAMPLER_ERROR_CODES, ResamplerError } from './resamplerError.ts';
 
 /**
- * The filter spec, as fractions of the Nyquist frequency of the lower of the two rates (the output's when
- * downsampling, the input's when upsampling): flat up to `passbandEdge`, at least `stopbandAttenuationDb` down
- * from `stopbandEdge` on, so nothing at or above the output Nyquist frequency aliases back audibly.
+ * A filter designed to a spec, as fractions of the Nyquist frequency of the lower of the two rates (the
+ * output's when downsampling, the input's when upsampling): flat up to `passbandEdge`, at least
+ * `stopbandAttenuationDb` down from `stopbandEdge` on, so nothing at or above the output Nyquist frequency
+ * aliases back audibly. Kaiser's formulas size the filter.
  */
-export interface ResamplerSpec {
-  /**
-   * Passband edge, fraction of the lower Nyquist frequency (default 0.95: flat to 7600 Hz at 16 kHz, the top of
-   * the `default` preset's mel bands, as the training side's scipy resample_poly is).
-   */
+export interface KaiserResamplerSpec {
+  kind: 'kaiser';
+  /** Passband edge, fraction of the lower Nyquist frequency (default 0.95: flat to 7600 Hz at 16 kHz). */
   passbandEdge: number;
   /** Stopband edge, fraction of the lower Nyquist frequency (default 1.0: alias-free). */
   stopbandEdge: number;
@@ -18,11 +17,36 @@ export interface ResamplerSpec {
   stopbandAttenuationDb: number;
 }
 
-export const DEFAULT_RESAMPLER_SPEC: Readonly<ResamplerSpec> = {
+/**
+ * The filter of scipy.signal.resample_poly with its defaults (what the training package's `resample_to_rate`
+ * uses): ratio up/down reduced, firwin(2·10·max(up, down) + 1, 1/max(up, down), window=('kaiser', 5.0)),
+ * normalised to unit DC gain over all phases. Cut-off at the lower Nyquist frequency itself, so it attenuates
+ * only ≈ 6 dB there and lets some aliasing through just above it: use it to reproduce training features
+ * exactly, not for its response.
+ */
+export interface ScipyResamplePolySpec {
+  kind: 'scipy-resample-poly';
+}
+
+export type ResamplerSpec = KaiserResamplerSpec | ScipyResamplePolySpec;
+
+/** Alias-free: flat (±0.001 dB measured) to 0.95 × the lower Nyquist frequency, ≥ 80 dB down from it on. */
+export const ANTI_ALIASED_RESAMPLER_SPEC: Readonly<KaiserResamplerSpec> = {
+  kind: 'kaiser',
   passbandEdge: 0.95,
   stopbandEdge: 1.0,
   stopbandAttenuationDb: 80,
 };
+
+export const SCIPY_RESAMPLE_POLY_SPEC: Readonly<ScipyResamplePolySpec> = { kind: 'scipy-resample-poly' };
+
+/**
+ * The default is the training package's resampler (`features/resample.py`: scipy resample_poly), reproduced to
+ * the float32 bit: a model then sees at run time the features it was trained on (the anti-aliased spec moves
+ * the paper preset's LPC cepstra by up to 0.8 training std on a 44.1 kHz GRID clip). Pass
+ * `ANTI_ALIASED_RESAMPLER_SPEC` for a clean response where training parity does not matter.
+ */
+export const DEFAULT_RESAMPLER_SPEC: Readonly<ResamplerSpec> = SCIPY_RESAMPLE_POLY_SPEC;
 
 /** Supported rates, Hz: what AudioContexts offer (8–96 kHz) and what models want (8040, 16000). */
 export const MIN_RESAMPLER_RATE_HZ = 8000;
@@ -75,6 +99,7 @@ function checkRate(name: string, rateHz: number): void {
 }
 
 function checkSpec(spec: ResamplerSpec): void {
+  if (spec.kind === 'scipy-resample-poly') return;
   const { passbandEdge, stopbandEdge, stopbandAttenuationDb } = spec;
   if (!(passbandEdge > 0 && passbandEdge < stopbandEdge && stopbandEdge <= 1.5 && stopbandAttenuationDb >= 21)) {
     throw new ResamplerError(
@@ -83,6 +108,35 @@ function checkSpec(spec: ResamplerSpec): void {
         `stopbandAttenuationDb ≥ 21`,
     );
   }
+}
+
+/** The kernel a spec gives: cut-off, window half-width (input samples, may be fractional) and Kaiser beta. */
+interface KernelShape {
+  cutoffHz: number;
+  halfWidth: number;
+  beta: number;
+  /** 'row': every phase sums to 1; 'all phases': the whole filter sums to the phase count (scipy's firwin). */
+  dcNormalization: 'row' | 'all phases';
+}
+
+function kernelShape(fromHz: number, toHz: number, spec: ResamplerSpec, up: number, down: number): KernelShape {
+  const lowerNyquistHz = Math.min(fromHz, toHz) / 2;
+  if (spec.kind === 'scipy-resample-poly') {
+    // half_len = 10·max(up, down) taps at the upsampled rate = 10·max(up, down)/up input samples.
+    return {
+      cutoffHz: lowerNyquistHz,
+      halfWidth: (10 * Math.max(up, down)) / up,
+      beta: 5,
+      dcNormalization: 'all phases',
+    };
+  }
+  const transitionCyclesPerInputSample = ((spec.stopbandEdge - spec.passbandEdge) * lowerNyquistHz) / fromHz;
+  return {
+    cutoffHz: ((spec.passbandEdge + spec.stopbandEdge) / 2) * lowerNyquistHz,
+    halfWidth: Math.max(1, Math.ceil(kaiserOrder(spec.stopbandAttenuationDb, transitionCyclesPerInputSample) / 2)),
+    beta: kaiserBeta(spec.stopbandAttenuationDb),
+    dcNormalization: 'row',
+  };
 }
 
 /** sin(πx)/(πx), 1 at 0. */
@@ -104,11 +158,9 @@ export function designResamplerFilter(
   const inputStep = fromHz / divisor;
   const phaseDenominator = toHz / divisor;
 
-  const lowerNyquistHz = Math.min(fromHz, toHz) / 2;
-  const cutoffHz = ((spec.passbandEdge + spec.stopbandEdge) / 2) * lowerNyquistHz;
-  const transitionCyclesPerInputSample = ((spec.stopbandEdge - spec.passbandEdge) * lowerNyquistHz) / fromHz;
-  const halfTaps = Math.max(1, Math.ceil(kaiserOrder(spec.stopbandAttenuationDb, transitionCyclesPerInputSample) / 2));
-  const beta = kaiserBeta(spec.stopbandAttenuationDb);
+  const shape = kernelShape(fromHz, toHz, spec, phaseDenominator, inputStep);
+  const { cutoffHz, halfWidth, beta } = shape;
+  const halfTaps = Math.ceil(halfWidth);
   // Cut-off in cycles per input sample, doubled: the kernel is 2fc · sinc(2fc · τ).
   const twiceCutoff = (2 * cutoffHz) / fromHz;
 
@@ -120,16 +172,25 @@ export function designResamplerFilter(
   const coefficients = new Float64Array(phaseCount * taps);
   for (let p = 0; p < phaseCount; p++) {
     const fraction = p / rows;
-    let rowSum = 0;
     for (let m = 0; m < taps; m++) {
       // Distance from the output instant to input sample floor(t) − halfTaps + 1 + m, in input samples.
       const offset = fraction + halfTaps - 1 - m;
-      const value = twiceCutoff * normalizedSinc(twiceCutoff * offset) * kaiserWindowAt(offset / halfTaps, beta);
-      coefficients[p * taps + m] = value;
-      rowSum += value;
+      coefficients[p * taps + m] =
+        twiceCutoff * normalizedSinc(twiceCutoff * offset) * kaiserWindowAt(offset / halfWidth, beta);
     }
-    const row = coefficients.subarray(p * taps, (p + 1) * taps);
-    row.forEach((value, m) => (row[m] = value / rowSum));
+  }
+  if (shape.dcNormalization === 'all phases' && exactPhases) {
+    // Each of the `rows` phases then sums to 1 on average, as scipy's firwin(scale=True)·up does.
+    let total = 0;
+    for (const value of coefficients) total += value;
+    for (let i = 0; i < coefficients.length; i++) coefficients[i] = ((coefficients[i] ?? 0) * rows) / total;
+  } else {
+    for (let p = 0; p < phaseCount; p++) {
+      const row = coefficients.subarray(p * taps, (p + 1) * taps);
+      let rowSum = 0;
+      for (const value of row) rowSum += value;
+      row.forEach((value, m) => (row[m] = value / rowSum));
+    }
   }
   return { fromHz, toHz, inputStep, phaseDenominator, halfTaps, phaseCount, exactPhases, coefficients, cutoffHz };
 }

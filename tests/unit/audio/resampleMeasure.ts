@@ -1,6 +1,6 @@
 // Measurements of a resampler's frequency response by sine fitting, shared by the tests and
 // scripts/bench-features.ts.
-import { resample } from '../../../src/audio/index.ts';
+import { resample, type ResamplerSpec } from '../../../src/audio/index.ts';
 
 /** A sine of `frequencyHz` at `rateHz`, `lengthSeconds` long, amplitude `amplitude`; [samples]. */
 export function sine(frequencyHz: number, rateHz: number, lengthSeconds: number, amplitude = 0.5): Float32Array {
@@ -21,9 +21,15 @@ export interface SineResponse {
  * Resample a sine and fit a sine of the same frequency to the output by least squares, away from the edges
  * (`marginSeconds` each side, where the zero padding before and after the signal shows).
  */
-export function sineResponse(frequencyHz: number, fromHz: number, toHz: number, marginSeconds = 0.05): SineResponse {
+export function sineResponse(
+  frequencyHz: number,
+  fromHz: number,
+  toHz: number,
+  spec: ResamplerSpec,
+  marginSeconds = 0.05,
+): SineResponse {
   const amplitude = 0.5;
-  const output = resample(sine(frequencyHz, fromHz, 0.4, amplitude), fromHz, toHz);
+  const output = resample(sine(frequencyHz, fromHz, 0.4, amplitude), fromHz, toHz, spec);
   const first = Math.ceil(marginSeconds * toHz);
   const last = output.length - first;
   const inOutputBand = frequencyHz < toHz / 2;
@@ -65,28 +71,32 @@ export function frequencyGrid(fromHz: number, toHz: number, count: number): numb
   return Array.from({ length: count }, (_, i) => fromHz + ((toHz - fromHz) * i) / (count - 1));
 }
 
-/** Worst passband deviation (dB, absolute) and worst alias/image residual (dB) over the passband. */
+/** Worst passband deviation (dB, absolute) and worst alias/image residual (dB) up to `passbandEdge` × lower Nyquist. */
 export function passbandReport(
   fromHz: number,
   toHz: number,
-  passbandEdge = 0.9,
+  passbandEdge: number,
+  spec: ResamplerSpec,
 ): { rippleDb: number; residualDb: number } {
   const lowerNyquistHz = Math.min(fromHz, toHz) / 2;
   let rippleDb = 0;
   let residualDb = -Infinity;
   for (const frequencyHz of frequencyGrid(20, passbandEdge * lowerNyquistHz, 16)) {
-    const response = sineResponse(frequencyHz, fromHz, toHz);
+    const response = sineResponse(frequencyHz, fromHz, toHz, spec);
     rippleDb = Math.max(rippleDb, Math.abs(response.gainDb));
     residualDb = Math.max(residualDb, response.residualDb);
   }
   return { rippleDb, residualDb };
 }
 
-/** Worst output level (dB re input) of a sine between the output Nyquist frequency and the input's. */
-export function stopbandReport(fromHz: number, toHz: number): number {
+/**
+ * Worst output level (dB re input) of a sine between `stopbandStart` × the output Nyquist frequency and the
+ * input Nyquist frequency (downsampling): what aliases into the output.
+ */
+export function stopbandReport(fromHz: number, toHz: number, stopbandStart: number, spec: ResamplerSpec): number {
   let worstDb = -Infinity;
-  for (const frequencyHz of frequencyGrid(toHz / 2, 0.99 * (fromHz / 2), 16)) {
-    worstDb = Math.max(worstDb, sineResponse(frequencyHz, fromHz, toHz).residualDb);
+  for (const frequencyHz of frequencyGrid(stopbandStart * (toHz / 2), 0.99 * (fromHz / 2), 16)) {
+    worstDb = Math.max(worstDb, sineResponse(frequencyHz, fromHz, toHz, spec).residualDb);
   }
   return worstDb;
 }

@@ -76,3 +76,35 @@ export function readFeatureGoldens(): FeatureGolden[] {
       };
     });
 }
+
+/** A 16-bit PCM mono WAV fixture as float samples (value / 32768, as the Python side reads it) and its rate. */
+export function readWavFixture(relative: string): { samples: Float32Array; sampleRateHz: number } {
+  const bytes = readFileSync(`${FIXTURES}${relative}`);
+  let sampleRateHz = 0;
+  for (let offset = 12; offset + 8 <= bytes.length;) {
+    const id = bytes.toString('ascii', offset, offset + 4);
+    const size = bytes.readUInt32LE(offset + 4);
+    if (id === 'fmt ') {
+      if (
+        bytes.readUInt16LE(offset + 8) !== 1 ||
+        bytes.readUInt16LE(offset + 10) !== 1 ||
+        bytes.readUInt16LE(offset + 22) !== 16
+      ) {
+        throw new Error(`${relative}: expected mono 16-bit PCM`);
+      }
+      sampleRateHz = bytes.readUInt32LE(offset + 12);
+    }
+    if (id === 'data') {
+      const samples = Float32Array.from({ length: size / 2 }, (_, i) => bytes.readInt16LE(offset + 8 + 2 * i) / 32768);
+      return { samples, sampleRateHz };
+    }
+    offset += 8 + size + (size % 2);
+  }
+  throw new Error(`${relative}: no data chunk`);
+}
+
+/** The `features` object of `preset`'s speech golden: the preset as the Python package defines it now. */
+export function readGoldenFeatures(preset: 'paper' | 'default'): unknown {
+  const path = `${FIXTURES}golden/features-${preset}-speech.json`;
+  return (JSON.parse(readFileSync(path, 'utf8')) as { features: unknown }).features;
+}

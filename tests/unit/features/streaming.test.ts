@@ -9,7 +9,7 @@ import {
   parseFeatureConfig,
   StreamingFeatureExtractor,
 } from '../../../src/features/index.ts';
-import { readSidecarFeatures } from './goldenFiles.ts';
+import { readGoldenFeatures } from './goldenFiles.ts';
 import { randomChunkSizes, whiteNoise } from './testSignals.ts';
 
 /** A vowel-like test signal: a 140 Hz pulse train through two resonances, noise bursts, a pause. [samples] */
@@ -51,7 +51,7 @@ function expectSameFrames(actual: FeatureFrames, expected: FeatureFrames, tolera
 }
 
 describe.each(['paper', 'default'] as const)('StreamingFeatureExtractor, %s preset', (preset) => {
-  const config = parseFeatureConfig(readSidecarFeatures(preset));
+  const config = parseFeatureConfig(readGoldenFeatures(preset));
   const signal = speechLike(config.sampleRateHz, 1.3);
   const batch = computeFeatures(signal, config);
 
@@ -105,7 +105,7 @@ describe.each(['paper', 'default'] as const)('StreamingFeatureExtractor, %s pres
 });
 
 describe('CausalNormalizer', () => {
-  const config = parseFeatureConfig(readSidecarFeatures('default'));
+  const config = parseFeatureConfig(readGoldenFeatures('default'));
   const raw = computeFeatures(speechLike(config.sampleRateHz, 1.0), config);
   const priorMean = Array.from({ length: raw.dimension }, (_, d) => d - 10);
   const priorStd = Array.from({ length: raw.dimension }, (_, d) => 1 + d / 10);
@@ -148,7 +148,7 @@ describe('CausalNormalizer', () => {
 
 describe('globalNormalize', () => {
   it('computes (x − mean) / max(std, stdFloor)', () => {
-    const config = parseFeatureConfig(readSidecarFeatures('paper'));
+    const config = parseFeatureConfig(readGoldenFeatures('paper'));
     const out = globalNormalize({ frames: 1, dimension: 2, data: Float32Array.of(3, 5) }, config, [1, 5], [2, 0]);
     expect([...out.data]).toEqual([1, 0]);
   });

@@ -6,10 +6,10 @@ import {
   yinNormalizedDifference,
   yinPick,
 } from '../../../src/features/index.ts';
-import { readSidecarFeatures } from './goldenFiles.ts';
+import { readGoldenFeatures } from './goldenFiles.ts';
 import { whiteNoise } from './testSignals.ts';
 
-const config = parseFeatureConfig(readSidecarFeatures('default'));
+const config = parseFeatureConfig(readGoldenFeatures('default'));
 const fs = config.sampleRateHz;
 
 function estimate(signal: (n: number) => number) {
