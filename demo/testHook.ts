@@ -7,7 +7,7 @@ export type DemoStatus = 'loading' | 'ready' | 'error';
 export type DemoSource = 'none' | 'microphone' | 'file' | 'sample';
 
 export interface DemoHistorySample {
-  /** Seconds, performance.now() / 1000. */
+  /** Seconds: performance.now() / 1000 for render frames, the AudioContext clock for model frames. */
   time: number;
   /** The composed face's main quantities at that render frame (see mainFaps.ts for units). */
   main: MainFapValues;
@@ -27,8 +27,15 @@ export interface SpeechfaceDemoHook {
   modelFrames: number;
   /** The runtime's FAP frame at the last render: time in seconds, values indexed by FAP number (FAP units). */
   lastFrame: { time: number; values: number[] } | null;
-  /** The last ~20 s of render frames, oldest first. */
+  /** The last ~20 s of render frames, oldest first: what the face showed. */
   history: DemoHistorySample[];
+  /**
+   * The last ~20 s of model frames (the runtime's 'frame' events, every one, however slow the rendering), oldest
+   * first; `time` in seconds on the AudioContext clock, `main` from the model's FAPs alone (no expression or idle).
+   */
+  modelHistory: DemoHistorySample[];
+  /** The runtime's speechstart / speechend events of the last ~20 s, AudioContext clock, in time order. */
+  speechEvents: { kind: 'speechstart' | 'speechend'; time: number }[];
   /** The mouth's bounding box on the page, CSS pixels, from the projected lip feature points; null when unknown. */
   mouthBox: { x: number; y: number; width: number; height: number } | null;
 }
@@ -51,13 +58,35 @@ export function createTestHook(): SpeechfaceDemoHook {
     modelFrames: 0,
     lastFrame: null,
     history: [],
+    modelHistory: [],
+    speechEvents: [],
     mouthBox: null,
   };
   window.__speechfaceDemo = hook;
   return hook;
 }
 
-export function recordHistory(hook: SpeechfaceDemoHook, sample: DemoHistorySample): void {
-  hook.history.push(sample);
-  while (hook.history.length > 0 && sample.time - hook.history[0]!.time > HISTORY_SECONDS) hook.history.shift();
+/** Appends `sample` to `history` and drops what is older than 20 s. */
+export function recordHistory(history: DemoHistorySample[], sample: DemoHistorySample): void {
+  history.push(sample);
+  while (history.length > 0 && sample.time - history[0]!.time > HISTORY_SECONDS) history.shift();
+}
+
+export function recordSpeechEvent(hook: SpeechfaceDemoHook, event: SpeechfaceDemoHook['speechEvents'][number]): void {
+  hook.speechEvents.push(event);
+  while (hook.speechEvents.length > 0 && event.time - hook.speechEvents[0]!.time > HISTORY_SECONDS)
+    hook.speechEvents.shift();
+}
+
+/**
+ * Whether the runtime had said "speech" at `time` (AudioContext clock): the last event at or before it was a
+ * speechstart. Events arrive during `update`, possibly after frames of the same instant, hence by time, not order.
+ */
+export function speakingAt(hook: SpeechfaceDemoHook, time: number): boolean {
+  let speaking = false;
+  for (const event of hook.speechEvents) {
+    if (event.time > time) break;
+    speaking = event.kind === 'speechstart';
+  }
+  return speaking;
 }

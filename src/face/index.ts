@@ -4,3 +4,4 @@ export { DEFAULT_FACE_COLOURS, type FaceColours } from './faceMaterials.ts';
 export { measureFapu0, type Fapu0 } from './fapu.ts';
 export { jawAngleForChinDrop, type FaceRig } from './faceRig.ts';
 export type { FapMorphTarget, TargetPolarity } from './fapFields.ts';
+export { FDP_LANDMARK } from './canonicalFaceData.ts';
