@@ -2,8 +2,8 @@
 
 Gross pitch error (GPE): the share of frames voiced by both trackers where |F0 − F0_ref| / F0_ref > 20 %.
 Reference F0 is Praat's autocorrelation pitch (`Sound.to_pitch`, 5 ms step) and WORLD's Harvest, both asked for
-the preset's F0 range, read at our frame centres (a frame counts as reference-voiced when both neighbouring
-reference samples are voiced).
+the preset's F0 range, read at the centre of the span our F0 describes (half a period before the frame centre,
+see pitch.py; a frame counts as reference-voiced when both neighbouring reference samples are voiced).
 """
 
 import importlib.metadata
@@ -63,8 +63,9 @@ def reference_at(times_s, reference_times_s, reference_f0_hz):
     return f0, voiced
 
 
-def compare_with_references(speech_16k, config):
-    """{reference: (gross error rate, voicing agreement, frames voiced by both)} for one clip at 16 kHz."""
+def compare_with_references(speech_16k, config, *, with_cents=False):
+    """{reference: (gross errors, voicing agreements, frames voiced by both, frames)} for one clip at 16 kHz;
+    with_cents: also {reference: |F0 difference| in cents on the frames voiced by both}."""
     samples = resample_to_rate(speech_16k, 16000.0, config.sampleRateHz)
     ours, centres_s = track(samples, config)
     pitch = parselmouth.Sound(speech_16k, 16000.0).to_pitch(
@@ -74,16 +75,18 @@ def compare_with_references(speech_16k, config):
     harvest_f0, harvest_times = pyworld.harvest(
         speech_16k, 16000, f0_floor=config.pitch.minHz, f0_ceil=config.pitch.maxHz, frame_period=5.0
     )
-    results = {}
+    results, cents = {}, {}
     for name, (times, f0) in {
         "praat": (pitch.xs(), pitch.selected_array["frequency"]),
         "harvest": (harvest_times, harvest_f0),
     }.items():
-        reference_f0, reference_voiced = reference_at(centres_s, times, f0)
+        # our F0 describes samples [start − τ*, end): its centre is half a period before the frame centre
+        reference_f0, reference_voiced = reference_at(centres_s - 0.5 / ours.f0_hz, times, f0)
         both = ours.voiced & reference_voiced
         gross = np.abs(ours.f0_hz[both] / reference_f0[both] - 1.0) > 0.2
         results[name] = (gross.sum(), (ours.voiced == reference_voiced).sum(), both.sum(), len(centres_s))
-    return results
+        cents[name] = 1200.0 * np.abs(np.log2(ours.f0_hz[both] / reference_f0[both]))
+    return results if not with_cents else (results, cents)
 
 
 @pytest.mark.parametrize("preset", ["paper", "default"])
@@ -128,7 +131,8 @@ def test_white_noise_is_almost_never_voiced(preset):
 @pytest.mark.parametrize("preset", ["paper", "default"])
 def test_f0_on_the_fixture_speech_clip_agrees_with_praat_and_world(preset):
     speech, _ = load_speech_clip()
-    results = compare_with_references(speech, preset_config(preset))
+    results, cents = compare_with_references(speech, preset_config(preset), with_cents=True)
+    assert np.median(cents["praat"]) < 15.0  # cents
     for name, (gross, _agree, both, _frames) in results.items():
         assert both > 50, name
         assert gross / both < 0.03, f"{name}: gross error rate {gross / both:.3f}"
@@ -155,11 +159,17 @@ def test_f0_on_grid_test_split_clips_agrees_with_praat_and_world(preset):
     rows = [line.split("\t") for line in (GRID_DIR / "split.tsv").read_text().splitlines()[1:]]
     names = [name for name, split in rows if split == "test"][:10]  # 10 clips keep this under a minute
     totals = {"praat": np.zeros(4), "harvest": np.zeros(4)}
+    cents = {"praat": [], "harvest": []}
     for name in names:
-        for reference, figures in compare_with_references(load_grid_audio(name), preset_config(preset)).items():
+        results, clip_cents = compare_with_references(load_grid_audio(name), preset_config(preset), with_cents=True)
+        for reference, figures in results.items():
             totals[reference] += figures
+            cents[reference].append(clip_cents[reference])
     for reference, (gross, agree, both, frames) in totals.items():
-        print(f"{preset} vs {reference}: GPE {gross / both:.4f} on {both:.0f} frames, agreement {agree / frames:.3f}")
+        median_cents = float(np.median(np.concatenate(cents[reference])))
+        print(f"{preset} vs {reference}: GPE {gross / both:.4f} on {both:.0f} frames, agreement {agree / frames:.3f},")
+        print(f"  median |ΔF0| {median_cents:.1f} cents")
         assert gross / both < 0.03
+        assert median_cents < 20.0
     gross, agree, both, frames = totals["praat"]
     assert agree / frames > 0.9

@@ -10,7 +10,9 @@ For frame t with samples x[s .. s+W−1] (s = t·hop, W = window), lags τ = 0..
   4. parabola:    δ = ½·(d'(τ*−1) − d'(τ*+1)) / (d'(τ*−1) − 2d'(τ*) + d'(τ*+1)) when that denominator > 0, else 0;
                   δ clipped to [−½, ½];  F0 = fs / (τ* + δ) Hz
   5. voicing:     voiced ⇔ d'(τ*) < threshold and frame energy ≥ minEnergyDb;  periodicity = clip(1 − d'(τ*), 0, 1)
-The raw samples are used (no window, no pre-emphasis); d is invariant to a DC offset.
+The raw samples are used (no window, no pre-emphasis); d is invariant to a DC offset. Because the lags look
+back, the F0 of frame t describes samples [s − τ*, s + W): its centre lies half a period (τ*/2, about 4 ms at
+125 Hz) before the frame centre, a fixed, causal offset that the network's context absorbs.
 """
 
 from __future__ import annotations
