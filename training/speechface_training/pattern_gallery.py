@@ -81,8 +81,13 @@ def draw_gallery(
     *,
     title: str,
     columns: int = 6,
+    exaggeration: float = 2.0,
 ) -> None:
-    """Write a PNG grid of the patterns (P, F) drawn as faces, each titled with its index and frame count."""
+    """Write a PNG grid of the patterns (P, F) drawn as faces, each titled with its index and frame count.
+
+    Displacements are multiplied by `exaggeration` (say so in `title`): speech moves the lips by millimetres,
+    which at true scale hardly shows on a whole face.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
@@ -98,7 +103,7 @@ def draw_gallery(
             continue
         for line in neutral_lines.values():
             axis.plot(line[:, 0], line[:, 1], color="0.85", linewidth=0.8)
-        for name, line in contour_points(displaced_face(fap_ids, centroids[index])).items():
+        for name, line in contour_points(displaced_face(fap_ids, exaggeration * centroids[index])).items():
             colour = "tab:red" if "lips" in name else "black"
             axis.plot(line[:, 0], line[:, 1], color=colour, linewidth=1.2)
         axis.set_aspect("equal")

@@ -144,7 +144,7 @@ def _run(args: argparse.Namespace) -> int:
         fap_ids,
         centroids,
         book["counts"],
-        title=f"{len(centroids)} FAP patterns of {data['name']} (ISODATA; red: lips, grey: neutral face)",
+        title=f"{len(centroids)} FAP patterns of {data['name']} (ISODATA; displacements x2; red: lips, grey: neutral)",
     )
     print(f"cluster: {len(runs)} ISODATA runs in {elapsed_s:.1f} s; chose {len(centroids)} patterns")
     for row in rows:
