@@ -8,7 +8,10 @@ Definitions (the paper leaves them open; these are the ones every figure in the 
   only when both video frames around it are valid. Baselines use the rate of the first model given (the video
   rate without a model), so that they share its frames.
 - Table 2: equation (1) (`metrics.error_square`) pooled over all scored frames of the split, on the evaluation
-  FAPs: the FAPs every model predicts and the data tracks (`--faps` to choose), so that rows compare alike.
+  FAPs: the FAPs every model predicts and the data tracks, so that rows compare alike, less the rotation FAPs in
+  1e-5 rad (eyeballs 23-26, head 48-50): one FAP unit of head pitch is not one FAP unit of lip motion, and a few
+  degrees of head motion (thousands of units) would outweigh every lip FAP. `--faps` chooses others. Rotations
+  still get their per-FAP RMSE.
 - Per-FAP RMSE, in FAP units, for each FAP a predictor outputs and the data tracks.
 - Mouth opening = -(FAP 4 + FAP 5) (the inner lips' midpoints apart: 4 lowers the upper lip, 5 raises the lower
   one), or -(FAP 51 + FAP 52) with outer lips only; mouth width = FAP 53 + FAP 54 (outer corners stretched
@@ -327,13 +330,16 @@ def _columns_of(
 
 
 def evaluation_faps(models: Sequence[Predictor], truth_faps: Sequence[int], requested: Sequence[int] | None) -> list:
-    """The FAPs Table 2 is computed on: `requested`, or those every model predicts and the data tracks."""
+    """The FAPs of Table 2: `requested`, or the translation FAPs every model predicts and the data tracks."""
     if requested:
         absent = [fap for fap in requested if fap not in truth_faps]
         if absent:
             raise EvaluationError(f"FAPs {absent} are not tracked in the prepared data ({list(truth_faps)})")
         return [int(fap) for fap in requested]
-    faps = [int(fap) for fap in truth_faps]
+    from speechface_training.cluster import rotation_fap_ids
+
+    rotations = rotation_fap_ids()
+    faps = [int(fap) for fap in truth_faps if int(fap) not in rotations]
     for model in models:
         faps = [fap for fap in faps if fap in model.fap_ids]
     if not faps:

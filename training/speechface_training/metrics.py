@@ -55,14 +55,19 @@ def rmse_per_column(truth: np.ndarray, estimate: np.ndarray) -> np.ndarray:
     return np.sqrt(np.mean((truth - estimate) ** 2, axis=0))
 
 
+def _is_constant(track: np.ndarray) -> bool:
+    """True when a (frames,) track varies by no more than float rounding of its values."""
+    return bool(np.ptp(track) <= 1e-9 * (1.0 + float(np.max(np.abs(track)))))
+
+
 def pearson_r(a: np.ndarray, b: np.ndarray) -> float | None:
     """Pearson correlation of two (frames,) tracks; None when either is constant (r is undefined then)."""
     a, b = _check_pair(a, b)
+    if _is_constant(a) or _is_constant(b):
+        return None
     a = a - a.mean()
     b = b - b.mean()
     denominator = float(np.sqrt(np.sum(a * a) * np.sum(b * b)))
-    if denominator <= 1e-12 * max(1.0, float(np.sum(np.abs(a)) + np.sum(np.abs(b)))):
-        return None
     return float(np.clip(np.sum(a * b) / denominator, -1.0, 1.0))
 
 
@@ -88,6 +93,8 @@ def lagged_correlation(
             r, f = reference[: frames - lag], follower[lag:]
         else:
             r, f = reference[-lag:], follower[: frames + lag]
+        if _is_constant(r) or _is_constant(f):
+            continue  # no correlation is defined at this lag
         r = r - r.mean()
         f = f - f.mean()
         covariances[index] = float(np.sum(r * f))

@@ -114,6 +114,9 @@ def test_baselines_beat_what_they_should_and_nothing_they_should_not(clips):
     # ...and nothing beats the truth; a constant face has no correlation.
     assert scores["oracle"]["error_square"] < scores["energy jaw"]["error_square"]
     assert scores["mean face"]["mouth_opening_r"]["clips"] == 0
+    contiguous = [replace(clip, faps=np.nan_to_num(clip.faps), valid=np.ones_like(clip.valid)) for clip in clips]
+    mean_offset = evaluate_predictor(mean_face, contiguous, eval_faps=eval_faps, pattern_book=None)
+    assert mean_offset["splits"]["test"]["offset_ms"] is None  # a constant face has no lag
 
 
 def test_the_energy_jaw_gains_nothing_when_the_audio_is_unrelated_to_the_face(clips):
@@ -128,7 +131,8 @@ def test_the_energy_jaw_gains_nothing_when_the_audio_is_unrelated_to_the_face(cl
 
 def test_evaluation_faps_are_those_every_model_predicts_and_the_data_tracks():
     models = [Oracle(fap_ids=(3, 4, 5, 48)), Oracle(fap_ids=(4, 5, 48, 51))]
-    assert evaluation_faps(models, [3, 4, 5, 48, 51], None) == [4, 5, 48]
+    assert evaluation_faps(models, [3, 4, 5, 48, 51], None) == [4, 5]  # 48, a rotation, is left out
+    assert evaluation_faps(models, [3, 4, 5, 48, 51], [4, 48]) == [4, 48]
     with pytest.raises(EvaluationError, match="not tracked"):
         evaluation_faps(models, [3, 4], [19])
 
@@ -147,7 +151,7 @@ def test_the_evaluate_command_scores_baselines_and_models_and_writes_the_report(
     report = json.loads((out / "evaluation.json").read_text())
     assert [p["name"] for p in report["predictors"]][:2] == ["mean face", "energy jaw"]
     assert len(report["predictors"]) == 4
-    assert report["evalFaps"] == [3, 4, 5, 31, 48]
+    assert report["evalFaps"] == [3, 4, 5, 31]
     for predictor in report["predictors"]:
         assert set(predictor["splits"]) == {"train", "test"}
         assert np.isfinite(predictor["splits"]["test"]["error_square"])

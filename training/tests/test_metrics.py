@@ -60,6 +60,10 @@ def test_the_offset_of_a_track_delayed_by_two_frames_is_plus_two_frames():
 def test_the_offset_of_a_constant_track_is_undefined():
     lags, covariances, normalisers = lagged_correlation(np.ones(20), np.arange(20.0), max_lag_frames=3)
     assert best_lag(lags, covariances, normalisers) is None
+    # A constant that float rounding makes "almost" constant (a tiled mean) is constant too.
+    almost = np.full(20, np.mean([0.1, 0.2, 0.7]) * 1e3)
+    assert best_lag(*lagged_correlation(almost, np.arange(20.0), max_lag_frames=3)) is None
+    assert pearson_r(np.arange(20.0), almost) is None
 
 
 def test_nearest_pattern_picks_the_closest_centroid():
