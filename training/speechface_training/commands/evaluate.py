@@ -24,6 +24,9 @@ def _add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--splits", nargs="+", default=["train", "test"], help="splits to score (default: train test)")
     parser.add_argument("--max-clips", type=int, default=None, help="score at most this many clips per split")
     parser.add_argument("--workers", type=int, default=1, help="prepare workers, when preparing")
+    parser.add_argument(
+        "--split-file", type=Path, default=None, help="when preparing: a TSV of clip and split (default: split.tsv)"
+    )
     parser.add_argument("--name", default=None, help="data name in the report title")
     parser.add_argument("--stem", default="evaluation", help="report file names: STEM.md, STEM.json")
 
@@ -49,7 +52,7 @@ def _run(args: argparse.Namespace) -> int:
             from speechface_training.prepare import prepare_folder
 
             args.prepared = args.out / "prepared"
-            prepare_folder(args.videos, args.prepared, workers=args.workers)
+            prepare_folder(args.videos, args.prepared, workers=args.workers, split_file=args.split_file)
         manifest = read_manifest(args.prepared)
         models = [ModelPredictor(path) for path in args.model]
         truth_faps = [int(fap) for fap in manifest["fap_ids"]]
