@@ -117,3 +117,23 @@ def test_rasta_plp_cepstra_forget_a_fixed_channel_gain_and_colouring():
     gap = np.abs(clean_cepstra[speech_frames] - coloured_cepstra[speech_frames]).mean()
     spread = np.abs(clean_cepstra[speech_frames] - clean_cepstra[speech_frames].mean(axis=0)).mean()
     assert gap < 0.25 * spread
+
+
+def test_plp_all_pole_model_fits_the_compressed_auditory_spectrum_it_was_fitted_to():
+    # Steps 7–8 together: the order-12 model spectrum g/|A(e^{iω})|² at the band points ω_m = π·m/(M−1)
+    # follows the auditory spectrum C (a wrong cosine transform or band spacing would not).
+    from speechface_training.features.lpc import levinson_durbin
+    from speechface_training.features.rasta_plp import auditory_spectrum
+
+    config = preset_config("default")
+    speech = golden_signal("speech", 16000.0).astype(np.float64)
+    window = hamming_window(400)
+    power = power_spectrum(frame_signal(speech, 400, 160) * window, 512, window)
+    compressed, _ = auditory_spectrum(power, config.rastaPlp, fft_size=512, sample_rate_hz=16000.0, state=None)
+    r = bands_to_autocorrelation(compressed, 12)
+    a, gain = levinson_durbin(r, 12)
+    omegas = np.pi * np.arange(21) / 20  # (M,)
+    response = np.exp(-1j * omegas[:, None] * np.arange(13)[None, :]) @ a.T  # (M, frames): A(e^{iω})
+    model = gain[None, :] / np.abs(response) ** 2  # (M, frames)
+    log_error = np.abs(np.log(model / compressed.T))[1:-1]  # inner bands (edges are copies)
+    assert np.median(log_error) < 0.04  # natural log, ±4 %: measured 0.028; bands spaced π/M instead give 0.059
