@@ -102,11 +102,14 @@ def _class_statistics(
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Counts (K,), means (K, D) and per-dimension standard deviations (K, D) of each class."""
     counts = np.bincount(labels, minlength=classes).astype(np.int64)  # (K,)
-    membership = np.zeros((classes, samples.shape[0]))  # (K, N) one-hot
-    membership[labels, np.arange(samples.shape[0])] = 1.0
+    dims = samples.shape[1]
+    # One bincount over (label, dimension) cells: flat index label * D + d.
+    cells = (labels[:, None] * dims + np.arange(dims)[None, :]).ravel()  # (N * D,)
+    sums = np.bincount(cells, weights=samples.ravel(), minlength=classes * dims).reshape(classes, dims)
+    squares = np.bincount(cells, weights=(samples * samples).ravel(), minlength=classes * dims).reshape(classes, dims)
     safe = np.maximum(counts, 1)[:, None].astype(np.float64)
-    means = membership @ samples / safe  # (K, D)
-    variances = np.maximum(membership @ (samples * samples) / safe - means * means, 0.0)
+    means = sums / safe  # (K, D)
+    variances = np.maximum(squares / safe - means * means, 0.0)
     return counts, means, np.sqrt(variances)
 
 
