@@ -18,10 +18,10 @@ import parselmouth
 import pytest
 
 from speechface_training.features import preset_config, resample_to_rate
-from speechface_training.features.config import max_yin_lag, min_yin_lag, pitch_history_samples
 from speechface_training.features.energy import log_energy_db
-from speechface_training.features.framing import frame_signal, frames_with_history
-from speechface_training.features.pitch import f0_feature, yin_track
+from speechface_training.features.extractor import track_pitch
+from speechface_training.features.framing import frame_signal
+from speechface_training.features.pitch import f0_feature
 from speechface_training.golden import load_speech_clip
 
 GRID_DIR = Path(__file__).resolve().parents[2].parent / "shared" / "data" / "grid-s1"
@@ -43,16 +43,7 @@ def import_pyworld():
 def track(samples, config):
     window, hop = config.windowLengthSamples, config.hopLengthSamples
     energy_db = log_energy_db(frame_signal(samples, window, hop), floor_db=config.energy.floorDb)
-    history = frames_with_history(samples, window, hop, pitch_history_samples(config))
-    result = yin_track(
-        history,
-        energy_db,
-        config.pitch,
-        sample_rate_hz=config.sampleRateHz,
-        window_length=window,
-        min_lag=min_yin_lag(config),
-        max_lag=max_yin_lag(config),
-    )
+    result = track_pitch(samples, energy_db, config)
     centres_s = (np.arange(energy_db.shape[0]) * hop + window / 2) / config.sampleRateHz
     return result, centres_s
 

@@ -26,7 +26,7 @@ from speechface_training.features.errors import FeatureError
 from speechface_training.features.framing import frame_signal, frames_with_history, hamming_window, pre_emphasize
 from speechface_training.features.lpc import lpc_cepstra
 from speechface_training.features.mel import log_mel_db
-from speechface_training.features.pitch import f0_feature, yin_track
+from speechface_training.features.pitch import PitchTrack, f0_feature, yin_track
 from speechface_training.features.rasta_plp import rasta_plp_cepstra
 from speechface_training.features.resample import resample_to_rate
 from speechface_training.features.spectrum import power_spectrum
@@ -75,6 +75,20 @@ def extract_features(samples: np.ndarray, sample_rate_hz: float, config: Feature
     return extract_features_at_rate(array, config)
 
 
+def track_pitch(samples: np.ndarray, energy_db: np.ndarray, config: FeatureConfig) -> PitchTrack:
+    """YIN over every frame of samples (N,) at the preset rate, given their energy (frames,) dBFS → `PitchTrack`."""
+    window_length, hop = config.windowLengthSamples, config.hopLengthSamples
+    return yin_track(
+        frames_with_history(samples, window_length, hop, pitch_history_samples(config)),
+        energy_db,
+        config.pitch,
+        sample_rate_hz=config.sampleRateHz,
+        window_length=window_length,
+        min_lag=min_yin_lag(config),
+        max_lag=max_yin_lag(config),
+    )
+
+
 def extract_features_at_rate(samples: np.ndarray, config: FeatureConfig) -> np.ndarray:
     """`extract_features` for samples already at `config.sampleRateHz`: (N,) → (frames, featureDimension)."""
     x = np.asarray(samples, dtype=np.float64)
@@ -101,16 +115,7 @@ def extract_features_at_rate(samples: np.ndarray, config: FeatureConfig) -> np.n
             power, config.rastaPlp, fft_size=config.fftSize, sample_rate_hz=config.sampleRateHz
         )
         blocks.append(cepstra)
-    history_frames = frames_with_history(x, window_length, hop, pitch_history_samples(config))
-    track = yin_track(
-        history_frames,
-        energy_db,
-        config.pitch,
-        sample_rate_hz=config.sampleRateHz,
-        window_length=window_length,
-        min_lag=min_yin_lag(config),
-        max_lag=max_yin_lag(config),
-    )
+    track = track_pitch(x, energy_db, config)
     blocks.append(f0_feature(track, config.pitch)[:, None])
     if config.pitch.includeVoicing:
         blocks.append(track.periodicity[:, None])
