@@ -160,6 +160,29 @@ class BaselinePredictor:
         return Prediction(times, self.fap_ids, self.baseline.predict(log_energy))
 
 
+@dataclass
+class PatternOracle:
+    """A reference, not a predictor: the tracked FAPs replaced by their nearest pattern (no audio used).
+
+    It scores what a perfect pattern classifier would: the ceiling of a pattern-decoding model like `paper`.
+    """
+
+    pattern_book: dict  # {"faps", "centroids"}
+    frame_rate_hz: float
+    name: str = "nearest pattern of the truth"
+    kind: str = "reference"
+    fap_ids: tuple[int, ...] = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.fap_ids = tuple(int(fap) for fap in self.pattern_book["faps"])
+
+    def predict(self, clip: ClipData) -> Prediction:
+        times = output_times(clip.duration_s, self.frame_rate_hz)
+        values, _ = truth_at(clip, times, self.fap_ids)
+        centroids = np.asarray(self.pattern_book["centroids"], dtype=np.float64)
+        return Prediction(times, self.fap_ids, centroids[nearest_pattern(values, centroids)])
+
+
 def fit_baselines(
     train_clips: Sequence[ClipData], fap_ids: Sequence[int], *, frame_rate_hz: float
 ) -> list[BaselinePredictor]:

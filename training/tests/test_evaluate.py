@@ -10,6 +10,7 @@ from speechface_training.cli import main
 from speechface_training.evaluate import (
     ClipData,
     EvaluationError,
+    PatternOracle,
     Prediction,
     evaluate_predictor,
     evaluation_faps,
@@ -127,6 +128,15 @@ def test_the_energy_jaw_gains_nothing_when_the_audio_is_unrelated_to_the_face(cl
     mean_error = evaluate_predictor(mean_face, unrelated, eval_faps=[3, 4, 5], pattern_book=None)
     energy_error = evaluate_predictor(energy_jaw, unrelated, eval_faps=[3, 4, 5], pattern_book=None)
     assert energy_error["splits"]["test"]["error_square"] > mean_error["splits"]["test"]["error_square"] - 0.02
+
+
+def test_the_pattern_oracle_scores_exactly_the_clustering_error_of_its_book(clips):
+    book = {"faps": [3, 4, 5], "centroids": [[0.0, 0.0, 0.0], [400.0, -150.0, -350.0]]}
+    result = evaluate_predictor(PatternOracle(book, RATE_HZ), clips, eval_faps=[3, 4, 5], pattern_book=book)
+    test = result["splits"]["test"]
+    assert test["pattern_accuracy"] == pytest.approx(1.0)
+    # The synthetic "wide" shape (120, -40, -90) has no pattern of its own: the oracle's error is not 0.
+    assert 0.05 < test["error_square"] < 0.5
 
 
 def test_evaluation_faps_are_those_every_model_predicts_and_the_data_tracks():

@@ -37,6 +37,7 @@ def _run(args: argparse.Namespace) -> int:
         ClipData,
         EvaluationError,
         ModelPredictor,
+        PatternOracle,
         evaluate_predictor,
         evaluation_faps,
         fit_baselines,
@@ -104,7 +105,10 @@ def _run(args: argparse.Namespace) -> int:
         if pattern_book is not None and not all(fap in truth_faps for fap in pattern_book["faps"]):
             pattern_book, pattern_source = None, "none (the pattern book's FAPs are not all tracked)"
 
-        predictors = [*baselines, *models]
+        references = []
+        if pattern_book is not None and all(fap in pattern_book["faps"] for fap in eval_faps):
+            references.append(PatternOracle(pattern_book, rate))
+        predictors = [*baselines, *references, *models]
         results = []
         for predictor in predictors:
             print(f"evaluate: {predictor.name} on {len(scored)} clips")
