@@ -1,3 +1,12 @@
+// Audio features: pure DSP on Float32Array that mirrors training/speechface_training/features/ (the reference),
+// matched against its golden vectors (tests/fixtures/golden) to float32 rounding.
+//
+//   const config = parseFeatureConfig(sidecar.features);        // typed FeatureError naming what is unsupported
+//   const { frames, dimension, data } = computeFeatures(samplesAtConfigRate, config);   // data [frames, dimension]
+//   const stream = new StreamingFeatureExtractor(config);       // push(chunk) → the frames it completes
+//   const normalizer = new CausalNormalizer(config, sidecar.normalization.mean, sidecar.normalization.std);
+//
+// Resample to config.sampleRateHz first (resample / StreamingResampler in src/audio/).
 export * from './checkSamples.ts';
 export * from './computeFeatures.ts';
 export * from './energy.ts';

@@ -10,7 +10,8 @@ import { RESAMPLER_ERROR_CODES, ResamplerError } from './resamplerError.ts';
 const BLOCK_SAMPLES = 4096;
 
 /**
- * A streaming, anti-aliased sample-rate converter (polyphase Kaiser-windowed sinc, any integer rates 8–96 kHz).
+ * A streaming sample-rate converter: polyphase Kaiser-windowed sinc for any integer rates 8–96 kHz, designed by
+ * `spec` (default: the training package's scipy resample_poly filter; see resamplerDesign.ts).
  *
  * Output sample n is the band-limited input at time n · fromHz / toHz input samples (time-aligned, zero phase);
  * it is emitted once the input reaches `halfTaps` samples past that instant, so a live stream lags by
