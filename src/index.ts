@@ -4,6 +4,7 @@ export * from './fap/index.ts';
 export * from './features/index.ts';
 // The MPEG-4 face (three.js) and avatar retargeting.
 export * from './face/index.ts';
+export * from './retarget/index.ts';
 // The runtime: typed errors, audio sources, model inference, the SpeechFace factory.
 export * from './errors.ts';
 export * from './audio/index.ts';

@@ -43,6 +43,12 @@ export class FapLayers {
   private readonly expressionFrom = createFapValues();
   private readonly expressionTo = createFapValues();
   private readonly expressionNow = createFapValues();
+  /** Per-expression intensity (0..1) now, fading like the FAPs; indexed like EXPRESSIONS. */
+  private readonly weightsFrom = new Float32Array(EXPRESSIONS.length);
+  private readonly weightsTo = new Float32Array(EXPRESSIONS.length);
+  private readonly weightsNow = new Float32Array(EXPRESSIONS.length);
+  /** Step 1 alone (speech with the viseme under it), from the last `compose`. */
+  readonly speechPart: FapValues = createFapValues();
   private fadeSeconds = 0;
   private fadeElapsed = 0;
   private readonly composed = createFapValues();
@@ -96,9 +102,16 @@ export class FapLayers {
     this.expressionTo.fill(0);
     addPreset(this.expressionTo, EXPRESSION_PRESETS[first], state.firstIntensity);
     addPreset(this.expressionTo, EXPRESSION_PRESETS[second], state.secondIntensity);
+    this.weightsFrom.set(this.weightsNow);
+    this.weightsTo.fill(0);
+    this.weightsTo[EXPRESSIONS.indexOf(first)] = state.firstIntensity;
+    this.weightsTo[EXPRESSIONS.indexOf(second)]! += state.secondIntensity;
     this.fadeSeconds = fadeSeconds;
     this.fadeElapsed = 0;
-    if (fadeSeconds === 0) this.expressionNow.set(this.expressionTo);
+    if (fadeSeconds === 0) {
+      this.expressionNow.set(this.expressionTo);
+      this.weightsNow.set(this.weightsTo);
+    }
   }
 
   /** Advances fades and idle life by `deltaTime` seconds and returns the combined frame (owned by the layers). */
@@ -117,6 +130,7 @@ export class FapLayers {
       const speech = this.speech[fap]!;
       out[fap] = speech !== 0 || !this.viseme ? speech : this.visemeValues[fap]!;
     }
+    this.speechPart.set(out);
     for (const fap of MOUTH_OPENING_FAPS) activity = Math.max(activity, Math.abs(out[fap]!) / FULL_ACTIVITY_FAP);
     activity = Math.min(1, activity);
     const expressionShare = 1 - activity;
@@ -141,14 +155,23 @@ export class FapLayers {
     return out;
   }
 
+  /** Each expression's intensity now (0..1), after fading: for avatars whose expressions are presets (VRM). */
+  expressionWeight(expression: ExpressionName): number {
+    return this.weightsNow[EXPRESSIONS.indexOf(expression)]!;
+  }
+
   private advanceExpression(deltaTime: number): void {
     if (this.fadeElapsed >= this.fadeSeconds) {
       this.expressionNow.set(this.expressionTo);
+      this.weightsNow.set(this.weightsTo);
       return;
     }
     this.fadeElapsed = Math.min(this.fadeSeconds, this.fadeElapsed + deltaTime);
     const t = this.fadeElapsed / this.fadeSeconds;
     const eased = t * t * (3 - 2 * t);
+    for (let i = 0; i < this.weightsNow.length; i++) {
+      this.weightsNow[i] = this.weightsFrom[i]! + (this.weightsTo[i]! - this.weightsFrom[i]!) * eased;
+    }
     for (let fap = 0; fap <= FAP_COUNT; fap++) {
       this.expressionNow[fap] =
         this.expressionFrom[fap]! + (this.expressionTo[fap]! - this.expressionFrom[fap]!) * eased;
