@@ -18,7 +18,7 @@ import {
   type FeatureConfig,
 } from '../src/features/index.ts';
 import { passbandReport, stopbandReport } from '../tests/unit/audio/resampleMeasure.ts';
-import { whiteNoise } from '../tests/unit/features/testSignals.ts';
+import { speechLike } from '../tests/unit/features/testSignals.ts';
 
 const BLOCK_SAMPLES = 128;
 const SIGNAL_SECONDS = 10;
@@ -26,25 +26,6 @@ const SIGNAL_SECONDS = 10;
 function presetConfig(preset: 'paper' | 'default'): FeatureConfig {
   const path = new URL(`../tests/fixtures/golden/features-${preset}-speech.json`, import.meta.url);
   return parseFeatureConfig((JSON.parse(readFileSync(path, 'utf8')) as { features: unknown }).features);
-}
-
-/** A 140 Hz pulse train through a resonance, alternating with noise and pauses: YIN sees voiced and unvoiced. */
-function testSignal(sampleRateHz: number, seconds: number): Float32Array {
-  const length = Math.round(sampleRateHz * seconds);
-  const noise = whiteNoise(length, 1, 0.05);
-  const out = new Float32Array(length);
-  let y1 = 0;
-  let y2 = 0;
-  const period = Math.round(sampleRateHz / 140);
-  for (let n = 0; n < length; n++) {
-    const t = n / sampleRateHz;
-    const excitation = t % 0.6 < 0.35 ? (n % period === 0 ? 1 : 0) : t % 0.6 < 0.45 ? (noise[n] ?? 0) : 0;
-    const y = excitation + 1.6 * y1 - 0.8 * y2;
-    y2 = y1;
-    y1 = y;
-    out[n] = 0.1 * y;
-  }
-  return out;
 }
 
 /**
@@ -66,7 +47,7 @@ function medianMs(runs: number, body: () => void): number {
 
 function benchFeatures(preset: 'paper' | 'default'): void {
   const config = presetConfig(preset);
-  const signal = testSignal(config.sampleRateHz, SIGNAL_SECONDS);
+  const signal = speechLike(config.sampleRateHz, SIGNAL_SECONDS);
   const { frames, dimension } = computeFeatures(signal, config);
   const batchMs = medianMs(5, () => computeFeatures(signal, config));
   const streamingMs = medianMs(5, () => {
@@ -91,7 +72,7 @@ function benchFeatures(preset: 'paper' | 'default'): void {
 function benchResampler(fromHz: number, toHz: number, spec: ResamplerSpec): void {
   const resampler = new StreamingResampler(fromHz, toHz, spec);
   const passbandEdge = spec.kind === 'kaiser' ? spec.passbandEdge : 0.75;
-  const input = testSignal(fromHz, SIGNAL_SECONDS);
+  const input = speechLike(fromHz, SIGNAL_SECONDS);
   const output = new Float32Array(resampler.maxOutputLength(BLOCK_SAMPLES));
   const ms = medianMs(5, () => {
     resampler.reset();

@@ -10,26 +10,7 @@ import {
   StreamingFeatureExtractor,
 } from '../../../src/features/index.ts';
 import { readGoldenFeatures } from './goldenFiles.ts';
-import { randomChunkSizes, whiteNoise } from './testSignals.ts';
-
-/** A vowel-like test signal: a 140 Hz pulse train through two resonances, noise bursts, a pause. [samples] */
-function speechLike(sampleRateHz: number, seconds: number): Float32Array {
-  const length = Math.round(sampleRateHz * seconds);
-  const noise = whiteNoise(length, 4, 0.05);
-  const out = new Float32Array(length);
-  let y1 = 0;
-  let y2 = 0;
-  for (let n = 0; n < length; n++) {
-    const t = n / sampleRateHz;
-    const pulse = n % Math.round(sampleRateHz / 140) === 0 ? 1 : 0;
-    const excitation = t % 0.6 < 0.35 ? pulse : t % 0.6 < 0.45 ? (noise[n] ?? 0) : 0;
-    const y = excitation + 1.6 * y1 - 0.8 * y2;
-    y2 = y1;
-    y1 = y;
-    out[n] = 0.1 * y;
-  }
-  return out;
-}
+import { randomChunkSizes, speechLike, whiteNoise } from './testSignals.ts';
 
 function concatenate(parts: FeatureFrames[], dimension: number): FeatureFrames {
   const frames = parts.reduce((sum, part) => sum + part.frames, 0);

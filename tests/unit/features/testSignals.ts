@@ -30,3 +30,25 @@ export function randomChunkSizes(length: number, seed: number, maxChunk: number)
   }
   return sizes;
 }
+
+/**
+ * A speech-like test signal, [samples]: a 140 Hz pulse train through one resonance (voiced) for 0.35 s, white
+ * noise (unvoiced) for 0.1 s, 0.15 s of silence, repeated; YIN, RASTA and the normaliser all see changes.
+ */
+export function speechLike(sampleRateHz: number, seconds: number): Float32Array {
+  const length = Math.round(sampleRateHz * seconds);
+  const noise = whiteNoise(length, 4, 0.05);
+  const out = new Float32Array(length);
+  const period = Math.round(sampleRateHz / 140);
+  let y1 = 0;
+  let y2 = 0;
+  for (let n = 0; n < length; n++) {
+    const t = n / sampleRateHz;
+    const excitation = t % 0.6 < 0.35 ? (n % period === 0 ? 1 : 0) : t % 0.6 < 0.45 ? (noise[n] ?? 0) : 0;
+    const y = excitation + 1.6 * y1 - 0.8 * y2;
+    y2 = y1;
+    y1 = y;
+    out[n] = 0.1 * y;
+  }
+  return out;
+}
