@@ -1,7 +1,10 @@
+// The demo site starts cleanly: its face and default model load with no console error and no request leaving the
+// origin; its controls are reachable with the keyboard; it fits a phone's screen.
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { BrowserContext } from 'playwright-core';
 import type { ViteDevServer } from 'vite';
-import { launchChromium, startDemoServer } from './browser.ts';
+import { launchChromium, startDemoServer, watchPage } from './browser.ts';
+import { readHook, waitForDemoReady } from './demoPage.ts';
 
 describe('the demo site', () => {
   let server: ViteDevServer;
@@ -19,23 +22,54 @@ describe('the demo site', () => {
     await server?.close();
   });
 
-  it('loads with no console errors and no request leaving the origin', async () => {
+  it('loads its face and model with no console errors and no request leaving the origin', async () => {
     const page = await browser.newPage();
-    const errors: string[] = [];
-    const foreignRequests: string[] = [];
-    page.on('console', (message) => {
-      if (message.type() === 'error') errors.push(message.text());
-    });
-    page.on('pageerror', (error) => errors.push(String(error)));
-    page.on('request', (request) => {
-      if (!request.url().startsWith(url) && !request.url().startsWith('data:') && !request.url().startsWith('blob:'))
-        foreignRequests.push(request.url());
-    });
+    const problems = watchPage(page, url);
     await page.goto(url);
     expect(await page.locator('h1').textContent()).toContain('speechface');
-    expect(await page.title()).toContain('speechface');
-    expect(errors).toEqual([]);
-    expect(foreignRequests).toEqual([]);
+    await waitForDemoReady(page);
+    const hook = await readHook(page);
+    expect(hook.model).toBe('default');
+    expect(hook.face).toBe('mpeg4');
+    expect(await page.textContent('#readout-model')).toContain('default');
+    expect(await page.locator('#samples button').count()).toBeGreaterThanOrEqual(6);
+    expect(problems.errors).toEqual([]);
+    expect(problems.foreignRequests).toEqual([]);
+    await page.close();
+  });
+
+  it('lets the keyboard reach every control', async () => {
+    const page = await browser.newPage();
+    await page.goto(url);
+    await waitForDemoReady(page);
+    // Every element that takes focus, named by id, sample, expression or radio group.
+    await page.evaluate(() => {
+      const reached: string[] = [];
+      (window as unknown as { __reached: string[] }).__reached = reached;
+      document.addEventListener('focusin', (event) => {
+        const target = event.target as HTMLInputElement;
+        reached.push(target.id || target.dataset.sample || target.dataset.expression || target.name);
+      });
+    });
+    for (let press = 0; press < 30; press += 1) await page.keyboard.press('Tab');
+    const reached = await page.evaluate(() => (window as unknown as { __reached: string[] }).__reached);
+    for (const control of ['mic-button', 'file-input', 'espeak-en-us', 'model', 'face', 'joy', 'overlay-toggle'])
+      expect(reached, `Tab reaches ${control}`).toContain(control);
+    await page.close();
+  });
+
+  it('fits a phone screen with the face first', async () => {
+    const page = await browser.newPage();
+    await page.setViewportSize({ width: 390, height: 844 });
+    await page.goto(url);
+    await waitForDemoReady(page);
+    const layout = await page.evaluate(() => {
+      const stage = document.querySelector('#stage')!.getBoundingClientRect();
+      return { scrollWidth: document.documentElement.scrollWidth, stageTop: stage.top, stageWidth: stage.width };
+    });
+    expect(layout.scrollWidth, 'no horizontal scrolling').toBeLessThanOrEqual(390);
+    expect(layout.stageTop, 'the face is on the first screen').toBeLessThan(200);
+    expect(layout.stageWidth).toBeGreaterThan(300);
     await page.close();
   });
 });

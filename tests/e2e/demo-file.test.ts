@@ -1,0 +1,66 @@
+// A file dropped or picked in the demo plays, and the face follows it: the mouth opens while it speaks, comes back
+// to rest when it ends, and the mouth region of the rendered face visibly differs from the neutral face.
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import type { BrowserContext } from 'playwright-core';
+import type { ViteDevServer } from 'vite';
+import { launchChromium, startDemoServer, watchPage } from './browser.ts';
+import { meanAbsoluteDifference, speechBetweenSilences } from './demoFixtures.ts';
+import { historySince, mouthPixels, pageSeconds, waitForDemoReady, waitForMouthOpening } from './demoPage.ts';
+
+describe('the demo playing a file', () => {
+  let server: ViteDevServer;
+  let url: string;
+  let browser: BrowserContext;
+  let close: () => Promise<void>;
+
+  beforeAll(async () => {
+    ({ server, url } = await startDemoServer());
+    ({ browser, close } = await launchChromium());
+  });
+
+  afterAll(async () => {
+    await close?.();
+    await server?.close();
+  });
+
+  it('follows a picked WAV file: the mouth opens in its speech and rests after it', async () => {
+    const file = speechBetweenSilences(1);
+    const page = await browser.newPage();
+    const problems = watchPage(page, url);
+    await page.goto(url);
+    await waitForDemoReady(page);
+    const started = await pageSeconds(page);
+    await page.setInputFiles('#file-input', file.path);
+    await page.waitForFunction(() => window.__speechfaceDemo?.source === 'file', undefined, { timeout: 10_000 });
+    await page.waitForTimeout((file.totalSeconds + 1.5) * 1000);
+    const history = await historySince(page, started);
+    const opening = history.map((sample) => sample.main.mouthOpening);
+    expect(Math.max(...opening), 'the widest mouth opening while the file played, MNS/1024').toBeGreaterThan(40);
+    const after = history.filter((sample) => sample.time > history.at(-1)!.time - 0.5).map((s) => s.main.mouthOpening);
+    expect(Math.max(...after.map(Math.abs)), 'mouth opening 1 s after the file ended').toBeLessThan(10);
+    expect(problems.errors).toEqual([]);
+    expect(problems.foreignRequests).toEqual([]);
+    await page.close();
+  });
+
+  it('renders a speaking mouth that differs from the neutral one', async () => {
+    const page = await browser.newPage();
+    await page.goto(url);
+    await waitForDemoReady(page);
+    await page.waitForFunction(() => window.__speechfaceDemo?.mouthBox !== null, undefined, { timeout: 10_000 });
+    const neutral = await mouthPixels(page);
+    await page.waitForTimeout(300);
+    const stillNeutral = await mouthPixels(page);
+    await page.click('#samples button[data-sample="espeak-en-us"]');
+    await waitForMouthOpening(page, 60);
+    const speaking = await mouthPixels(page);
+    const box = { x: 0, y: 0, width: neutral.width, height: neutral.height };
+    const idleChange = meanAbsoluteDifference(neutral, stillNeutral, box);
+    const speechChange = meanAbsoluteDifference(neutral, speaking, box);
+    // Mean absolute RGB difference, 0–255: idle life (blinks, small head motion) changes the mouth box a little;
+    // an open mouth (dark cavity, teeth) changes it a lot.
+    expect(speechChange, `mouth-region change in speech vs ${idleChange.toFixed(2)} at rest`).toBeGreaterThan(3);
+    expect(speechChange).toBeGreaterThan(3 * idleChange);
+    await page.close();
+  });
+});
