@@ -42,9 +42,9 @@ class DatasetError(ValueError):
 class Augmentation:
     """One perturbation of a clip's audio, deterministic given its fields (the noise and RIR draw from `seed`).
 
-    - speed_factor: the signal is read as if recorded at sample_rate × speed_factor, so > 1 raises pitch and
-      formants together and shortens the clip (a smaller vocal tract, faster speech); face targets are time-scaled
-      to match. 1 = unchanged.
+    - speed_factor: the signal is read as if recorded at sample_rate × speed_factor (rounded to 100 Hz), so > 1
+      raises pitch and formants together and shortens the clip (a smaller vocal tract, faster speech); face targets
+      are time-scaled to match. 1 = unchanged.
     - gain_db: overall level change in dB (clipped to [-1, 1] afterwards, as a hot microphone would).
     - band_hz: (low, high) band-limit in Hz with 4th-order Butterworth filters (telephone, cheap microphones);
       None = full band.
@@ -90,7 +90,14 @@ class Augmentation:
             power = float(np.mean(signal**2)) + 1e-12
             signal = signal + rng.standard_normal(len(signal)) * np.sqrt(power / 10 ** (self.noise_snr_db / 10))
         signal = np.clip(signal * 10 ** (self.gain_db / 20), -1.0, 1.0)
-        return signal, sample_rate_hz * self.speed_factor
+        return signal, self.read_rate_hz(sample_rate_hz)
+
+    def read_rate_hz(self, sample_rate_hz: float) -> float:
+        """The rate the perturbed samples are read at: sample_rate × speed_factor rounded to a multiple of 100 Hz
+        (so that the resampling ratio to the feature rate is a small fraction and the polyphase filter short)."""
+        if self.speed_factor == 1.0:
+            return float(sample_rate_hz)
+        return float(round(sample_rate_hz * self.speed_factor / 100.0) * 100.0)
 
 
 def draw_augmentations(count: int, *, seed: int) -> list[Augmentation]:
@@ -129,6 +136,7 @@ class ClipPairs:
     augmentation: str  # Augmentation.key()
     features: np.ndarray  # (F, D) float32 raw (un-normalised) feature frames
     window_index: np.ndarray  # (N, T) int64 into `features`, clamped as the runtime does
+    centres: np.ndarray  # (N,) int64 unclamped centre feature frame c_n of each output frame
     targets: np.ndarray  # (N, K) float32 FAP units at the output frames; NaN where not valid
     valid: np.ndarray  # (N,) bool
 
@@ -194,8 +202,9 @@ def clip_pairs(
 
     key = augmentation.key()
     features = cache.get(name, key, compute) if cache is not None else np.asarray(compute(), dtype=np.float32)
+    speed = augmentation.read_rate_hz(audio_rate_hz) / audio_rate_hz  # the effective speed factor
     # the resampled length, computed as resample_poly does, for the output frame count
-    sample_count = int(np.ceil(len(samples) * timing.sample_rate_hz / (audio_rate_hz * augmentation.speed_factor)))
+    sample_count = int(np.ceil(len(samples) * timing.sample_rate_hz / (audio_rate_hz * speed)))
     count = output_frame_count(
         sample_count,
         sample_rate_hz=timing.sample_rate_hz,
@@ -213,10 +222,16 @@ def clip_pairs(
     window_index = assemble_windows(
         index_frames, centres, past_frames=timing.past_frames, future_frames=timing.future_frames
     )[..., 0].astype(np.int64)  # (N, T)
-    output_times_s = np.arange(count) / timing.output_frame_rate_hz * augmentation.speed_factor  # clean-clip clock
+    output_times_s = np.arange(count) / timing.output_frame_rate_hz * speed  # on the clean clip's clock
     targets, ok = interpolate_track(frame_times_s, faps, valid, output_times_s)
     return ClipPairs(
-        name=name, augmentation=key, features=features, window_index=window_index, targets=targets, valid=ok
+        name=name,
+        augmentation=key,
+        features=features,
+        window_index=window_index,
+        centres=centres,
+        targets=targets,
+        valid=ok,
     )
 
 
@@ -271,3 +286,56 @@ def concatenate_pairs(pairs: Sequence[ClipPairs], normalise: Callable[[np.ndarra
         clip_of_row=np.concatenate(clip_rows),
         clip_names=names,
     )
+
+
+@dataclass
+class SequenceSet:
+    """Whole clips for sequence-mode training (models/default.py): each clip's normalised frames padded so that the
+    window of output frame n starts at padded position `starts[n]`, exactly the runtime's clamped window.
+
+    Padding: the first frame repeated past + margin times, the last frame future + margin times; padded position p
+    holds frame clamp(p − past − margin, 0, F − 1), so the window of centre c is positions c + margin … c + margin
+    + T − 1 for every c in [−margin, F − 1 + margin].
+    """
+
+    sequences: list[np.ndarray]  # per clip (L_i, D) float32 padded normalised frames
+    starts: list[np.ndarray]  # per clip (n_i,) int64 window start (padded frame) of each valid output frame
+    targets: list[np.ndarray]  # per clip (n_i, K) float32 FAP units
+
+
+def sequence_set(
+    pairs: Sequence[ClipPairs],
+    normalise: Callable[[np.ndarray], np.ndarray],
+    *,
+    past_frames: int,
+    future_frames: int,
+    margin: int = 8,
+    stride: int = 1,
+) -> SequenceSet:
+    """`stride`: every window start must be a multiple of it (a strided first layer); the margin grows by up to
+    stride − 1 frames to make it so, and a DatasetError says when the centres' phases differ."""
+    sequences, starts, targets = [], [], []
+    for pair in pairs:
+        if pair.features.shape[0] == 0 or not pair.valid.any():
+            continue
+        centres = pair.centres[pair.valid]
+        phases = np.unique(centres % stride)
+        if len(phases) > 1:
+            raise DatasetError(
+                f"{pair.name}: output frames fall on feature frames of {len(phases)} phases modulo the model's stride "
+                f"{stride}; choose an output rate whose frames are a multiple of {stride} feature hops apart"
+            )
+        margin = margin + (-(int(phases[0]) + margin)) % stride  # (c + margin) % stride == 0
+        last = pair.features.shape[0] - 1
+        if centres.min() < -margin or centres.max() > last + margin:
+            raise DatasetError(f"{pair.name}: centre frames {centres.min()}..{centres.max()} beyond the padding")
+        frames = np.asarray(normalise(pair.features), dtype=np.float32)
+        padded = np.concatenate(
+            [np.repeat(frames[:1], past_frames + margin, 0), frames, np.repeat(frames[-1:], future_frames + margin, 0)]
+        )
+        sequences.append(padded)
+        starts.append((centres + margin).astype(np.int64))
+        targets.append(pair.targets[pair.valid])
+    if not sequences:
+        raise DatasetError("no valid training clips: every clip was too short or had no tracked face")
+    return SequenceSet(sequences=sequences, starts=starts, targets=targets)

@@ -1,7 +1,7 @@
 """ONNX export and the JSON sidecar (docs/contract.md, `formatVersion` 1).
 
 `export_model` writes `NAME.onnx` (one file, weights inside, opset 17, dynamic batch) and `NAME.json` side by side,
-then checks that onnxruntime reproduces torch on random windows to 1e-5 (relative: |onnx − torch| ≤ 1e-5·(1 + |torch|))
+then checks that onnxruntime reproduces torch on random windows to 1e-5 (relative to each output's magnitude)
 and refuses to leave a model behind that does not.
 """
 
@@ -25,8 +25,9 @@ SIDECAR_FORMAT_VERSION = 1
 ONNX_OPSET = 17
 INPUT_NAME = "features"
 OUTPUT_NAME = "output"
-# onnxruntime vs torch: |onnx − torch| ≤ 1e-5 · (1 + |torch|) per output. Relative beyond 1 because float32 itself
-# resolves only ~6e-5 at 500 FAP units; for bit probabilities in [0, 1] it is 1e-5 to 2e-5 absolute.
+# onnxruntime vs torch: |onnx − torch| ≤ 1e-5 · (1 + rms_k) for output k, rms_k its RMS over the test batch. Relative
+# to the output's magnitude because float32 itself resolves only ~6e-5 at 500 FAP units; for bit probabilities in
+# [0, 1] it is 1e-5 to 2e-5 absolute.
 TORCH_ONNX_TOLERANCE = 1e-5
 
 
@@ -145,7 +146,7 @@ def export_onnx(model: nn.Module, *, window_frames: int, feature_dimension: int,
 def max_torch_onnx_difference(
     model: nn.Module, onnx_path: Path, *, window_frames: int, feature_dimension: int
 ) -> float:
-    """Largest |onnx − torch| / (1 + |torch|) over the outputs of 64 seeded random windows."""
+    """Largest |onnx − torch| / (1 + rms_k) over 64 seeded random windows (rms_k: output k's RMS over them)."""
     import onnxruntime
 
     generator = torch.Generator().manual_seed(1234)
@@ -154,7 +155,8 @@ def max_torch_onnx_difference(
         expected = model.eval()(windows).numpy()  # (64, outputs)
     session = onnxruntime.InferenceSession(str(onnx_path), providers=["CPUExecutionProvider"])
     (actual,) = session.run([OUTPUT_NAME], {INPUT_NAME: windows.numpy()})
-    return float(np.max(np.abs(actual - expected) / (1.0 + np.abs(expected))))
+    scale = 1.0 + np.sqrt(np.mean(expected.astype(np.float64) ** 2, axis=0, keepdims=True))  # (1, outputs)
+    return float(np.max(np.abs(actual - expected) / scale))
 
 
 def export_model(model: nn.Module, description: ModelDescription, out_dir: Path) -> tuple[Path, Path]:
@@ -227,14 +229,14 @@ def random_fixture(preset: str, *, seed: int = 0) -> tuple[nn.Module, ModelDescr
     elif preset == "default":
         from speechface_training.models import DefaultNet, DefaultNetConfig
 
-        net_config = DefaultNetConfig(past_frames=timing.pastFrames, future_frames=timing.futureFrames,
-                                      feature_dimension=dimension, output_dimension=len(faps))  # fmt: skip
+        # the window is the network's receptive field: 26 past + centre + 4 future frames (52.5 ms look-ahead)
+        net_config = DefaultNetConfig(feature_dimension=dimension, output_dimension=len(faps))
         model = DefaultNet(net_config)
         model.set_output_statistics(torch.zeros(len(faps)), torch.full((len(faps),), 100.0))  # ~100 FAP units
         training["outputScale"] = "made up: outputs de-standardised with mean 0, std 100 FAP units"
         description = ModelDescription(
             name="random-default", preset=preset, features=config.to_dict(), feature_names=names,
-            normalization=normalization, past_frames=timing.pastFrames, future_frames=timing.futureFrames,
+            normalization=normalization, past_frames=net_config.past_frames, future_frames=net_config.future_frames,
             feature_lookahead_s=feature_lookahead_seconds(config), output_frame_rate_hz=timing.outputFrameRateHz,
             output_faps=faps, decode={"kind": "direct"}, smoothing=Smoothing(1), training=training,
         )  # fmt: skip

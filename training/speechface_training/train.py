@@ -37,12 +37,14 @@ from speechface_training.dataset import (
     DatasetError,
     FeatureCache,
     PairSet,
+    SequenceSet,
     WindowTiming,
     clip_pairs,
     concatenate_pairs,
     draw_augmentations,
     nearest_patterns,
     select_fap_columns,
+    sequence_set,
 )
 from speechface_training.decode import Smoothing, decode_patterns, smooth_frames
 from speechface_training.models import DefaultNet, DefaultNetConfig, PaperNet, PaperNetConfig, bits_for_patterns
@@ -62,7 +64,7 @@ class TrainConfig:
     error_goal: float = 0.001  # paper: stop once the training MSE per output is ≤ this (the paper's "网络误差")
     augmented_copies: int = 2  # default: perturbed copies per training clip besides the clean one
     max_clips: int | None = None  # use only the first N train (and N val) clips: for smoke tests
-    threads: int = 2  # torch intra-op threads
+    threads: int = 1  # torch intra-op threads: 1, since on a shared, loaded CPU more threads wait on each other
     time_budget_s: float = 1800.0  # stop training (keeping the best epoch) after this many seconds of epochs
     past_frames: int = 0  # 0 = preset default (paper 3, default 24)
     output_frame_rate_hz: float = 0.0  # 0 = preset default (paper 15, default 25)
@@ -76,7 +78,7 @@ PRESET_DEFAULTS: dict[str, dict[str, Any]] = {
         output_frame_rate_hz=15.0, smoothing_frames=3, future_frames=2,
     ),
     "default": dict(
-        max_epochs=40, batch_size=256, learning_rate=2e-3, patience_epochs=6, past_frames=24,
+        max_epochs=30, batch_size=16, learning_rate=3e-3, patience_epochs=6, past_frames=None,
         output_frame_rate_hz=25.0, smoothing_frames=1, future_frames=None,
     ),
 }  # fmt: skip
@@ -282,31 +284,46 @@ def _smooth_per_clip(values: np.ndarray, clip_of_row: np.ndarray, smoothing: Smo
     return out
 
 
-def train_default(config: TrainConfig, train_set: PairSet, val_set: PairSet, out_dir: Path):
-    """AdamW regression of standardised FAPs; returns (model, history, validation metrics)."""
-    mean = train_set.targets.mean(axis=0)  # (K,)
-    std = np.maximum(train_set.targets.std(axis=0), 1e-3)  # (K,) floor: a FAP that never moves
-    window_frames = train_set.window_index.shape[1]
-    past = resolved(config, "past_frames")
-    net_config = DefaultNetConfig(past_frames=past, future_frames=window_frames - past - 1,
-                                  feature_dimension=train_set.features.shape[1],
-                                  output_dimension=train_set.targets.shape[1])  # fmt: skip
+def _pad_batch(sequences: list[np.ndarray]) -> torch.Tensor:
+    """Per clip (L_i, D) → (B, D, max L): shorter clips repeat their last frame (what clamping would give)."""
+    length = max(len(x) for x in sequences)
+    padded = [np.concatenate([x, np.repeat(x[-1:], length - len(x), 0)]) if len(x) < length else x for x in sequences]
+    return torch.from_numpy(np.stack(padded)).transpose(1, 2)
+
+
+def train_default(config: TrainConfig, train_set: SequenceSet, val_set: SequenceSet, *, past_frames: int,
+                  future_frames: int):  # fmt: skip
+    """AdamW regression of standardised FAPs over whole clips; returns (model, history, validation metrics)."""
+    all_targets = np.concatenate(train_set.targets)  # (N, K)
+    mean = all_targets.mean(axis=0)  # (K,)
+    std = np.maximum(all_targets.std(axis=0), 1e-3)  # (K,) floor: a FAP that never moves
+    net_config = DefaultNetConfig(past_frames=past_frames, future_frames=future_frames,
+                                  feature_dimension=train_set.sequences[0].shape[1],
+                                  output_dimension=all_targets.shape[1])  # fmt: skip
     model = DefaultNet(net_config)
     model.set_output_statistics(torch.from_numpy(mean).float(), torch.from_numpy(std).float())
-    train_targets = torch.from_numpy((train_set.targets - mean) / std).float()
-    val_targets = torch.from_numpy((val_set.targets - mean) / std).float()
     epochs = resolved(config, "max_epochs")
+    clips_per_batch = 16
     optimiser = torch.optim.AdamW(model.parameters(), lr=resolved(config, "learning_rate"), weight_decay=1e-2)
-    steps_per_epoch = math.ceil(len(train_targets) / resolved(config, "batch_size"))
+    steps_per_epoch = math.ceil(len(train_set.sequences) / clips_per_batch)
     scheduler = torch.optim.lr_scheduler.OneCycleLR(optimiser, max_lr=resolved(config, "learning_rate"),
                                                     total_steps=epochs * steps_per_epoch)  # fmt: skip
     rng = np.random.default_rng(config.seed)
 
-    def predict(pairs: PairSet) -> torch.Tensor:
+    def step_outputs(data: SequenceSet, clips: np.ndarray) -> tuple[torch.Tensor, torch.Tensor]:
+        """Standardised predictions and targets (n, K) of the valid output frames of `clips`."""
+        stride = model.config.input_stride
+        hidden = model.trunk(_pad_batch([data.sequences[i] for i in clips]))  # (B, C, P)
+        gathered = torch.cat([hidden[b, :, torch.from_numpy(data.starts[i] // stride)].T for b, i in enumerate(clips)])
+        predicted = model.head(gathered)  # (n, K)
+        targets = torch.from_numpy((np.concatenate([data.targets[i] for i in clips]) - mean) / std).float()
+        return predicted, targets
+
+    def predict(data: SequenceSet) -> tuple[np.ndarray, np.ndarray]:
         model.eval()
         with torch.no_grad():
-            return torch.cat([model.forward_standardised(torch.from_numpy(pairs.windows(rows)))
-                              for rows in batches(len(pairs.targets), 4096, None)])  # fmt: skip
+            parts = [step_outputs(data, clips) for clips in batches(len(data.sequences), 64, None)]
+        return torch.cat([p for p, _ in parts]).numpy(), torch.cat([t for _, t in parts]).numpy()
 
     history, best, best_state, stale = [], math.inf, None, 0
     started = time.monotonic()
@@ -315,16 +332,17 @@ def train_default(config: TrainConfig, train_set: PairSet, val_set: PairSet, out
     for epoch in progress:
         model.train()
         total, count = 0.0, 0
-        for rows in batches(len(train_targets), resolved(config, "batch_size"), rng):
-            outputs = model.forward_standardised(torch.from_numpy(train_set.windows(rows)))
-            loss = torch.nn.functional.mse_loss(outputs, train_targets[rows])
+        for clips in batches(len(train_set.sequences), clips_per_batch, rng):
+            predicted, targets = step_outputs(train_set, clips)
+            loss = torch.nn.functional.mse_loss(predicted, targets)
             optimiser.zero_grad()
             loss.backward()
             optimiser.step()
             scheduler.step()
-            total += float(loss) * rows.size
-            count += rows.size
-        val_loss = float(torch.mean((predict(val_set) - val_targets) ** 2))
+            total += float(loss) * len(targets)
+            count += len(targets)
+        predicted, targets = predict(val_set)
+        val_loss = float(np.mean((predicted - targets) ** 2))
         history.append({"epoch": epoch, "train_loss": total / count, "val_loss": val_loss})
         progress.set_postfix(train=f"{total / count:.4f}", val=f"{val_loss:.4f}")
         if val_loss < best - 1e-6:
@@ -339,23 +357,35 @@ def train_default(config: TrainConfig, train_set: PairSet, val_set: PairSet, out
             stop = "time budget"
             break
     model.load_state_dict(best_state)
-    predicted = (predict(val_set).numpy() * std + mean).astype(np.float64)
-    mean_face = np.broadcast_to(mean, val_set.targets.shape)
+    predicted, targets = predict(val_set)
+    predicted_fap, truth_fap = predicted * std + mean, targets * std + mean  # (N, K) FAP units
     metrics = {
         "val_standardised_mse": best,
-        "val_rmse_fap": _per_clip_rmse(val_set.targets, predicted, None),
-        "val_rmse_fap_mean_face": _per_clip_rmse(val_set.targets, mean_face, None),
-        "val_rmse_fap_by_fap": dict(
-            zip(
-                [str(f) for f in config.extra["output_faps"]],
-                np.sqrt(np.mean((val_set.targets - predicted) ** 2, axis=0)).round(2).tolist(),
-                strict=True,
-            )
-        ),  # fmt: skip
+        **_rmse_summary(truth_fap, predicted_fap, np.broadcast_to(mean, truth_fap.shape), config.extra["output_faps"]),
         "stopped_by": stop,
         "epochs": len(history),
     }
     return model, history, metrics
+
+
+ROTATION_FAPS = frozenset({23, 24, 25, 26, 48, 49, 50})  # 1e-5 rad, not FAPU: reported apart
+
+
+def _rmse_summary(truth: np.ndarray, predicted: np.ndarray, mean_face: np.ndarray, faps: list[int]) -> dict:
+    """Validation RMSE in FAP units: mean over translation FAPs, mean over the head rotations, and per FAP."""
+    rmse = np.sqrt(np.mean((truth - predicted) ** 2, axis=0))  # (K,)
+    baseline = np.sqrt(np.mean((truth - mean_face) ** 2, axis=0))  # (K,)
+    translation = np.array([f not in ROTATION_FAPS for f in faps])
+    summary = {
+        "val_rmse_fap": float(rmse[translation].mean()),
+        "val_rmse_fap_mean_face": float(baseline[translation].mean()),
+        "val_rmse_fap_by_fap": {str(f): round(float(v), 2) for f, v in zip(faps, rmse, strict=True)},
+        "val_rmse_fap_mean_face_by_fap": {str(f): round(float(v), 2) for f, v in zip(faps, baseline, strict=True)},
+    }
+    if (~translation).any():
+        summary["val_rmse_head_rotation_1e5rad"] = float(rmse[~translation].mean())
+        summary["val_rmse_head_rotation_1e5rad_mean_face"] = float(baseline[~translation].mean())
+    return summary
 
 
 def train(config: TrainConfig, prepared_dir: Path, out_dir: Path, *, patterns_path: Path | None = None,
@@ -383,11 +413,13 @@ def train(config: TrainConfig, prepared_dir: Path, out_dir: Path, *, patterns_pa
         future = PRESET_DEFAULTS["paper"]["future_frames"]
     else:
         future = future_frames_for_budget(features_json, feature_lookahead_s, LOOKAHEAD_BUDGET_S)
+    # paper: 3 past frames (6 in all); default: the rest of the convolutions' receptive field
+    past = resolved(config, "past_frames") or DefaultNetConfig().receptive_field - 1 - future
     timing = WindowTiming(
         sample_rate_hz=float(features_json["sampleRateHz"]),
         window_samples=int(features_json["windowLengthSamples"]),
         hop_samples=int(features_json["hopLengthSamples"]),
-        past_frames=resolved(config, "past_frames"),
+        past_frames=past,
         future_frames=future,
         output_frame_rate_hz=resolved(config, "output_frame_rate_hz"),
     )
@@ -424,13 +456,19 @@ def train(config: TrainConfig, prepared_dir: Path, out_dir: Path, *, patterns_pa
             return features_package.global_normalize(frames, feature_config, mean=mean, std=std)
         return features_package.causal_normalize(frames, feature_config, prior_mean=mean, prior_std=std)[0]
 
-    train_set = concatenate_pairs(train_pairs, normalise)
-    val_set = concatenate_pairs(val_pairs, normalise)
     training_started = time.monotonic()
     if config.preset == "paper":
+        train_set, val_set = concatenate_pairs(train_pairs, normalise), concatenate_pairs(val_pairs, normalise)
         model, history, metrics = train_paper(config, train_set, val_set, centroids, out_dir)
+        pair_counts = (len(train_set.targets), len(val_set.targets))
     else:
-        model, history, metrics = train_default(config, train_set, val_set, out_dir)
+        windows = dict(past_frames=timing.past_frames, future_frames=timing.future_frames)
+        train_seq, val_seq = (
+            sequence_set(train_pairs, normalise, **windows),
+            sequence_set(val_pairs, normalise, **windows),
+        )
+        model, history, metrics = train_default(config, train_seq, val_seq, **windows)
+        pair_counts = (sum(len(t) for t in train_seq.targets), sum(len(t) for t in val_seq.targets))
     training_seconds = time.monotonic() - training_started
 
     torch.save(model.state_dict(), out_dir / "checkpoint.pt")
@@ -451,8 +489,8 @@ def train(config: TrainConfig, prepared_dir: Path, out_dir: Path, *, patterns_pa
             "prepared": str(prepared_dir),
             "train_clips": len(train_entries),
             "val_clips": len(val_entries),
-            "train_pairs": int(len(train_set.targets)),
-            "val_pairs": int(len(val_set.targets)),
+            "train_pairs": int(pair_counts[0]),
+            "val_pairs": int(pair_counts[1]),
             "augmented_copies": len(augmentations) - 1,
         },
         "history": history,

@@ -37,7 +37,8 @@ def test_onnxruntime_and_torch_agree_to_1e_5(exported):
             expected = model(windows).numpy()
         (actual,) = session.run(["output"], {"features": windows.numpy()})
         assert actual.shape == (batch, description.output_dimension)
-        assert np.max(np.abs(actual - expected) / (1 + np.abs(expected))) <= 1e-5
+        scale = 1 + np.sqrt(np.mean(expected.astype(np.float64) ** 2, axis=0))  # (outputs,) each output's magnitude
+        assert np.max(np.abs(actual - expected) / scale) <= 1e-5
 
 
 def test_the_onnx_file_is_one_file_at_opset_17_or_later_with_the_contract_names(exported):
@@ -80,7 +81,11 @@ def test_a_default_model_fits_the_size_budget(exported):
 def test_the_committed_fixture_models_are_what_the_export_command_writes(exported):
     model, description, _, json_path = exported
     committed_json = FIXTURES / f"{description.name}.json"
-    assert json.loads(committed_json.read_text()) == json.loads(json_path.read_text())
+    regenerate = (
+        "stale fixture (the feature configuration changed?): in training/ run `python -m speechface_training "
+        f"export --random-fixture {description.preset} --out ../tests/fixtures/models`"
+    )
+    assert json.loads(committed_json.read_text()) == json.loads(json_path.read_text()), regenerate
     difference = max_torch_onnx_difference(
         model,
         FIXTURES / f"{description.name}.onnx",

@@ -23,7 +23,7 @@ def _add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--epochs", type=int, default=0, help="maximum epochs (0: the preset's default)")
     parser.add_argument("--augmented-copies", type=int, default=2, help="default: perturbed copies per clip")
     parser.add_argument("--max-clips", type=int, help="only the first N train clips (N/4 val): quick runs")
-    parser.add_argument("--threads", type=int, default=2, help="torch threads")
+    parser.add_argument("--threads", type=int, default=1, help="torch threads (1 is fastest on a loaded CPU)")
     parser.add_argument("--time-budget", type=float, default=1800.0, help="seconds of epochs before stopping")
 
 
