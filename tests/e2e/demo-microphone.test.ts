@@ -41,7 +41,7 @@ describe('the demo with a microphone', () => {
       undefined,
       { timeout: 20_000 },
     );
-    expect(await page.isHidden('#mic-help'), await page.textContent('#mic-help')).toBe(true);
+    expect(await page.isHidden('#mic-help'), (await page.textContent('#mic-help')) ?? '').toBe(true);
     expect(await page.getAttribute('#mic-button', 'aria-pressed')).toBe('true');
     const framesBefore = (await readHook(page)).modelFrames;
     await page.waitForTimeout(LISTEN_SECONDS * 1000);
