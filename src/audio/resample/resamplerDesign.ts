@@ -22,7 +22,8 @@ export interface KaiserResamplerSpec {
  * uses): ratio up/down reduced, firwin(2·10·max(up, down) + 1, 1/max(up, down), window=('kaiser', 5.0)),
  * normalised to unit DC gain over all phases. Cut-off at the lower Nyquist frequency itself, so it attenuates
  * only ≈ 6 dB there and lets some aliasing through just above it: use it to reproduce training features
- * exactly, not for its response.
+ * exactly, not for its response. (A ratio with more than 512 phases, e.g. 44101 Hz, gets the same kernel
+ * interpolated between 256 phases and normalised per phase: close to scipy, not bit-exact.)
  */
 export interface ScipyResamplePolySpec {
   kind: 'scipy-resample-poly';
