@@ -216,6 +216,7 @@ export class SpeechFace {
   /** Releases the source, the audio nodes, the model's session and (if it created it) the AudioContext. */
   async dispose(): Promise<void> {
     if (this.currentState === 'disposed') return;
+    this.currentState = 'loading'; // quietly: the next state reported is 'disposed', not 'idle'
     await this.disconnect();
     this.context.removeEventListener('statechange', this.onContextStateChange);
     this.setState('disposed');

@@ -1,0 +1,39 @@
+// Shared set-up of the runtime's browser tests: a Vite dev server over the repository (the test page imports the
+// library's sources) that may also serve temporary files through /@fs/, and the deterministic energy→jaw model.
+import { execFileSync } from 'node:child_process';
+import { mkdtempSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { createServer, type ViteDevServer } from 'vite';
+import { REPOSITORY_ROOT } from './browser.ts';
+
+export async function startRuntimeServer(): Promise<{ url: string; server: ViteDevServer }> {
+  const server = await createServer({
+    configFile: false,
+    root: REPOSITORY_ROOT,
+    logLevel: 'error',
+    server: { port: 0, host: '127.0.0.1', fs: { allow: [REPOSITORY_ROOT, tmpdir()] } },
+    // Pre-bundled at start, so the first page load does not discover it and reload.
+    optimizeDeps: { include: ['onnxruntime-web/wasm'], entries: ['tests/e2e/runtime-page.html'] },
+  });
+  await server.listen();
+  const url = server.resolvedUrls?.local[0];
+  if (!url) throw new Error('the runtime test server did not report a local URL');
+  return { url, server };
+}
+
+/** The URL path under which the dev server serves an absolute file path. */
+export function servedPath(path: string): string {
+  return `/@fs${path}`;
+}
+
+/** Exports tests/e2e/runtime-energy-jaw-model.py's model into a temporary folder; returns the sidecar's path. */
+export function exportEnergyJawModel(): string {
+  const folder = mkdtempSync(join(tmpdir(), 'speechface-energy-jaw-'));
+  execFileSync(
+    join(REPOSITORY_ROOT, 'training/.venv/bin/python'),
+    ['-W', 'ignore', join(REPOSITORY_ROOT, 'tests/e2e/runtime-energy-jaw-model.py'), folder],
+    { stdio: 'pipe' },
+  );
+  return join(folder, 'energy-jaw.json');
+}
