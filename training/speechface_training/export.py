@@ -18,7 +18,7 @@ import torch
 from torch import nn
 
 from speechface_training import __version__
-from speechface_training.decode import Smoothing
+from speechface_training.decode import Smoothing, smooth_frames
 
 SIDECAR_FORMAT = "speechface-model"
 SIDECAR_FORMAT_VERSION = 1
@@ -302,3 +302,87 @@ def from_run(
         metrics=metrics or {},
     )
     return model.eval(), description
+
+
+MODEL_GOLDEN_FORMAT = "speechface-golden-model"
+MODEL_GOLDEN_FORMAT_VERSION = 1
+
+
+def compute_model_golden(sidecar_path: Path, feature_golden_path: Path) -> dict[str, Any]:
+    """One model golden: the fixture model run by the reference runtime on one feature golden's samples.
+
+    Stored (arrays as golden.encode_array, float32 base64): the output frame times (N,), centre frames c_n (N,),
+    the normalised input windows (N, T, D), the raw model outputs (N, outputs), the decoded FAPs before smoothing
+    (N, K), the smoothed FAPs (N, K) and, for binary_pattern, the pattern per frame and the smallest |output − 0.5|
+    (how far the closest bit is from flipping).
+    """
+    from speechface_training.golden import encode_array, read_golden
+    from speechface_training.runtime import (
+        centre_feature_frames,
+        decode_outputs,
+        load_model,
+        model_windows,
+        run_model,
+    )
+
+    golden = read_golden(feature_golden_path)
+    model = load_model(sidecar_path)
+    sidecar = model.sidecar
+    samples = golden["samples"].astype(np.float64)
+    rate = float(golden["sampleRateHz"])
+    times_s, windows = model_windows(sidecar, samples, rate)
+    outputs = run_model(model, windows)
+    decoded, patterns = decode_outputs(sidecar, outputs)
+    smoothed = smooth_frames(decoded, Smoothing.from_json(sidecar["smoothing"]))
+    features = sidecar["features"]
+    centres = centre_feature_frames(
+        len(times_s),
+        frame_rate_hz=float(sidecar["output"]["frameRateHz"]),
+        sample_rate_hz=float(features["sampleRateHz"]),
+        window=int(features["windowLengthSamples"]),
+        hop=int(features["hopLengthSamples"]),
+    )
+    record: dict[str, Any] = {
+        "format": MODEL_GOLDEN_FORMAT,
+        "formatVersion": MODEL_GOLDEN_FORMAT_VERSION,
+        "model": Path(sidecar_path).name,
+        "featureGolden": Path(feature_golden_path).name,
+        "preset": golden["preset"],
+        "signal": golden["signal"],
+        "sampleRateHz": rate,
+        "sampleCount": int(len(samples)),
+        "outputFrameCount": int(len(times_s)),
+        "centreFrames": centres.tolist(),
+        "times": encode_array(times_s),
+        "windows": encode_array(windows),
+        "outputs": encode_array(outputs),
+        "decoded": encode_array(decoded),
+        "faps": encode_array(smoothed),
+        "fapIds": list(sidecar["output"]["faps"]),
+        "tolerance": {
+            "outputsFromWindows": {"relative": 1e-5, "absolute": 1e-5},
+            "windowsAndFapsFromSamples": {"relative": 1e-4, "absolute": 1e-4},
+        },
+    }
+    if patterns is not None:
+        record["patternIndices"] = patterns.tolist()
+        record["minimumBitMargin"] = float(np.min(np.abs(outputs - 0.5))) if len(outputs) else None
+    return record
+
+
+def write_model_goldens(golden_dir: Path, *, fixtures_dir: Path) -> list[Path]:
+    """`model-<preset>-<signal>.json` for every `features-<preset>-<signal>.json` in `golden_dir`, from the fixture
+    model `random-<preset>` in `fixtures_dir`; returns the paths written."""
+    written = []
+    for feature_golden in sorted(Path(golden_dir).glob("features-*.json")):
+        preset = feature_golden.stem.split("-")[1]
+        sidecar_path = Path(fixtures_dir) / f"random-{preset}.json"
+        if not sidecar_path.is_file():
+            raise ExportError(f"no fixture model {sidecar_path}: run `export --random-fixture {preset}` first")
+        record = compute_model_golden(sidecar_path, feature_golden)
+        path = Path(golden_dir) / feature_golden.name.replace("features-", "model-", 1)
+        path.write_text(json.dumps(record, indent=1) + "\n", encoding="utf-8")
+        written.append(path)
+    if not written:
+        raise ExportError(f"no features-*.json in {golden_dir}: run `python -m speechface_training golden` first")
+    return written

@@ -17,9 +17,17 @@ def _add_arguments(parser: argparse.ArgumentParser) -> None:
     source = parser.add_mutually_exclusive_group(required=True)
     source.add_argument("--run", type=Path, help="a training output folder (checkpoint.pt + run.json)")
     source.add_argument("--random-fixture", choices=["paper", "default"], help="write random-<preset> instead")
+    source.add_argument(
+        "--model-goldens",
+        type=Path,
+        metavar="GOLDEN_DIR",
+        help="write model-<preset>-<signal>.json from the fixture models and the golden signals",
+    )
     parser.add_argument("--out", type=Path, help="folder for NAME.onnx and NAME.json")
     parser.add_argument("--name", help="file stem (default: the preset for --run, random-<preset> for fixtures)")
     parser.add_argument("--metrics", type=Path, help="a JSON file of test-split metrics to put in the sidecar")
+    parser.add_argument("--fixtures", type=Path, default=Path("tests/fixtures/models"),
+                        help="where the fixture models are, for --model-goldens")  # fmt: skip
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -27,6 +35,10 @@ def _run(args: argparse.Namespace) -> int:
 
     from speechface_training import export
 
+    if args.model_goldens is not None:
+        for path in export.write_model_goldens(args.model_goldens, fixtures_dir=args.fixtures):
+            print(f"wrote {path}")
+        return 0
     if args.out is None:
         raise SystemExit("export: --out DIR is required with --run and --random-fixture")
     if args.random_fixture is not None:
