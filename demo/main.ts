@@ -249,7 +249,7 @@ async function start(): Promise<void> {
   requestAnimationFrame(frame);
   await loadModel('default');
   for (const input of document.querySelectorAll<HTMLInputElement>('.settings input'))
-    input.disabled = input.name === 'face' && !Stage.canShow(input.value as FaceKind);
+    input.disabled = input.name === 'face' && !(await Stage.canShow(input.value as FaceKind));
   hook.status = 'ready';
 }
 

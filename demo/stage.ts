@@ -1,7 +1,8 @@
 // The three.js stage: renderer, camera, lights, and the face being shown (the default MPEG-4 head, or an avatar
 // driven through AvatarBinding). One face at a time; switching disposes the previous one.
 import * as THREE from 'three';
-import { Mpeg4Face, createFaceLights, type FapValues } from '../src/index.ts';
+import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
+import { AvatarBinding, Mpeg4Face, createFaceLights, type FapValues } from '../src/index.ts';
 
 export type FaceKind = 'mpeg4' | 'arkit' | 'vrm';
 
@@ -37,9 +38,11 @@ export class Stage {
     this.scene.add(createFaceLights());
   }
 
-  /** Whether this build can show `kind` (the avatars need the retargeting API). */
-  static canShow(kind: FaceKind): boolean {
-    return kind === 'mpeg4';
+  /** Whether this site can show `kind`: the default face always, an avatar when its GLB is served. */
+  static async canShow(kind: FaceKind): Promise<boolean> {
+    if (kind === 'mpeg4') return true;
+    const response = await fetch(AVATAR_URLS[kind], { method: 'HEAD' }).catch(() => null);
+    return response?.ok === true && !(response.headers.get('content-type') ?? '').startsWith('text/html');
   }
 
   get kind(): FaceKind | null {
@@ -53,8 +56,7 @@ export class Stage {
 
   /** Shows `kind`, disposing the face shown before. */
   async show(kind: FaceKind): Promise<void> {
-    if (kind !== 'mpeg4') throw new Error('avatars are not wired yet');
-    const next = await this.createDefaultFace();
+    const next = kind === 'mpeg4' ? await this.createDefaultFace() : await this.createAvatar(kind);
     this.face?.dispose();
     if (this.face) this.scene.remove(this.face.object);
     this.face = next;
@@ -117,6 +119,21 @@ export class Stage {
       update: (deltaTime) => face.update(deltaTime),
       composedFaps: () => face.faps,
       dispose: () => face.dispose(),
+    };
+  }
+
+  private async createAvatar(kind: Exclude<FaceKind, 'mpeg4'>): Promise<ShownFace> {
+    const gltf = await new GLTFLoader().loadAsync(AVATAR_URLS[kind]);
+    const binding = AvatarBinding.fromObject(gltf.scene);
+    frameObject(this.camera, gltf.scene);
+    return {
+      kind,
+      object: gltf.scene,
+      applyFaps: (values) => binding.applyFaps(values),
+      setExpression: (expression, intensity) => binding.setExpression(expression, intensity),
+      update: (deltaTime) => binding.update(deltaTime),
+      composedFaps: () => this.lastSpeechFaps,
+      dispose: () => binding.dispose(),
     };
   }
 }
