@@ -15,6 +15,15 @@ export type ModelSource =
   | string
   | URL
   | {
+      /** URL of the sidecar `NAME.json`. */
+      sidecarUrl: string | URL;
+      /**
+       * URL of the ONNX file, when it is not the sidecar's `modelFile` next to it: a bundler that renames files
+       * (`default-3f2a.onnx`) needs both URLs, see docs/packaging.md.
+       */
+      onnxUrl?: string | URL;
+    }
+  | {
       /** The sidecar: parsed JSON, or its text. */
       sidecar: unknown;
       /** The ONNX model bytes. */
@@ -132,6 +141,8 @@ async function readModelSource(
   source: ModelSource,
   fetchFunction: typeof fetch,
 ): Promise<{ sidecarJson: unknown; onnxBytes: Uint8Array; label: string }> {
+  if (typeof source === 'object' && 'sidecarUrl' in source)
+    return fetchModel(source.sidecarUrl, source.onnxUrl, fetchFunction);
   if (typeof source === 'object' && !(source instanceof URL)) {
     const label = source.label ?? 'the model';
     let sidecarJson = source.sidecar;
@@ -146,7 +157,17 @@ async function readModelSource(
     if (onnxBytes.length === 0) throw new SpeechFaceError('MODEL_LOAD_FAILED', `${label}'s ONNX bytes are empty`);
     return { sidecarJson, onnxBytes, label };
   }
-  const sidecarUrl = new URL(String(source), (globalThis as { location?: Location }).location?.href);
+  return fetchModel(source, undefined, fetchFunction);
+}
+
+/** Fetches the sidecar, then the ONNX file at `onnxUrl` or, by default, the sidecar's `modelFile` next to it. */
+async function fetchModel(
+  source: string | URL,
+  onnxUrl: string | URL | undefined,
+  fetchFunction: typeof fetch,
+): Promise<{ sidecarJson: unknown; onnxBytes: Uint8Array; label: string }> {
+  const pageUrl = (globalThis as { location?: Location }).location?.href;
+  const sidecarUrl = new URL(String(source), pageUrl);
   const label = sidecarUrl.href;
   const sidecarJson = JSON.parse(new TextDecoder().decode(await fetchBytes(sidecarUrl, fetchFunction, 'sidecar')));
   const modelFile = (sidecarJson as { modelFile?: unknown } | null)?.modelFile;
@@ -155,7 +176,8 @@ async function readModelSource(
       'MODEL_INCOMPATIBLE',
       `${label}: "modelFile" must name the ONNX file next to the sidecar`,
     );
-  const onnxBytes = await fetchBytes(new URL(modelFile, sidecarUrl), fetchFunction, 'ONNX model');
+  const onnxLocation = onnxUrl === undefined ? new URL(modelFile, sidecarUrl) : new URL(String(onnxUrl), pageUrl);
+  const onnxBytes = await fetchBytes(onnxLocation, fetchFunction, 'ONNX model');
   return { sidecarJson, onnxBytes, label };
 }
 

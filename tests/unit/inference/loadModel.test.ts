@@ -53,6 +53,28 @@ describe('loading and running a model with onnxruntime-web', () => {
     await model.dispose();
   });
 
+  it('fetches the ONNX file from onnxUrl when one is given with the sidecar URL', async () => {
+    const { sidecar, onnx } = tinyModel('tiny-direct');
+    const requested: string[] = [];
+    const fakeFetch = (async (url: URL) => {
+      requested.push(String(url));
+      const body = String(url).endsWith('.json') ? JSON.stringify(sidecar) : new Blob([onnx.slice()]);
+      return new Response(body);
+    }) as typeof fetch;
+    const model = await loadModel(
+      {
+        sidecarUrl: 'https://example.test/assets/default-a1.json',
+        onnxUrl: 'https://example.test/assets/default-b2.onnx',
+      },
+      { fetch: fakeFetch, skipFeatureCheck: true },
+    );
+    expect(requested).toEqual([
+      'https://example.test/assets/default-a1.json',
+      'https://example.test/assets/default-b2.onnx',
+    ]);
+    await model.dispose();
+  });
+
   it('fails with MODEL_LOAD_FAILED naming the URL on HTTP 404', async () => {
     const fakeFetch = (async () => new Response('missing', { status: 404 })) as unknown as typeof fetch;
     await expect(loadModel('https://example.test/m.json', { fetch: fakeFetch })).rejects.toThrow(
