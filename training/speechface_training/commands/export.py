@@ -15,7 +15,7 @@ from speechface_training.cli import Command
 
 def _add_arguments(parser: argparse.ArgumentParser) -> None:
     source = parser.add_mutually_exclusive_group(required=True)
-    source.add_argument("--run", type=Path, help="a training output folder (checkpoint.pt + run.json)")
+    source.add_argument("--run", dest="run_dir", type=Path, help="a training output folder (checkpoint.pt + run.json)")
     source.add_argument("--random-fixture", choices=["paper", "default"], help="write random-<preset> instead")
     source.add_argument(
         "--model-goldens",
@@ -47,7 +47,7 @@ def _run(args: argparse.Namespace) -> int:
             description = export.renamed(description, args.name)
     else:
         metrics = json.loads(args.metrics.read_text(encoding="utf-8")) if args.metrics else None
-        model, description = export.from_run(args.run, name=args.name, metrics=metrics)
+        model, description = export.from_run(args.run_dir, name=args.name, metrics=metrics)
     onnx_path, json_path = export.export_model(model, description, args.out)
     print(f"wrote {onnx_path} ({onnx_path.stat().st_size / 1024:.1f} KiB) and {json_path}")
     return 0
