@@ -1,0 +1,101 @@
+// The newcomer's experience of the npm package: `npm pack`, install the tarball into a fresh Vite + three.js app
+// offline (npm cache only), build it with the README's own example as its main.js, serve the build from a plain
+// static server with a strict CSP, and check in Chromium that the face moves with speech.
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import type { BrowserContext } from 'playwright-core';
+import {
+  REPOSITORY_ROOT,
+  STRICT_CSP,
+  launchChromium,
+  startStaticServer,
+  watchPage,
+  type StaticServer,
+} from './browser.ts';
+import { SPEECH_SAMPLE } from './demoFixtures.ts';
+import { createPackageApp, listFiles, type PackageApp } from './packageApp.ts';
+
+const README_MARKER = "<!-- package-install.test.ts uses the next code block as its app's main.js -->";
+
+/** The README's example app: the first ```js block after the marker. */
+export function readmeExample(): string {
+  const readme = readFileSync(join(REPOSITORY_ROOT, 'README.md'), 'utf8');
+  const start = readme.indexOf(README_MARKER);
+  if (start < 0) throw new Error(`README.md has no "${README_MARKER}"`);
+  const match = /```js\n([\s\S]*?)```/.exec(readme.slice(start));
+  if (!match?.[1]) throw new Error('README.md has no ```js block after the package-install marker');
+  return match[1];
+}
+
+// The test's only addition to the README's code: a handle on its face, read by the test.
+const TEST_HANDLE = '\nwindow.__app = { face, speech };\n';
+
+describe('the packed package in a fresh Vite + three.js app', () => {
+  let app: PackageApp;
+  let server: StaticServer;
+  let browser: BrowserContext;
+  let close: () => Promise<void>;
+
+  beforeAll(async () => {
+    app = createPackageApp({
+      'index.html':
+        '<!doctype html>\n<html><head><meta charset="utf-8"><title>app</title></head>' +
+        '<body><button id="speak">Speak</button><script type="module" src="./main.js"></script></body></html>\n',
+      'main.js': readmeExample() + TEST_HANDLE,
+      'public/hello.wav': readFileSync(SPEECH_SAMPLE),
+    });
+    server = await startStaticServer(join(app.dir, 'dist'), { 'content-security-policy': STRICT_CSP });
+    ({ browser, close } = await launchChromium());
+  }, 400_000);
+
+  afterAll(async () => {
+    await close?.();
+    await server?.close();
+  });
+
+  it('ships ESM, type declarations, the worklet and the default model', () => {
+    for (const file of ['dist/index.js', 'dist/index.d.ts', 'dist/models/default.json', 'dist/models/default.onnx'])
+      expect(app.packedFiles).toContain(file);
+    expect(app.packedFiles.some((file) => /^dist\/[^/]*[Ww]orklet[^/]*\.js$/.test(file))).toBe(true);
+    expect(app.packedFiles.some((file) => file.startsWith('src/') || file.startsWith('tests/'))).toBe(false);
+  });
+
+  it("copies the worklet, the model and onnxruntime-web's wasm into the app's build", () => {
+    const built = listFiles(join(app.dir, 'dist'));
+    expect(built.some((file) => file.endsWith('.wasm'))).toBe(true);
+    expect(built.some((file) => file.endsWith('.onnx'))).toBe(true);
+    expect(built.some((file) => /[Ww]orklet.*\.js$/.test(file))).toBe(true);
+  });
+
+  it('moves the face with speech, from its own origin only', async () => {
+    const page = await browser.newPage();
+    const problems = watchPage(page, server.url);
+    await page.goto(server.url);
+    await page.waitForFunction(() => 'face' in ((window as { __app?: object }).__app ?? {}), undefined, {
+      timeout: 90_000,
+    });
+    const restingJaw = await page.evaluate(() => (window as unknown as AppWindow).__app.face.faps[3] ?? 0);
+    await page.click('#speak');
+    // FAP 3 (open_jaw, MNS/1024) of the face's composed frame, polled every render.
+    const widest = await page.evaluate(async () => {
+      const face = (window as unknown as AppWindow).__app.face;
+      let widest = 0;
+      const end = performance.now() + 5000;
+      while (performance.now() < end) {
+        widest = Math.max(widest, (face.faps[3] ?? 0) - (face.faps[4] ?? 0) - (face.faps[5] ?? 0));
+        await new Promise((resolve) => requestAnimationFrame(resolve));
+      }
+      return widest;
+    });
+    expect(Math.abs(restingJaw)).toBeLessThan(5);
+    expect(widest, 'widest mouth opening while speaking, MNS/1024').toBeGreaterThan(40);
+    expect(problems.errors).toEqual([]);
+    expect(problems.foreignRequests).toEqual([]);
+    await page.close();
+  });
+});
+
+interface AppWindow {
+  __app: { face: { faps: Float32Array } };
+}
