@@ -67,7 +67,10 @@ type Connection =
   | { mode: 'live'; capture: LiveCapture; release: () => void; displayDelaySeconds: number | undefined }
   | { mode: 'playback'; release: () => void };
 
+/** Weight of a new processing-time measurement in its moving average. */
 const MOVING_AVERAGE_WEIGHT = 0.1;
+/** Per live chunk (~10 ms), how much of the gap to a lower frame delay the display delay gives back. */
+const DELAY_DECAY_WEIGHT = 0.01;
 
 export class SpeechFace {
   readonly context: AudioContext;
@@ -313,7 +316,12 @@ export class SpeechFace {
   }
 
   private readonly sink: FrameSink = {
-    addFrames: (frames) => this.timeline.add(frames),
+    addFrames: (frames) => {
+      this.timeline.add(frames);
+      // Live frames are news when they arrive (the face shows them `latency.totalSeconds` later); playback frames
+      // are emitted as the sound reaches them, in `update`.
+      if (this.connection?.mode === 'live') for (const frame of frames) this.emit('frame', frame);
+    },
     addSpeechEvents: (events) => {
       if (events.length === 0) return;
       this.pendingSpeechEvents.push(...events);
@@ -328,10 +336,12 @@ export class SpeechFace {
     reportTiming: (processingSeconds, frameDelaySeconds) => {
       this.measuredProcessing += (processingSeconds - this.measuredProcessing) * MOVING_AVERAGE_WEIGHT;
       if (frameDelaySeconds !== undefined)
+        // A decaying maximum, not a mean: the live face is shown this far behind the clock, and showing it less far
+        // behind than a late frame would skip that frame.
         this.measuredFrameDelay =
-          this.measuredFrameDelay === undefined
+          this.measuredFrameDelay === undefined || frameDelaySeconds > this.measuredFrameDelay
             ? frameDelaySeconds
-            : this.measuredFrameDelay + (frameDelaySeconds - this.measuredFrameDelay) * MOVING_AVERAGE_WEIGHT;
+            : this.measuredFrameDelay + (frameDelaySeconds - this.measuredFrameDelay) * DELAY_DECAY_WEIGHT;
     },
     reportError: (error) => {
       const typed = isSpeechFaceError(error)
@@ -348,7 +358,7 @@ export class SpeechFace {
       const event = this.pendingSpeechEvents.shift()!;
       this.emit(event.kind, { time: event.time });
     }
-    if (!this.listeners.get('frame')?.size) return;
+    if (!this.listeners.get('frame')?.size || this.connection?.mode === 'live') return;
     for (const frame of this.timeline.framesBetween(this.lastEmittedFrameTime, time)) this.emit('frame', frame);
     this.lastEmittedFrameTime = Math.max(this.lastEmittedFrameTime, time);
   }

@@ -1,0 +1,183 @@
+// The live path in real Chromium: the fake microphone plays a speech WAV between silences (looped) through the
+// capture AudioWorklet, the streaming features and onnxruntime-web; the mouth must follow the speech, and the
+// measured latency must be what the API reports.
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import type { BrowserContext, Page } from 'playwright-core';
+import type { ViteDevServer } from 'vite';
+import { launchChromium } from './browser.ts';
+import { speechBetweenSilences } from './demoFixtures.ts';
+import { exportEnergyJawModel, servedPath, startRuntimeServer } from './runtime-server.ts';
+
+interface LiveRecord {
+  frames: { time: number; jaw: number }[];
+  speechEvents: { kind: string; time: number }[];
+  latency: { algorithmicSeconds: number; processingSeconds: number; outputSeconds: number; totalSeconds: number };
+  contextRateHz: number;
+  recordedSeconds: number;
+  /** `error` events of the SpeechFace. */
+  errors: string[];
+  /** `latency.totalSeconds` at every rendered frame, ms. */
+  latencies: number[];
+}
+
+async function openPage(browser: BrowserContext, url: string): Promise<Page> {
+  const page = await browser.newPage();
+  await page.goto(`${url}tests/e2e/runtime-page.html`, { waitUntil: 'domcontentloaded', timeout: 120_000 });
+  await page.waitForFunction(() => window.pageReady === true, undefined, { timeout: 120_000 });
+  return page;
+}
+
+describe('the microphone in Chromium', () => {
+  let server: ViteDevServer;
+  let url: string;
+  let modelUrl: string;
+  const wav = speechBetweenSilences(1.5);
+
+  beforeAll(async () => {
+    modelUrl = servedPath(exportEnergyJawModel());
+    ({ server, url } = await startRuntimeServer());
+  });
+
+  afterAll(async () => {
+    await server?.close();
+  });
+
+  describe('fed with speech between silences', () => {
+    let browser: BrowserContext;
+    let close: () => Promise<void>;
+    let record: LiveRecord;
+
+    beforeAll(async () => {
+      ({ browser, close } = await launchChromium({ fakeMicrophoneWav: wav.path }));
+      const page = await openPage(browser, url);
+      const errors: string[] = [];
+      page.on('pageerror', (error) => errors.push(String(error)));
+      record = await page.evaluate(
+        async ({ modelUrl, seconds }) => {
+          const { SpeechFace, microphoneSource } = window.speechface;
+          const speech = await SpeechFace.create({ model: modelUrl });
+          const frames: { time: number; jaw: number }[] = [];
+          speech.on('frame', (frame) => frames.push({ time: frame.time, jaw: frame.values[3] ?? NaN }));
+          const speechEvents: { kind: string; time: number }[] = [];
+          speech.on('speechstart', ({ time }) => speechEvents.push({ kind: 'speechstart', time }));
+          speech.on('speechend', ({ time }) => speechEvents.push({ kind: 'speechend', time }));
+          const errors: string[] = [];
+          speech.on('error', (error) => errors.push(error.message));
+          await speech.connect(microphoneSource());
+          const started = performance.now();
+          const latencies: number[] = [];
+          await new Promise<void>((resolve) => {
+            let last = performance.now();
+            const tick = (): void => {
+              const now = performance.now();
+              speech.update((now - last) / 1000);
+              last = now;
+              latencies.push(Math.round(speech.latency.totalSeconds * 1000));
+              if (now - started > seconds * 1000) resolve();
+              else requestAnimationFrame(tick);
+            };
+            requestAnimationFrame(tick);
+          });
+          const result = {
+            frames,
+            speechEvents,
+            latency: speech.latency,
+            contextRateHz: speech.context.sampleRate,
+            recordedSeconds: (performance.now() - started) / 1000,
+            errors,
+            latencies,
+          };
+          await speech.dispose();
+          return result;
+        },
+        { modelUrl, seconds: wav.totalSeconds * 1.6 },
+      );
+      expect(errors).toEqual([]);
+      expect(record.errors).toEqual([]);
+    });
+
+    afterAll(async () => {
+      await close?.();
+    });
+
+    it('delivers model frames continuously at the model rate', () => {
+      const times = record.frames.map((frame) => frame.time);
+      const span = times[times.length - 1]! - times[0]!;
+      expect(record.frames.length).toBeGreaterThan(0.8 * record.recordedSeconds * 25);
+      expect(Math.abs(record.frames.length - 1 - span * 25)).toBeLessThan(2); // no gaps, no duplicates
+      expect(record.frames.every((frame) => Number.isFinite(frame.jaw))).toBe(true);
+    });
+
+    it('opens the mouth in speech and closes it in silence', () => {
+      // Speech intervals from the runtime's level detector (an RMS, independent of the model's features).
+      const intervals: [number, number][] = [];
+      let start: number | undefined;
+      for (const event of record.speechEvents) {
+        if (event.kind === 'speechstart') start = event.time;
+        else if (start !== undefined) {
+          intervals.push([start, event.time]);
+          start = undefined;
+        }
+      }
+      expect(intervals.length).toBeGreaterThanOrEqual(1);
+      const inside = (time: number, margin: number) =>
+        intervals.some(([a, b]) => time >= a - margin && time <= b + margin);
+      const speech = record.frames.filter((f) => inside(f.time, -0.1)).map((f) => f.jaw);
+      const silence = record.frames.filter(
+        (f) => !inside(f.time, 0.3) && (start === undefined || f.time < start - 0.3),
+      );
+      const mean = (values: number[]) => values.reduce((sum, v) => sum + v, 0) / values.length;
+      console.log(
+        `live jaw (FAP 3): speech mean ${mean(speech).toFixed(1)} over ${speech.length} frames, silence max ` +
+          `${Math.max(...silence.map((f) => f.jaw)).toFixed(1)} over ${silence.length} frames`,
+      );
+      expect(speech.length).toBeGreaterThan(25);
+      expect(silence.length).toBeGreaterThan(25);
+      expect(mean(speech)).toBeGreaterThan(200);
+      expect(Math.max(...silence.map((f) => f.jaw))).toBeLessThan(20);
+    });
+
+    it('measures a latency above the algorithmic floor and below 250 ms', () => {
+      const { algorithmicSeconds, processingSeconds, outputSeconds } = record.latency;
+      // The median over the run: one stall of this shared 2-core machine may hold a frame back for a moment.
+      const sorted = [...record.latencies].sort((a, b) => a - b);
+      const totalSeconds = sorted[Math.floor(sorted.length / 2)]! / 1000;
+      const p95Seconds = sorted[Math.floor(sorted.length * 0.95)]! / 1000;
+      console.log(
+        `live latency at ${record.contextRateHz} Hz: algorithmic ${(algorithmicSeconds * 1000).toFixed(1)} ms, ` +
+          `processing ${(processingSeconds * 1000).toFixed(2)} ms per chunk, measured total median ${(totalSeconds * 1000).toFixed(1)} ms (95th percentile ${(p95Seconds * 1000).toFixed(1)} ms), ` +
+          `output ${(outputSeconds * 1000).toFixed(1)} ms`,
+      );
+      expect(totalSeconds).toBeGreaterThan(algorithmicSeconds - 0.005);
+      expect(totalSeconds).toBeLessThan(0.25);
+      expect(processingSeconds).toBeGreaterThan(0);
+    });
+  });
+
+  it('turns a refused permission into MICROPHONE_PERMISSION_DENIED', async () => {
+    const { browser, close } = await launchChromium({
+      extraArgs: ['--use-fake-device-for-media-stream', '--deny-permission-prompts'],
+    });
+    try {
+      const page = await openPage(browser, url);
+      const outcome = await page.evaluate(async (modelUrl) => {
+        const { SpeechFace, microphoneSource } = window.speechface;
+        const speech = await SpeechFace.create({ model: modelUrl });
+        try {
+          await speech.connect(microphoneSource());
+          return { code: 'connected', message: '', state: speech.state };
+        } catch (error) {
+          const typed = error as { code?: string; message?: string };
+          return { code: typed.code ?? 'untyped', message: typed.message ?? '', state: speech.state };
+        } finally {
+          await speech.dispose();
+        }
+      }, modelUrl);
+      expect(outcome.code).toBe('MICROPHONE_PERMISSION_DENIED');
+      expect(outcome.message).toMatch(/Fix: allow microphone access/);
+      expect(outcome.state).toBe('idle');
+    } finally {
+      await close();
+    }
+  });
+});
