@@ -386,3 +386,156 @@ def write_model_goldens(golden_dir: Path, *, fixtures_dir: Path) -> list[Path]:
     if not written:
         raise ExportError(f"no features-*.json in {golden_dir}: run `python -m speechface_training golden` first")
     return written
+
+
+def benchmark_onnx(onnx_path: Path, *, window_frames: int, feature_dimension: int, calls: int = 2000) -> dict:
+    """Streaming cost on one core: onnxruntime (1 intra-op thread) on one window per call, as a live stream runs it.
+
+    Returns the median and 90th percentile milliseconds per output frame over `calls` calls after 100 warm-up calls.
+    On a shared, loaded machine the median is the fair figure: the tail measures the neighbours.
+    """
+    import time
+
+    import onnxruntime
+
+    options = onnxruntime.SessionOptions()
+    options.intra_op_num_threads = 1
+    options.inter_op_num_threads = 1
+    session = onnxruntime.InferenceSession(str(onnx_path), options, providers=["CPUExecutionProvider"])
+    window = np.random.default_rng(0).standard_normal((1, window_frames, feature_dimension)).astype(np.float32)
+    for _ in range(100):
+        session.run([OUTPUT_NAME], {INPUT_NAME: window})
+    times_ms = np.empty(calls)
+    for i in range(calls):
+        started = time.perf_counter()
+        session.run([OUTPUT_NAME], {INPUT_NAME: window})
+        times_ms[i] = (time.perf_counter() - started) * 1000.0
+    return {
+        "msPerFrameMedian": round(float(np.median(times_ms)), 4),
+        "msPerFrameP90": round(float(np.percentile(times_ms, 90)), 4),
+        "calls": calls,
+        "how": "onnxruntime CPU, 1 thread, batch 1 (one output frame per call)",
+    }
+
+
+def metrics_from_evaluation(evaluation: dict, model_name: str, *, split: str = "test") -> dict[str, Any]:
+    """This model's and the baselines' figures on `split` from `evaluate`'s evaluation.json, for the sidecar."""
+    rows = {p["name"]: p for p in evaluation["predictors"]}
+    if model_name not in rows:
+        raise ExportError(f"the evaluation has no predictor {model_name!r}; it has {sorted(rows)}")
+
+    def summary(row: dict) -> dict[str, Any]:
+        scores = row["splits"][split]
+        keys = ("clips", "frames", "error_square", "rms_frame_error_fap", "mouth_opening_r", "mouth_width_r",
+                "pattern_accuracy", "offset_ms", "rmse_per_fap")  # fmt: skip
+        return {"kind": row["kind"], **{key: scores.get(key) for key in keys}}
+
+    return {
+        "split": split,
+        "data": evaluation["data"].get("name"),
+        "evalFaps": evaluation["evalFaps"],
+        "errorSquare": "equation (1), ||X - Y||_F / ||X||_F over evalFaps (speechface_training/metrics.py)",
+        "model": summary(rows[model_name]),
+        "baselines": {name: summary(row) for name, row in rows.items() if row["kind"] != "model"},
+        "otherModels": {
+            name: summary(row) for name, row in rows.items() if row["kind"] == "model" and name != model_name
+        },
+    }
+
+
+def write_model_card(json_path: Path, *, limits: list[str]) -> Path:
+    """NAME.md beside NAME.json: what the model is, its data and licence, its figures (from the sidecar), limits."""
+    sidecar = json.loads(Path(json_path).read_text(encoding="utf-8"))
+    metrics, training = sidecar.get("metrics", {}), sidecar.get("training", {})
+    features = sidecar["features"]
+    onnx_kib = (Path(json_path).parent / sidecar["modelFile"]).stat().st_size / 1024
+    lines = [
+        f"# Model card: `{sidecar['name']}` (preset `{sidecar['preset']}`)",
+        "",
+        f"Files: `{sidecar['modelFile']}` (ONNX, opset 17, {onnx_kib:.0f} KiB)"
+        f" and `{Path(json_path).name}` (sidecar, docs/contract.md). Written by `{sidecar.get('createdBy')}`.",
+        "",
+        "## What it does",
+        "",
+        f"Mono speech at any rate (resampled to {features['sampleRateHz']:g} Hz) → {len(sidecar['featureNames'])} "
+        f"features per {features['hopLengthSamples'] / features['sampleRateHz'] * 1000:g} ms frame "
+        f"({features['windowLengthSamples'] / features['sampleRateHz'] * 1000:.1f} ms window), normalised "
+        f"`{sidecar['normalization']['kind']}` → a window of {sidecar['context']['pastFrames']} past + 1 + "
+        f"{sidecar['context']['futureFrames']} future frames → MPEG-4 FAPs {sidecar['output']['faps']} in FAP units "
+        f"at {sidecar['output']['frameRateHz']:g} frames/s (decode `{sidecar['decode']['kind']}`, smoothing "
+        f"{sidecar['smoothing']}). Look-ahead {sidecar['lookaheadSeconds'] * 1000:.1f} ms.",
+        "",
+        "## Training data and licence",
+        "",
+        "Trained on the GRID audio-visual corpus, speaker s1: GRID corpus, Cooke et al. 2006, CC BY 4.0 — M. Cooke,"
+        ' J. Barker, S. Cunningham and X. Shao, "An audio-visual corpus for speech perception and automatic speech'
+        ' recognition", J. Acoust. Soc. Am. 120(5), 2006. FAP targets were tracked from the videos with the'
+        " MediaPipe face mesh (Apache-2.0) by `python -m speechface_training prepare`.",
+        "",
+        f"- {training.get('data')}",
+        f"- seed {training.get('seed')}, {training.get('epochs')} epochs, stopped by: {training.get('stoppedBy')};"
+        f" seconds: {training.get('seconds')}",
+        "",
+    ]
+    if "model" in metrics:
+        m, baselines = metrics["model"], metrics["baselines"]
+        lines += [
+            f"## Figures on the `{metrics['split']}` split ({m['clips']} clips never trained on)",
+            "",
+            f"From `python -m speechface_training evaluate` ({metrics['errorSquare']}; 0 perfect, 1 = neutral face).",
+            "",
+            "| predictor | eq. (1) | RMS frame error (FAP units) | mouth opening r (mean) | mouth width r (mean) |",
+            "| --- | --- | --- | --- | --- |",
+        ]
+
+        def row(name: str, s: dict) -> str:
+            def fmt(value: Any, spec: str) -> str:
+                return "n/a" if value is None else format(value, spec)
+
+            opening = (s.get("mouth_opening_r") or {}).get("mean")
+            width = (s.get("mouth_width_r") or {}).get("mean")
+            return (f"| {name} | {fmt(s['error_square'], '.4f')} | {fmt(s['rms_frame_error_fap'], '.1f')} |"
+                    f" {fmt(opening, '.3f')} | {fmt(width, '.3f')} |")  # fmt: skip
+
+        lines.append(row(f"**{sidecar['name']}** (this model)", m))
+        lines += [row(f"{name} (other model)", s) for name, s in metrics.get("otherModels", {}).items()]
+        lines += [row(f"{name} ({s['kind']})", s) for name, s in baselines.items()]
+        lines.append("")
+    validation = training.get("validation", {})
+    if validation:
+        lines += ["## Validation (during training, `val` split)", ""]
+        lines += [f"- {k}: {v:.4g}" if isinstance(v, float) else f"- {k}: {v}"
+                  for k, v in validation.items() if "by_fap" not in k]  # fmt: skip
+        lines.append("")
+    cost = metrics.get("runtimeCost")
+    if cost:
+        speed = f"{cost['msPerFrameMedian']} ms per output frame (median; p90 {cost['msPerFrameP90']} ms)"
+        lines += ["## Cost", "", f"{speed}, {cost['how']}, on the 2-core development machine shared with others.", ""]
+    lines += ["## Known limits", "", *[f"- {limit}" for limit in limits], ""]
+    card = Path(json_path).with_suffix(".md")
+    card.write_text("\n".join(lines), encoding="utf-8")
+    return card
+
+
+KNOWN_LIMITS: dict[str, list[str]] = {
+    "paper": [
+        "One speaker (GRID s1, a male British English speaker) and the 51-word GRID grammar: other voices, languages "
+        "and free speech are outside its training data; it has no augmentation and a global (not per-utterance) "
+        "normalisation, so level, microphone and room changes shift its inputs.",
+        "The output is one of the pattern book's faces per frame: the face can only be one of those poses, and a "
+        "single flipped output bit jumps to an unrelated pattern (the moving average softens, not removes, this).",
+        "Look-ahead includes the smoothing's one frame at 15 fps (see lookaheadSeconds): not for lowest-latency use.",
+        "Head rotation (FAPs 48-50) is not in the pattern book: the head stays still.",
+    ],
+    "default": [
+        "Trained on one speaker (GRID s1, male, British English, read GRID-grammar sentences). Augmentation (speed/"
+        "pitch/formant shift by resampling 0.85-1.25, gain, telephone band, synthetic reverberation, noise) and "
+        "causal per-utterance normalisation aim at other voices, microphones and rooms, but they are not "
+        "measured here: evaluate on your own speakers (`evaluate --videos DIR`).",
+        "Predicts the average face for a sound: expressive brows, blinks and head motion (FAPs 19-22, 31-36, "
+        "48-50) are barely predictable from audio and stay close to the speaker's mean; lips and jaw carry the "
+        "signal.",
+        "Targets come from a face tracker (MediaPipe face mesh), not markers: tracker noise and its smoothing "
+        "bound what the model can learn, most for lip protrusion and eyelids.",
+    ],
+}

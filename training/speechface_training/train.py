@@ -339,7 +339,7 @@ def train_default(config: TrainConfig, train_set: SequenceSet, val_set: Sequence
             loss.backward()
             optimiser.step()
             scheduler.step()
-            total += float(loss) * len(targets)
+            total += float(loss.detach()) * len(targets)
             count += len(targets)
         predicted, targets = predict(val_set)
         val_loss = float(np.mean((predicted - targets) ** 2))
@@ -475,6 +475,7 @@ def train(config: TrainConfig, prepared_dir: Path, out_dir: Path, *, patterns_pa
     save_loss_plot(history, out_dir / "loss.png", f"{config.preset}: squared error per output")
     run = {
         "preset": config.preset,
+        "data_name": config.extra.get("data_name") or prepared_dir.name,
         "config": asdict(config),
         "model_config": asdict(model.config),
         "features": features_json,

@@ -8,6 +8,7 @@ export --model-goldens tests/fixtures/golden                fixture-model output
 from __future__ import annotations
 
 import argparse
+import json
 from pathlib import Path
 
 from speechface_training.cli import Command
@@ -25,14 +26,13 @@ def _add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--out", type=Path, help="folder for NAME.onnx and NAME.json")
     parser.add_argument("--name", help="file stem (default: the preset for --run, random-<preset> for fixtures)")
-    parser.add_argument("--metrics", type=Path, help="a JSON file of test-split metrics to put in the sidecar")
+    parser.add_argument("--evaluation", type=Path, help="evaluate's evaluation.json: test figures for sidecar + card")
+    parser.add_argument("--card", action="store_true", help="also write the model card NAME.md")
     parser.add_argument("--fixtures", type=Path, default=Path("tests/fixtures/models"),
                         help="where the fixture models are, for --model-goldens")  # fmt: skip
 
 
 def _run(args: argparse.Namespace) -> int:
-    import json
-
     from speechface_training import export
 
     if args.model_goldens is not None:
@@ -46,10 +46,24 @@ def _run(args: argparse.Namespace) -> int:
         if args.name:
             description = export.renamed(description, args.name)
     else:
-        metrics = json.loads(args.metrics.read_text(encoding="utf-8")) if args.metrics else None
+        metrics = None
+        if args.evaluation:
+            evaluation = json.loads(args.evaluation.read_text(encoding="utf-8"))
+            metrics = export.metrics_from_evaluation(evaluation, args.name or json.loads(
+                (args.run_dir / "run.json").read_text(encoding="utf-8"))["preset"])  # fmt: skip
         model, description = export.from_run(args.run_dir, name=args.name, metrics=metrics)
     onnx_path, json_path = export.export_model(model, description, args.out)
     print(f"wrote {onnx_path} ({onnx_path.stat().st_size / 1024:.1f} KiB) and {json_path}")
+    if args.random_fixture is None:  # fixtures stay deterministic files; real models record their cost
+        cost = export.benchmark_onnx(
+            onnx_path, window_frames=description.window_frames, feature_dimension=len(description.feature_names)
+        )
+        print(f"cost per output frame: median {cost['msPerFrameMedian']} ms, p90 {cost['msPerFrameP90']} ms")
+        sidecar = json.loads(json_path.read_text(encoding="utf-8"))
+        sidecar["metrics"]["runtimeCost"] = cost  # measured here, on this machine
+        json_path.write_text(json.dumps(sidecar, indent=2) + "\n", encoding="utf-8")
+        if args.card:
+            print(f"wrote {export.write_model_card(json_path, limits=export.KNOWN_LIMITS[description.preset])}")
     return 0
 
 

@@ -20,6 +20,7 @@ def _add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--patterns", type=Path, help="paper: the pattern book from `cluster` (JSON)")
     parser.add_argument("--cache", type=Path, help="feature cache folder (default: PREPARED/../cache)")
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--data-name", help="how the sidecar and model card name the data (default: folder name)")
     parser.add_argument("--epochs", type=int, default=0, help="maximum epochs (0: the preset's default)")
     parser.add_argument("--augmented-copies", type=int, default=2, help="default: perturbed copies per clip")
     parser.add_argument("--max-clips", type=int, help="only the first N train clips (N/4 val): quick runs")
@@ -40,6 +41,7 @@ def _run(args: argparse.Namespace) -> int:
         max_clips=args.max_clips,
         threads=args.threads,
         time_budget_s=args.time_budget,
+        extra={"data_name": args.data_name},
     )
     run = train(config, args.prepared, args.out, patterns_path=args.patterns, cache_dir=args.cache)
     print(json.dumps({"metrics": run["metrics"], "seconds": run["seconds"]}, indent=2))
