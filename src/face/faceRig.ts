@@ -28,6 +28,8 @@ import type { FaceMaterials } from './faceMaterials.ts';
 export const ANGLE_UNIT_RAD = 1e-5;
 
 const BONE = { neck: 0, head: 1, jaw: 2 } as const;
+/** Share of the hinge's backward chin swing that the condyles' forward glide cancels. */
+const CONDYLE_GLIDE = 0.6;
 
 export interface FaceRig {
   readonly root: Group;
@@ -100,11 +102,15 @@ export function buildFaceRig(materials: FaceMaterials): FaceRig {
       influences[i] = part / target.referenceValue;
     });
     // Jaw: FAP 3 lowers the chin by FAP3 × MNS0 / 1024 through a rotation about the jaw pivot; 14 and 15 slide it.
-    jaw.rotation.set(jawAngleForChinDrop(chinFromPivot, (values[3]! * fapu.MNS0) / 1024), 0, 0);
+    // A pure hinge would swing the chin back by more than it drops; the condyles glide forward as the jaw opens,
+    // which we model as a forward slide of CONDYLE_GLIDE × the hinge's backward swing (it leaves y unchanged).
+    const angle = jawAngleForChinDrop(chinFromPivot, (values[3]! * fapu.MNS0) / 1024);
+    const swingBack = chinFromPivot[2] - (chinFromPivot[1] * Math.sin(angle) + chinFromPivot[2] * Math.cos(angle));
+    jaw.rotation.set(angle, 0, 0);
     jaw.position.set(
       jawRest.x - (values[15]! * fapu.MW0) / 1024,
       jawRest.y,
-      jawRest.z + (values[14]! * fapu.MNS0) / 1024,
+      jawRest.z + (values[14]! * fapu.MNS0) / 1024 + CONDYLE_GLIDE * swingBack,
     );
     // Head about FDP 7.1: pitch + = down (about +x), yaw + = to the face's left (about +y), roll + = to its right.
     head.rotation.set(values[48]! * ANGLE_UNIT_RAD, values[49]! * ANGLE_UNIT_RAD, values[50]! * ANGLE_UNIT_RAD, 'YXZ');
