@@ -8,6 +8,8 @@ cd "$root"
 
 bash scripts/setup-system.sh
 [ -d node_modules ] || npm install --no-audit --no-fund
+# Before any suite: the TypeScript parity tests run the Python reference runtime too.
+bash scripts/setup-python.sh
 
 logs="$(mktemp -d)"
 trap 'rm -rf "$logs"' EXIT
@@ -37,9 +39,15 @@ run e2e npx vitest run --project e2e
 
 # vitest ends with "Tests  N passed (N)", pytest with "N passed in Xs"; colour codes stripped first.
 echo "== Test counts"
+passed=0
+failed=0
 for entry in "${summary[@]}"; do
   name="${entry%%|*}"
   seconds="${entry##*|}"
   counts="$(sed 's/\x1b\[[0-9;]*m//g' "$logs/$name.log" | grep -E '^ *Tests +[0-9]|^[0-9]+ passed|[0-9]+ (passed|failed|skipped).* in [0-9.]+s' | tail -1 | sed 's/^ *//')"
   printf '%-7s %s (%ss)\n' "$name" "${counts:-no count found}" "$seconds"
+  passed=$((passed + $(grep -oE '[0-9]+ passed' <<<"$counts" | head -1 | cut -d' ' -f1 || echo 0)))
+  failed=$((failed + $(grep -oE '[0-9]+ failed' <<<"$counts" | head -1 | cut -d' ' -f1 || echo 0)))
 done
+# One plain closing line for CI: every suite above passed (a failure stops this script first).
+echo "total: ${passed} passed, ${failed} failed"
