@@ -1,0 +1,51 @@
+import { describe, expect, it } from 'vitest';
+import { SpeechFace } from '../../src/speechface.ts';
+import { bufferSource, mediaStreamSource, pushSource } from '../../src/audio/sources.ts';
+import { isSpeechFaceError } from '../../src/errors.ts';
+
+async function rejection(promise: Promise<unknown>): Promise<unknown> {
+  return promise.then(
+    () => undefined,
+    (error: unknown) => error,
+  );
+}
+
+describe('SpeechFace options', () => {
+  it('refuses an unknown option, naming it', async () => {
+    const error = await rejection(SpeechFace.create({ modle: 'x.json' } as never));
+    expect(isSpeechFaceError(error, 'INVALID_OPTIONS')).toBe(true);
+    expect(String(error)).toMatch(/unknown option "modle"/);
+  });
+
+  it('refuses a thread count that is not a positive integer', async () => {
+    const error = await rejection(SpeechFace.create({ model: 'm.json', numThreads: 0.5 }));
+    expect(String(error)).toMatch(/INVALID_OPTIONS: options.numThreads must be an integer >= 1, got 0.5/);
+  });
+
+  it('refuses speech thresholds in the wrong order', async () => {
+    const error = await rejection(SpeechFace.create({ model: 'm.json', speech: { startThresholdDb: -60 } }));
+    expect(String(error)).toMatch(/endThresholdDb must be <= startThresholdDb/);
+  });
+
+  it('needs a model URL where there is no page to resolve the default against', async () => {
+    const error = await rejection(SpeechFace.create());
+    expect(String(error)).toMatch(/options.model is required outside a web page/);
+  });
+});
+
+describe('sources', () => {
+  it('refuse a MediaStream without an audio track', () => {
+    const stream = { getAudioTracks: () => [] } as unknown as MediaStream;
+    expect(() => mediaStreamSource(stream)).toThrow(/UNSUPPORTED_INPUT: the MediaStream has no audio track/);
+  });
+
+  it('refuse an out-of-range start delay', () => {
+    expect(() => bufferSource(new ArrayBuffer(8), { startDelaySeconds: -1 })).toThrow(/INVALID_OPTIONS/);
+  });
+
+  it('say a push source must be connected before use', () => {
+    expect(() => pushSource().append(new Float32Array(10), 16000)).toThrow(
+      /INVALID_STATE: the push source is not connected/,
+    );
+  });
+});
