@@ -132,6 +132,8 @@ export interface StaticServer {
   url: string;
   /** Every path requested, in order. */
   requests: string[];
+  /** The requested paths that were not found (404). */
+  notFound: string[];
   close(): Promise<void>;
 }
 
@@ -142,6 +144,7 @@ export interface StaticServer {
 export async function startStaticServer(root: string, headers: OutgoingHttpHeaders = {}): Promise<StaticServer> {
   const base = resolve(root);
   const requests: string[] = [];
+  const notFound: string[] = [];
   const server = createHttpServer((request, response) => {
     const path = decodeURIComponent(new URL(request.url ?? '/', 'http://localhost').pathname);
     requests.push(path);
@@ -152,6 +155,7 @@ export async function startStaticServer(root: string, headers: OutgoingHttpHeade
     }
     if (existsSync(file) && statSync(file).isDirectory()) file = join(file, 'index.html');
     if (!existsSync(file)) {
+      notFound.push(path);
       response.writeHead(404, headers).end(`not found: ${path}`);
       return;
     }
@@ -164,6 +168,7 @@ export async function startStaticServer(root: string, headers: OutgoingHttpHeade
   return {
     url: `http://127.0.0.1:${port}/`,
     requests,
+    notFound,
     close: () => new Promise<void>((done) => server.close(() => done())),
   };
 }

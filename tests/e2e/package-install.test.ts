@@ -40,7 +40,7 @@ describe('the packed package in a fresh Vite + three.js app', () => {
   beforeAll(async () => {
     app = createPackageApp({
       'index.html':
-        '<!doctype html>\n<html><head><meta charset="utf-8"><title>app</title></head>' +
+        '<!doctype html>\n<html><head><meta charset="utf-8"><title>app</title><link rel="icon" href="data:,"></head>' +
         '<body><button id="speak">Speak</button><script type="module" src="./main.js"></script></body></html>\n',
       'main.js': readmeExample() + TEST_HANDLE,
       'public/hello.wav': readFileSync(SPEECH_SAMPLE),
@@ -90,7 +90,7 @@ describe('the packed package in a fresh Vite + three.js app', () => {
     });
     expect(Math.abs(restingJaw)).toBeLessThan(5);
     expect(widest, 'widest mouth opening while speaking, MNS/1024').toBeGreaterThan(40);
-    expect(problems.errors).toEqual([]);
+    expect(problems.errors, `not found: ${server.notFound.join(', ')}`).toEqual([]);
     expect(problems.foreignRequests).toEqual([]);
     await page.close();
   });
