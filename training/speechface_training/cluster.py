@@ -12,8 +12,9 @@ Choices written down (the paper leaves them open):
   those with at most `max_patterns` classes (32: the paper's 5 binary outputs code at most 32 patterns; the row
   falls back to the lowest-error run overall, marked not codable, when every run has more), and the spread of
   class counts and errors over the grid. Every run is in the JSON and the plot.
-- The choice, the paper's "where the error curve flattens": among codable rows, the row with the fewest classes
-  whose error is within `flat_tolerance` (5 %) of the lowest error of those rows.
+- The choice, as the paper made it: it saw rows 3-5 "differ little, the curve flattens" and took 29, the row of
+  lowest error (row 5, 33 classes, cannot be coded in 5 bits). So we take the codable row of lowest error; applied
+  to the paper's own Table 1 this rule gives its 29 (a test checks it).
 - Errors are equation (1) (`metrics.error_square`) of the clustered frames against their class centres, and the
   same on all train frames mapped to their nearest pattern.
 """
@@ -48,7 +49,6 @@ class SweepConfig:
     max_iterations: int = 200  # as the paper
     sample_frames: int = 6200  # frames clustered, as the paper
     max_patterns: int = 32  # the paper's 5 output bits code at most 32 patterns
-    flat_tolerance: float = 0.05  # a row is on the flat part when its error is within 5 % of the lowest
     seed: int = 0  # subsampling and initial centres
 
 
@@ -152,7 +152,7 @@ def table_rows(runs: Sequence[SweepRun], config: SweepConfig) -> list[dict]:
 
 
 def choose_row(rows: Sequence[dict], config: SweepConfig) -> dict:
-    """The row where the error curve flattens (module docstring); ClusterError if no row fits the code."""
+    """The codable row of lowest error (module docstring); ClusterError if no row fits the 5-bit code."""
     eligible = [row for row in rows if row["classes"] <= config.max_patterns]
     if not eligible:
         counts = [row["classes"] for row in rows]
@@ -160,9 +160,7 @@ def choose_row(rows: Sequence[dict], config: SweepConfig) -> dict:
             f"every Table 1 row has more than {config.max_patterns} classes ({counts}): "
             "raise the minimum class size or lower the expected number of classes"
         )
-    lowest = min(row["error_square"] for row in eligible)
-    flat = [row for row in eligible if row["error_square"] <= lowest * (1.0 + config.flat_tolerance)]
-    return min(flat, key=lambda row: (row["classes"], row["error_square"]))
+    return min(eligible, key=lambda row: (row["error_square"], row["classes"]))
 
 
 def pattern_book(

@@ -38,9 +38,9 @@ def sweep_markdown(rows: Sequence[dict], chosen: dict, *, config: SweepConfig, d
     lines += [
         "",
         f"Chosen: {chosen['classes']} patterns (min samples {chosen['min_samples_per_class']}, "
-        f"P={chosen['split_parameter']}, C={chosen['merge_parameter']}): the fewest classes, among rows with at most "
-        f"{config.max_patterns} (5 output bits), whose error is within {config.flat_tolerance:.0%} of the lowest "
-        "(the paper chose where the curve flattens: 29).",
+        f"P={chosen['split_parameter']}, C={chosen['merge_parameter']}): the row of lowest error among rows with at "
+        f"most {config.max_patterns} classes (5 output bits), the rule that gives the paper's own choice (29) on its "
+        "Table 1, where it saw the error curve flatten.",
         "",
         "The paper's Table 1 for comparison (6,200 frames of its own marker data, its own error scale): 32 -> 18 "
         "classes, 3.56; 20 -> 21, 4.81; 10 -> 23, 2.95; 5 -> 29, 2.92; 3 -> 33, 3.00.",
@@ -93,7 +93,7 @@ def write_sweep_report(
         [row["error_square"] for row in ordered],
         marker="o",
         color="tab:blue",
-        label="Table 1 rows (best run per min class size)",
+        label="Table 1 rows (best codable run per min class size)",
     )
     for row in rows:
         axis.annotate(

@@ -22,10 +22,15 @@ def _row(classes, error):
     return {"classes": classes, "error_square": error, "min_samples_per_class": 0}
 
 
-def test_the_chosen_row_is_the_fewest_classes_on_the_flat_part_of_the_error_curve():
-    rows = [_row(18, 0.40), _row(21, 0.35), _row(23, 0.30), _row(29, 0.295), _row(33, 0.29)]
-    # 33 classes do not fit 5 bits; of the rest the lowest error is 0.295, and 23 is within 5 % of it.
-    assert choose_row(rows, SweepConfig())["classes"] == 23
+def test_the_choice_rule_picks_the_papers_29_patterns_on_the_papers_own_table_1():
+    # The paper's Table 1: classes and error square for min samples 32, 20, 10, 5, 3.
+    rows = [_row(18, 3.559787), _row(21, 4.813459), _row(23, 2.947106), _row(29, 2.916784), _row(33, 2.997993)]
+    assert choose_row(rows, SweepConfig())["classes"] == 29
+
+
+def test_the_choice_never_takes_more_patterns_than_five_bits_code():
+    rows = [_row(23, 0.30), _row(29, 0.29), _row(33, 0.10)]
+    assert choose_row(rows, SweepConfig())["classes"] == 29
 
 
 def test_choosing_refuses_when_every_row_needs_more_than_five_bits():
