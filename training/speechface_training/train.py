@@ -2,16 +2,17 @@
 
 `paper` (Chen et al. 2003, section 3.2): the 108-80-5 sigmoid BP network on 6-frame windows (3 past, the centre,
 2 future) of the `paper` features, targets at 15 fps: the 5-bit binary code of the ISODATA pattern nearest to each
-frame's FAPs (the pattern book from `cluster`). Trained by back-propagation of the squared error, plain SGD with the
-paper's learning rate 0.001 applied per sample (the loss is summed over a mini-batch, so one batch step equals the
-batch's online steps to first order). "Network error 0.001" became the stopping threshold on the training mean
-squared error per output (it is not reached on real data: the patterns are not a function of the audio), with early
-stopping on the validation squared error as the practical stop, and a maximum epoch count.
+frame's FAPs (the pattern book from `cluster`). Trained by back-propagation of the squared error E = ½Σ(t − o)²,
+plain SGD (no momentum) with the paper's learning rate 0.001 applied per sample: the loss is summed over a
+mini-batch, so one batch step equals the batch's online steps to first order; batches of 256 keep an epoch cheap.
+"Network error 0.001" became a stopping threshold on the training mean squared error per output bit (not reached
+on real data: the patterns are not a function of the audio), with early stopping on the validation squared error
+(patience 20 epochs, best epoch kept) as the practical stop, a maximum of 300 epochs and a time budget.
 
-`default`: a dilated 1-D convolution (models/default.py) over 27 frames (24 past, 2 future) of the `default`
-features, causally normalised per utterance, regressing continuous FAPs at 25 fps (lips, jaw, brows, eyelids,
-head), trained on clean plus augmented copies of every clip with AdamW and early stopping on the clean validation
-RMSE.
+`default`: strided, dilated 1-D convolutions (models/default.py) over 30 frames (25 past, 4 future: 52.5 ms of
+look-ahead) of the `default` features, causally normalised per utterance, regressing continuous FAPs at 25 fps (lips,
+jaw, brows, eyelids, head), trained on clean plus augmented copies of every clip (dataset.Augmentation) with AdamW
+(one-cycle schedule), whole clips per batch, and early stopping on the clean validation loss.
 
 Outputs in `--out`: `checkpoint.pt` (torch state dict, Python only), `run.json` (configuration, feature config,
 normalisation, history, validation metrics), `loss.png` (loss curves).
@@ -74,7 +75,7 @@ class TrainConfig:
 
 PRESET_DEFAULTS: dict[str, dict[str, Any]] = {
     "paper": dict(
-        max_epochs=300, batch_size=32, learning_rate=0.001, patience_epochs=25, past_frames=3,
+        max_epochs=300, batch_size=256, learning_rate=0.001, patience_epochs=20, past_frames=3,
         output_frame_rate_hz=15.0, smoothing_frames=3, future_frames=2,
     ),
     "default": dict(
