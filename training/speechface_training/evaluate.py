@@ -17,7 +17,8 @@ Definitions (the paper leaves them open; these are the ones every figure in the 
   one), or -(FAP 51 + FAP 52) with outer lips only; mouth width = FAP 53 + FAP 54 (outer corners stretched
   outward), or 6 + 7. Pearson r per clip; the report gives the mean and median over clips where r is defined.
 - Pattern accuracy: the share of scored frames whose predicted FAPs and tracked FAPs have the same nearest
-  pattern of the pattern book (Euclidean in FAP units over the book's FAPs, as `cluster` labels frames).
+  pattern of the pattern book (Euclidean in FAP units, as `cluster` labels frames), over the book's FAPs that the
+  predictor outputs (all of them for `paper`; `pattern_faps_used` says how many).
 - Audio-video offset: the lag of the best pooled cross-correlation between predicted and tracked mouth opening
   over +/- 0.5 s, in ms; positive = the tracked face lags the (audio-driven) prediction.
 - Upper-lip height for Fig. 6 = -FAP 4 (or -FAP 51), in FAP units (MNS/1024).
@@ -308,15 +309,17 @@ def evaluate_predictor(
             if accumulator.lags is not None
             else None
         )
-        pattern_accuracy = None
-        if pattern_book is not None and all(fap in predictor.fap_ids for fap in pattern_book["faps"]):
-            book_truth, _ = _columns_of(own_truth, own_faps, pattern_book["faps"])
-            book_estimate, _ = _columns_of(own_estimate, own_faps, pattern_book["faps"])
-            centroids = np.asarray(pattern_book["centroids"], dtype=np.float64)
-            if book_truth is not None and book_estimate is not None:
-                pattern_accuracy = float(
-                    np.mean(nearest_pattern(book_truth, centroids) == nearest_pattern(book_estimate, centroids))
-                )
+        pattern_accuracy, pattern_faps_used = None, 0
+        shared = [i for i, fap in enumerate(pattern_book["faps"]) if int(fap) in own_faps] if pattern_book else []
+        if shared:
+            book_faps = [int(pattern_book["faps"][i]) for i in shared]
+            book_truth, _ = _columns_of(own_truth, own_faps, book_faps)
+            book_estimate, _ = _columns_of(own_estimate, own_faps, book_faps)
+            centroids = np.asarray(pattern_book["centroids"], dtype=np.float64)[:, shared]
+            pattern_accuracy = float(
+                np.mean(nearest_pattern(book_truth, centroids) == nearest_pattern(book_estimate, centroids))
+            )
+            pattern_faps_used = len(book_faps)
         results[split] = {
             "clips": accumulator.clips,
             "frames": int(len(truth)),
@@ -330,6 +333,7 @@ def evaluate_predictor(
             "mouth_opening_r": _summary(accumulator.opening_r),
             "mouth_width_r": _summary(accumulator.width_r),
             "pattern_accuracy": pattern_accuracy,
+            "pattern_faps_used": pattern_faps_used,
             "offset_ms": None if offset_frames is None else 1000.0 * offset_frames / predictor.frame_rate_hz,
         }
     return {

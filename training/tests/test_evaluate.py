@@ -95,6 +95,13 @@ def test_a_perfect_predictor_scores_zero_error_r_one_full_pattern_accuracy_and_n
     assert result["splits"]["train"]["clips"] == 6 and test["clips"] == 4
 
 
+def test_pattern_accuracy_uses_the_book_faps_a_predictor_outputs(clips):
+    book = {"faps": [3, 4, 5, 31], "centroids": [[0, 0, 0, 0], [400, -150, -350, 20], [120, -40, -90, -10]]}
+    result = evaluate_predictor(Oracle(fap_ids=(3, 4, 5)), clips, eval_faps=[3, 4, 5], pattern_book=book)
+    assert result["splits"]["test"]["pattern_faps_used"] == 3
+    assert result["splits"]["test"]["pattern_accuracy"] == pytest.approx(1.0)
+
+
 def test_a_face_lagging_the_prediction_by_two_frames_reads_as_plus_two_frames(clips):
     contiguous = [replace(clip, faps=np.nan_to_num(clip.faps), valid=np.ones_like(clip.valid)) for clip in clips]
     result = evaluate_predictor(Oracle(lead_frames=2), contiguous, eval_faps=[3, 4, 5], pattern_book=None)
