@@ -28,7 +28,8 @@ synthetic=(
 grid_clips=(bbaf3s bbas2p) # test split, so no model was trained on them
 
 pad() { sox -R -D "$1" -r "$rate_hz" -c 1 -b 16 -e signed-integer "$2" pad "$pad_seconds" "$pad_seconds"; }
-duration() { soxi -D "$1"; }
+# Seconds; ffprobe reads the video too.
+duration() { ffprobe -v error -show_entries format=duration -of csv=p=0 "$1"; }
 
 manifest="$work/samples.json"
 echo '[' >"$manifest"
@@ -55,6 +56,9 @@ if [ -d "$grid/clips" ]; then
     entry "grid-$clip" "grid-$clip.wav" "en-GB" "$words" "GRID corpus speaker s1, clip $clip (Cooke et al. 2006), CC BY 4.0"
   done
   install -m 644 "$grid/clips/${grid_clips[0]}.mp4" "$out/grid-${grid_clips[0]}.mp4"
+  words="$(awk '{ sub(/\r$/, ""); if ($3 != "sil") printf "%s ", $3 }' "$grid/align/${grid_clips[0]}.align" | sed 's/ $//')"
+  entry "grid-${grid_clips[0]}-video" "grid-${grid_clips[0]}.mp4" "en-GB" "$words (video)" \
+    "GRID corpus speaker s1, clip ${grid_clips[0]} (Cooke et al. 2006), CC BY 4.0"
 else
   echo "make-samples: $grid not found: GRID samples kept as they are" >&2
 fi

@@ -169,7 +169,17 @@ async function fetchModel(
   const pageUrl = (globalThis as { location?: Location }).location?.href;
   const sidecarUrl = new URL(String(source), pageUrl);
   const label = sidecarUrl.href;
-  const sidecarJson = JSON.parse(new TextDecoder().decode(await fetchBytes(sidecarUrl, fetchFunction, 'sidecar')));
+  const sidecarText = new TextDecoder().decode(await fetchBytes(sidecarUrl, fetchFunction, 'sidecar'));
+  let sidecarJson: unknown;
+  try {
+    sidecarJson = JSON.parse(sidecarText);
+  } catch (error) {
+    // A dev server that answers unknown paths with its index page sends HTML here: say so.
+    const html = /^\s*</.test(sidecarText) ? ' (it is HTML: the URL is probably wrong or the file is not served)' : '';
+    throw new SpeechFaceError('MODEL_LOAD_FAILED', `the sidecar ${label} is not JSON${html}: ${String(error)}`, {
+      cause: error,
+    });
+  }
   const modelFile = (sidecarJson as { modelFile?: unknown } | null)?.modelFile;
   if (typeof modelFile !== 'string')
     throw new SpeechFaceError(

@@ -75,6 +75,13 @@ describe('loading and running a model with onnxruntime-web', () => {
     await model.dispose();
   });
 
+  it('fails with MODEL_LOAD_FAILED saying so when the sidecar URL serves an HTML page', async () => {
+    const fakeFetch = (async () => new Response('<!doctype html><html></html>')) as unknown as typeof fetch;
+    await expect(loadModel('https://example.test/models/default.json', { fetch: fakeFetch })).rejects.toThrow(
+      /MODEL_LOAD_FAILED: the sidecar https:\/\/example.test\/models\/default.json is not JSON \(it is HTML/,
+    );
+  });
+
   it('fails with MODEL_LOAD_FAILED naming the URL on HTTP 404', async () => {
     const fakeFetch = (async () => new Response('missing', { status: 404 })) as unknown as typeof fetch;
     await expect(loadModel('https://example.test/m.json', { fetch: fakeFetch })).rejects.toThrow(
