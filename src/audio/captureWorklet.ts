@@ -21,6 +21,8 @@ declare function registerProcessor(
   processor: new (options: { processorOptions: unknown }) => unknown,
 ): void;
 
+/** The Web Audio render quantum, frames (what a block without input stands for). */
+const RENDER_QUANTUM = 128;
 /** Largest render quantum we size for up front; a larger one (not in today's browsers) grows the scratch once. */
 const MAX_QUANTUM = 1024;
 
@@ -54,7 +56,15 @@ class CaptureProcessor extends AudioWorkletProcessor {
 
   process(inputs: Float32Array[][]): boolean {
     const channels = inputs[0];
-    if (!channels || channels.length === 0) return true; // nothing connected yet
+    if (!channels || channels.length === 0) {
+      // No input this block (a paused media element, a stream that went quiet): once capture has started, count it
+      // as silence, so that sample n of the stream stays at captureStartTime + n / rate on the context clock.
+      if (this.captureStartTime >= 0) {
+        this.mono.fill(0, 0, RENDER_QUANTUM);
+        this.append(this.resampler.process(this.mono.subarray(0, RENDER_QUANTUM), this.resampled));
+      }
+      return true;
+    }
     const length = channels[0]!.length;
     if (this.captureStartTime < 0) this.captureStartTime = currentTime;
     if (length > this.mono.length) {
