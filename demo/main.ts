@@ -225,8 +225,10 @@ function frame(): void {
     stage.applyFaps(speechFrame.values);
     hook.lastFrame = { time: speechFrame.time, values: Array.from(speechFrame.values) };
     const latency = speech.latency;
-    readout.latency.textContent = `${Math.round(latency.totalSeconds * 1000)} ms`;
-    readout.processing.textContent = `${(latency.processingSeconds * 1000).toFixed(1)} ms per frame`;
+    // totalSeconds: how far the face lags the sound (0 for playback, which is analysed ahead and scheduled);
+    // processingSeconds: main-thread time from a live audio chunk's arrival to its FAP frames.
+    readout.latency.textContent = `${Math.round(latency.totalSeconds * 1000)} ms behind the sound`;
+    readout.processing.textContent = `${(latency.processingSeconds * 1000).toFixed(1)} ms per audio chunk`;
   }
   stage.render(deltaTime);
   const face = stage.mpeg4Face;
