@@ -1,33 +1,25 @@
 // A file dropped or picked in the demo plays, and the face follows it: the mouth opens while it speaks, comes back
 // to rest when it ends, and the mouth region of the rendered face visibly differs from the neutral face.
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import type { BrowserContext } from 'playwright-core';
-import type { ViteDevServer } from 'vite';
-import { launchChromium, startDemoServer, watchPage } from './browser.ts';
+import { describe, expect, it } from 'vitest';
+import { watchPage } from './browser.ts';
 import { meanAbsoluteDifference, speechBetweenSilences } from './demoFixtures.ts';
-import { historySince, mouthPixels, pageSeconds, waitForDemoReady, waitForMouthOpening } from './demoPage.ts';
+import {
+  historySince,
+  mouthPixels,
+  pageSeconds,
+  useDemoSession,
+  waitForDemoReady,
+  waitForMouthOpening,
+} from './demoPage.ts';
 
 describe('the demo playing a file', () => {
-  let server: ViteDevServer;
-  let url: string;
-  let browser: BrowserContext;
-  let close: () => Promise<void>;
-
-  beforeAll(async () => {
-    ({ server, url } = await startDemoServer());
-    ({ browser, close } = await launchChromium());
-  });
-
-  afterAll(async () => {
-    await close?.();
-    await server?.close();
-  });
+  const session = useDemoSession();
 
   it('follows a picked WAV file: the mouth opens in its speech and rests after it', async () => {
     const file = speechBetweenSilences(1);
-    const page = await browser.newPage();
-    const problems = watchPage(page, url);
-    await page.goto(url);
+    const page = await session.browser.newPage();
+    const problems = watchPage(page, session.url);
+    await page.goto(session.url);
     await waitForDemoReady(page);
     const started = await pageSeconds(page);
     await page.setInputFiles('#file-input', file.path);
@@ -44,8 +36,8 @@ describe('the demo playing a file', () => {
   });
 
   it('renders a speaking mouth that differs from the neutral one', async () => {
-    const page = await browser.newPage();
-    await page.goto(url);
+    const page = await session.browser.newPage();
+    await page.goto(session.url);
     await waitForDemoReady(page);
     await page.waitForFunction(() => window.__speechfaceDemo?.mouthBox !== null, undefined, { timeout: 10_000 });
     const neutral = await mouthPixels(page);

@@ -1,31 +1,16 @@
 // The demo site starts cleanly: its face and default model load with no console error and no request leaving the
 // origin; its controls are reachable with the keyboard; it fits a phone's screen.
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import type { BrowserContext } from 'playwright-core';
-import type { ViteDevServer } from 'vite';
-import { launchChromium, startDemoServer, watchPage } from './browser.ts';
-import { readHook, waitForDemoReady } from './demoPage.ts';
+import { describe, expect, it } from 'vitest';
+import { watchPage } from './browser.ts';
+import { readHook, useDemoSession, waitForDemoReady } from './demoPage.ts';
 
 describe('the demo site', () => {
-  let server: ViteDevServer;
-  let url: string;
-  let browser: BrowserContext;
-  let close: () => Promise<void>;
-
-  beforeAll(async () => {
-    ({ server, url } = await startDemoServer());
-    ({ browser, close } = await launchChromium());
-  });
-
-  afterAll(async () => {
-    await close?.();
-    await server?.close();
-  });
+  const session = useDemoSession();
 
   it('loads its face and model with no console errors and no request leaving the origin', async () => {
-    const page = await browser.newPage();
-    const problems = watchPage(page, url);
-    await page.goto(url);
+    const page = await session.browser.newPage();
+    const problems = watchPage(page, session.url);
+    await page.goto(session.url);
     expect(await page.locator('h1').textContent()).toContain('speechface');
     await waitForDemoReady(page);
     const hook = await readHook(page);
@@ -39,8 +24,8 @@ describe('the demo site', () => {
   });
 
   it('lets the keyboard reach every control', async () => {
-    const page = await browser.newPage();
-    await page.goto(url);
+    const page = await session.browser.newPage();
+    await page.goto(session.url);
     await waitForDemoReady(page);
     // Every element that takes focus, named by id, sample, expression or radio group.
     await page.evaluate(() => {
@@ -59,9 +44,9 @@ describe('the demo site', () => {
   });
 
   it('fits a phone screen with the face first', async () => {
-    const page = await browser.newPage();
+    const page = await session.browser.newPage();
     await page.setViewportSize({ width: 390, height: 844 });
-    await page.goto(url);
+    await page.goto(session.url);
     await waitForDemoReady(page);
     const layout = await page.evaluate(() => {
       const stage = document.querySelector('#stage')!.getBoundingClientRect();

@@ -1,36 +1,22 @@
 // The demo's microphone path in headless Chromium: a fake microphone plays a speech WAV framed by 2.5 s silences
 // (looped by Chromium); the mouth opening must rise while speech is heard and rest in the silences.
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import type { BrowserContext } from 'playwright-core';
 import type { ViteDevServer } from 'vite';
 import { launchChromium, startDemoServer, watchPage } from './browser.ts';
 import { speechBetweenSilences } from './demoFixtures.ts';
-import { modelFramesSince, readHook, waitForDemoReady } from './demoPage.ts';
+import { modelFramesSince, readHook, useDemoSession, waitForDemoReady } from './demoPage.ts';
 
 /** Long enough to cover one whole loop of the fake microphone's file (2 × 2 s silence + 4.4 s speech). */
 const LISTEN_SECONDS = 10;
 
 describe('the demo with a microphone', () => {
-  let server: ViteDevServer;
-  let url: string;
-  let browser: BrowserContext;
-  let close: () => Promise<void>;
-
-  beforeAll(async () => {
-    const microphone = speechBetweenSilences(2);
-    ({ server, url } = await startDemoServer());
-    ({ browser, close } = await launchChromium({ fakeMicrophoneWav: microphone.path }));
-  });
-
-  afterAll(async () => {
-    await close?.();
-    await server?.close();
-  });
+  const microphone = speechBetweenSilences(2);
+  const session = useDemoSession({ fakeMicrophoneWav: microphone.path });
 
   it('opens the mouth while the microphone hears speech and rests it in silence', async () => {
-    const page = await browser.newPage();
-    const problems = watchPage(page, url);
-    await page.goto(url);
+    const page = await session.browser.newPage();
+    const problems = watchPage(page, session.url);
+    await page.goto(session.url);
     await waitForDemoReady(page);
     await page.click('#mic-button');
     // Connected, or the page's own explanation of why not.

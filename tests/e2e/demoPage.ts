@@ -1,6 +1,31 @@
 // Driving the demo page in the browser tests: wait until it is ready, read its test hook (demo/testHook.ts).
-import type { Page } from 'playwright-core';
+import { afterAll, beforeAll } from 'vitest';
+import type { BrowserContext, Page } from 'playwright-core';
+import type { ViteDevServer } from 'vite';
 import type { DemoHistorySample, SpeechfaceDemoHook } from '../../demo/testHook.ts';
+import { launchChromium, startDemoServer, type LaunchOptions } from './browser.ts';
+
+export interface DemoSession {
+  /** The demo's URL on its Vite dev server. */
+  readonly url: string;
+  readonly browser: BrowserContext;
+}
+
+/** In a `describe`: starts the demo's dev server and a Chromium before its tests, stops both after them. */
+export function useDemoSession(launch: LaunchOptions = {}): DemoSession {
+  let server: ViteDevServer | undefined;
+  let close: (() => Promise<void>) | undefined;
+  const session = { url: '', browser: undefined as unknown as BrowserContext };
+  beforeAll(async () => {
+    ({ server, url: session.url } = await startDemoServer());
+    ({ browser: session.browser, close } = await launchChromium(launch));
+  });
+  afterAll(async () => {
+    await close?.();
+    await server?.close();
+  });
+  return session;
+}
 
 /** Waits until the demo has its face and its model (or fails with the page's own error message). */
 export async function waitForDemoReady(page: Page, timeoutMs = 90_000): Promise<void> {
