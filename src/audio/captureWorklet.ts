@@ -31,6 +31,8 @@ class CaptureProcessor extends AudioWorkletProcessor {
   private readonly chunkSamples: number;
   private readonly pool: Float32Array[] = [];
   private mono = new Float32Array(MAX_QUANTUM);
+  /** `mono` viewed at the last block length: a view made once per length, not once per block. */
+  private monoView = this.mono.subarray(0, RENDER_QUANTUM);
   private resampled: Float32Array;
   private chunk: Float32Array;
   private filled = 0;
@@ -60,8 +62,9 @@ class CaptureProcessor extends AudioWorkletProcessor {
       // No input this block (a paused media element, a stream that went quiet): once capture has started, count it
       // as silence, so that sample n of the stream stays at captureStartTime + n / rate on the context clock.
       if (this.captureStartTime >= 0) {
-        this.mono.fill(0, 0, RENDER_QUANTUM);
-        this.append(this.resampler.process(this.mono.subarray(0, RENDER_QUANTUM), this.resampled));
+        const silence = this.viewOfLength(RENDER_QUANTUM);
+        silence.fill(0);
+        this.append(this.resampler.process(silence, this.resampled));
       }
       return true;
     }
@@ -69,9 +72,10 @@ class CaptureProcessor extends AudioWorkletProcessor {
     if (this.captureStartTime < 0) this.captureStartTime = currentTime;
     if (length > this.mono.length) {
       this.mono = new Float32Array(length);
+      this.monoView = this.mono;
       this.resampled = new Float32Array(this.resampler.maxOutputLength(length) + this.resampler.maxFlushLength());
     }
-    const mono = this.mono.subarray(0, length);
+    const mono = this.viewOfLength(length);
     mono.set(channels[0]!);
     for (let c = 1; c < channels.length; c += 1) {
       const channel = channels[c]!;
@@ -88,7 +92,9 @@ class CaptureProcessor extends AudioWorkletProcessor {
     let offset = 0;
     while (offset < count) {
       const copied = Math.min(count - offset, this.chunkSamples - this.filled);
-      this.chunk.set(this.resampled.subarray(offset, offset + copied), this.filled);
+      const chunk = this.chunk;
+      const resampled = this.resampled;
+      for (let i = 0; i < copied; i += 1) chunk[this.filled + i] = resampled[offset + i]!;
       this.filled += copied;
       offset += copied;
       if (this.filled === this.chunkSamples) this.post();
@@ -126,6 +132,11 @@ class CaptureProcessor extends AudioWorkletProcessor {
     this.filled = 0;
     this.firstSample = 0;
     this.captureStartTime = -1;
+  }
+
+  private viewOfLength(length: number): Float32Array {
+    if (this.monoView.length !== length) this.monoView = this.mono.subarray(0, length);
+    return this.monoView;
   }
 
   private takeBuffer(): Float32Array {

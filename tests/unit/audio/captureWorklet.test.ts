@@ -1,0 +1,106 @@
+// The capture worklet's processor, run in Node inside a minimal AudioWorkletGlobalScope: what it posts must be the
+// offline resampler's output, in fixed chunks from a recycled pool, on a continuous sample clock.
+import { beforeAll, describe, expect, it } from 'vitest';
+import type { CaptureMessage, CaptureProcessorOptions } from '../../../src/audio/captureProtocol.ts';
+import { resample } from '../../../src/audio/resample/resample.ts';
+
+interface FakePort {
+  onmessage: ((event: { data: unknown }) => void) | null;
+  postMessage(message: unknown, transfer?: unknown[]): void;
+}
+interface Processor {
+  port: FakePort;
+  process(inputs: Float32Array[][]): boolean;
+}
+type ProcessorClass = new (options: { processorOptions: CaptureProcessorOptions }) => Processor;
+
+const CONTEXT_RATE_HZ = 48000;
+const scope = globalThis as unknown as Record<string, unknown>;
+let Capture: ProcessorClass;
+
+beforeAll(async () => {
+  scope.sampleRate = CONTEXT_RATE_HZ;
+  scope.currentTime = 12.5;
+  scope.AudioWorkletProcessor = class {
+    readonly port: FakePort = { onmessage: null, postMessage: () => undefined };
+  };
+  scope.registerProcessor = (_name: string, processor: ProcessorClass) => (Capture = processor);
+  await import('../../../src/audio/captureWorklet.ts');
+});
+
+/** Runs `signal` through a processor in 128-frame blocks (as stereo when `stereo`), recycling every buffer. */
+function capture(signal: Float32Array, options: { recycle: boolean; stereo?: boolean; gapBlocks?: number[] }) {
+  const processor = new Capture({ processorOptions: { targetRateHz: 16000, chunkSamples: 160, poolSize: 4 } });
+  const messages: CaptureMessage[] = [];
+  processor.port.postMessage = (message) => {
+    const typed = message as CaptureMessage;
+    messages.push({ ...typed, samples: typed.samples.slice() });
+    if (options.recycle) processor.port.onmessage?.({ data: { kind: 'recycle', buffer: typed.samples } });
+  };
+  for (let block = 0, start = 0; start + 128 <= signal.length; block += 1) {
+    if (options.gapBlocks?.includes(block)) {
+      processor.process([[]]); // no input this block
+      continue;
+    }
+    const mono = signal.subarray(start, start + 128);
+    processor.process([options.stereo ? [mono, mono] : [mono]]);
+    start += 128;
+  }
+  return messages;
+}
+
+function poolMisses(message: CaptureMessage): number {
+  if (message.kind !== 'audio') throw new Error(`expected an audio message, got ${message.kind}`);
+  return message.poolMisses;
+}
+
+const signal = Float32Array.from({ length: 48000 }, (_, i) => 0.5 * Math.sin((2 * Math.PI * 440 * i) / 48000));
+
+describe('the capture worklet', () => {
+  it('posts the offline resampler output, in 160-sample chunks on a continuous clock', () => {
+    const messages = capture(signal, { recycle: true });
+    const offline = resample(signal, 48000, 16000);
+    expect(messages.every((m) => m.kind === 'audio' && m.samples.length === 160)).toBe(true);
+    messages.forEach((message, k) => {
+      expect(message.firstSample).toBe(k * 160);
+      expect(message.captureStartTime).toBe(12.5);
+    });
+    const posted = messages.flatMap((m) => Array.from(m.samples));
+    // Streaming waits for the filter's look-ahead, so it has posted a prefix of the offline signal: compare it.
+    expect(posted.length).toBeGreaterThan(15000);
+    let worst = 0;
+    posted.forEach((value, i) => (worst = Math.max(worst, Math.abs(value - offline[i]!))));
+    expect(worst).toBeLessThan(1e-6);
+  });
+
+  it('mixes stereo down to the same mono', () => {
+    const mono = capture(signal, { recycle: true });
+    const stereo = capture(signal, { recycle: true, stereo: true });
+    expect(stereo.map((m) => Array.from(m.samples))).toEqual(mono.map((m) => Array.from(m.samples)));
+  });
+
+  it('reuses recycled buffers: no pool miss when the main thread sends them back', () => {
+    const messages = capture(signal, { recycle: true });
+    expect(poolMisses(messages[messages.length - 1]!)).toBe(0);
+  });
+
+  it('allocates (and counts) a buffer only when none comes back', () => {
+    const messages = capture(signal, { recycle: false });
+    // The pool holds 4: the first chunk and the next 3 come from it, every later one is a counted allocation.
+    expect(poolMisses(messages[messages.length - 1]!)).toBe(messages.length - 4);
+  });
+
+  it('counts a block without input as silence, keeping the clock continuous', () => {
+    const withGap = capture(signal, { recycle: true, gapBlocks: [50] });
+    const posted = withGap.flatMap((m) => Array.from(m.samples));
+    // Blocks 0-49 then 128 input frames of silence then the rest: 128 / 3 samples later at 16 kHz.
+    const offline = resample(
+      Float32Array.from([...signal.subarray(0, 50 * 128), ...new Float32Array(128), ...signal.subarray(50 * 128)]),
+      48000,
+      16000,
+    );
+    let worst = 0;
+    posted.forEach((value, i) => (worst = Math.max(worst, Math.abs(value - offline[i]!))));
+    expect(worst).toBeLessThan(1e-6);
+  });
+});
