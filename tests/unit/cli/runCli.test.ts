@@ -18,6 +18,7 @@ const folder = mkdtempSync(join(tmpdir(), 'speechface-cli-'));
 const root = new URL('../../../', import.meta.url).pathname;
 // The training package's fixture model (random weights, real sidecar) and a real GRID s1 clip (16 kHz mono).
 const MODEL = join(root, 'tests/fixtures/models/random-default.json');
+const PAPER_MODEL = join(root, 'tests/fixtures/models/random-paper.json');
 const GRID_WAV = join(root, 'tests/fixtures/audio/grid-s1-bbaf3s.wav');
 const PYTHON = join(root, 'training/.venv/bin/python');
 
@@ -79,17 +80,20 @@ describe('speechface analyze', () => {
   // Tolerance: at the model's rate (no resampling) both runtimes agree to float32 rounding, and the CSV rounds to
   // 1e-4; resampled input goes through different (both anti-aliased) resamplers, scipy's resample_poly and ours,
   // which differ by ~1e-3 of full scale near the band edge: 0.1 FAP units on values of ±200 allows for it.
-  for (const [label, tolerance, wav] of [
-    ['16 kHz mono 16-bit', 2e-4, async () => GRID_WAV],
-    ['44.1 kHz stereo 24-bit', 0.1, gridAt44k],
+  // The paper preset resamples 16 kHz to 8040 Hz on both sides; its binary pattern codes could in principle flip on
+  // a bit within the resamplers' difference of 0.5, which would show as a whole pattern's jump: none does here.
+  for (const [label, tolerance, wav, model] of [
+    ['default preset, 16 kHz mono 16-bit', 2e-4, async () => GRID_WAV, MODEL],
+    ['default preset, 44.1 kHz stereo 24-bit', 0.1, gridAt44k, MODEL],
+    ['paper preset, 16 kHz → 8040 Hz', 1e-3, async () => GRID_WAV, PAPER_MODEL],
   ] as const) {
     it(`gives the Python reference runtime's FAPs on a GRID clip (${label})`, async () => {
       const path = await wav();
       const io = capture();
-      expect(await runCli(['analyze', path, '--model', MODEL], io)).toBe(0);
+      expect(await runCli(['analyze', path, '--model', model], io)).toBe(0);
       const { rows } = parseCsv(io.out);
       const reference = JSON.parse(
-        execFileSync(PYTHON, [join(root, 'tests/unit/cli/helpers/predict_reference.py'), MODEL, path], {
+        execFileSync(PYTHON, [join(root, 'tests/unit/cli/helpers/predict_reference.py'), model, path], {
           encoding: 'utf8',
           maxBuffer: 64 * 1024 * 1024,
         }),
