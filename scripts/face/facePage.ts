@@ -51,7 +51,8 @@ async function main(): Promise<void> {
   scene.background = new Color('#1d2026');
   scene.add(createFaceLights());
   const started = performance.now();
-  const face = await Mpeg4Face.create({ idle: false });
+  const fields = new URLSearchParams(location.search).get('fields') === 'data' ? 'data' : 'hand';
+  const face = await Mpeg4Face.create({ idle: false, fields });
   const buildMilliseconds = performance.now() - started;
   scene.add(face);
   const camera = new PerspectiveCamera(24, canvas.width / canvas.height, 0.05, 10);

@@ -52,7 +52,8 @@ try {
   const page = await browser.newPage();
   let pageError = null;
   page.on('pageerror', (error) => (pageError = error));
-  await page.goto(`${url}scripts/face/face-page.html`, { waitUntil: 'commit' });
+  const fields = process.argv.includes('--data') ? 'data' : 'hand';
+  await page.goto(`${url}scripts/face/face-page.html?fields=${fields}`, { waitUntil: 'commit' });
   for (let waited = 0; !(await page.evaluate(() => Boolean(window.facePage || window.facePageError))); waited++) {
     if (pageError) throw pageError;
     if (waited > 240) throw new Error('the face page did not start within 120 s');
@@ -64,8 +65,9 @@ try {
   for (const shot of SHOTS) {
     if (only && !only.includes(shot.name)) continue;
     await page.evaluate((state) => window.facePage.show(state), shot.state);
-    await page.locator('#view').screenshot({ path: join(outDir, `${shot.name}.png`) });
-    console.log('wrote', `docs/images/${shot.name}.png`);
+    const file = process.argv.includes('--data') ? `${shot.name}-data.png` : `${shot.name}.png`;
+    await page.locator('#view').screenshot({ path: join(outDir, file) });
+    console.log('wrote', `docs/images/${file}`);
   }
 } finally {
   await browser.close();

@@ -23,6 +23,13 @@ export interface Mpeg4FaceOptions {
    * Xface does, so a source that drives one lip contour moves both. 'none': values as given.
    */
   lipCoupling?: 'auto' | 'none';
+  /**
+   * Lip FAP displacement fields: 'hand' (default), the hand-tuned falloffs, or 'data' (experimental), regressed
+   * from tracked GRID s1 video inside the hand-tuned regions. The data fields reproduce tracked lip shapes
+   * (val R² 0.977 on the lip landmarks) when the FAPs move together as in real speech, but single FAPs or
+   * hand-made presets (visemes, expressions) bring out cross-axis terms that fold the lips.
+   */
+  fields?: 'data' | 'hand';
   skinColor?: ColorRepresentation;
   lipColor?: ColorRepresentation;
   irisColor?: ColorRepresentation;
@@ -59,10 +66,14 @@ export class Mpeg4Face extends Group {
     if (lipCoupling !== 'auto' && lipCoupling !== 'none') {
       throw new FaceError('INVALID_FACE_OPTIONS', `lipCoupling must be 'auto' or 'none', got ${String(lipCoupling)}`);
     }
+    const fields = options.fields ?? 'hand';
+    if (fields !== 'data' && fields !== 'hand') {
+      throw new FaceError('INVALID_FACE_OPTIONS', `fields must be 'data' or 'hand', got ${String(fields)}`);
+    }
     this.name = 'Mpeg4Face';
     this.lipCoupling = lipCoupling;
     this.materials = createFaceMaterials(options);
-    this.rig = buildFaceRig(this.materials);
+    this.rig = buildFaceRig(this.materials, fields);
     this.fapLayers = new FapLayers(idle === false ? false : idle === true ? {} : idle);
     // Origin at FDP 7.1 (the top of the spine), so the face rotates about its own origin.
     this.rig.root.position.set(...(this.rig.layout.spineTop.map((v) => -v) as [number, number, number]));

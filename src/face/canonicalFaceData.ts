@@ -124,8 +124,8 @@ export const CANONICAL_POSITIONS: readonly number[] = [
   2.63579, 3.67978, 3.18175, 3.23579, 3.87697, 2.58175, 2.63579, 3.82446, 3.18175, 2.03579, 3.7757,
 ];
 
-/** Face triangles, [852, 3] flattened, counter-clockwise seen from outside, with the 46
- * triangles that bridge the mouth and the eyes removed. */
+/** Face triangles, [852, 3] flattened, counter-clockwise seen from outside, with the
+ * 46 triangles that bridge the mouth and the eyes removed. */
 export const CANONICAL_TRIANGLES: readonly number[] = [
   356, 389, 264, 127, 34, 162, 368, 264, 389, 139, 162, 34, 267, 0, 302, 37, 72, 0, 11, 302, 0, 11, 0, 72, 349, 451,
   350, 120, 121, 231, 452, 350, 451, 232, 231, 121, 267, 302, 269, 37, 39, 72, 303, 269, 302, 73, 72, 39, 357, 343, 350,

@@ -16,7 +16,7 @@ import {
 import type { FapValues } from '../fap/fapFrame.ts';
 import type { LipClearance } from '../fap/fapLimits.ts';
 import { buildEye, type EyeParts } from './eyeGeometry.ts';
-import { buildFapMorphTargets, type FapMorphTarget } from './fapFields.ts';
+import { buildFapMorphTargets, type FapMorphTarget, type FieldSource } from './fapFields.ts';
 import { measureFapu0, type Fapu0 } from './fapu.ts';
 import { buildHead, type HeadLayout } from './headGeometry.ts';
 import { ContourProfile, landmarkAt, smoothstep, type Vec3 } from './landmarkGeometry.ts';
@@ -50,11 +50,11 @@ export interface FaceRig {
   dispose(): void;
 }
 
-export function buildFaceRig(materials: FaceMaterials): FaceRig {
+export function buildFaceRig(materials: FaceMaterials, fieldSource: FieldSource = 'hand'): FaceRig {
   const landmarks = neutralLandmarkPositions();
   const fapu = measureFapu0(landmarks);
   const { builder, layout } = buildHead(landmarks);
-  const targets = buildFapMorphTargets(builder, landmarks, layout, fapu);
+  const targets = buildFapMorphTargets(builder, landmarks, layout, fapu, fieldSource);
   const geometry = buildGeometry(builder, targets, landmarks, layout);
 
   const neck = new Bone();

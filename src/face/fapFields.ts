@@ -13,6 +13,47 @@ import type { HeadLayout } from './headGeometry.ts';
 import { ContourProfile, distance3, landmarkAt, raisedCosine, smoothstep, type Vec3 } from './landmarkGeometry.ts';
 import { VERTEX_ROLES, type MeshBuilder, type VertexRole } from './meshBuilder.ts';
 import { FAP_TABLE } from '../fap/fapTable.ts';
+import { DATA_FAP_FIELDS } from './dataFapFields.ts';
+
+/**
+ * Where the lip FAPs' fields come from: 'data' (experimental) regressed from tracked GRID s1 video
+ * (scripts/face/derive-fap-fields.py) on the face's landmarks, inside the hand-tuned regions; 'hand' the
+ * hand-tuned falloffs only (default). The skull, neck and mouth interior use the hand-tuned fields either way.
+ */
+export type FieldSource = 'data' | 'hand';
+
+/** Landmark → [dx, dy, dz] (cm per cm of feature-point motion) per data-derived FAP. */
+const DATA_FIELDS: ReadonlyMap<number, ReadonlyMap<number, Vec3>> = new Map(
+  Object.entries(DATA_FAP_FIELDS).map(([fap, flat]) => {
+    const byLandmark = new Map<number, Vec3>();
+    for (let i = 0; i < flat.length; i += 4) byLandmark.set(flat[i]!, [flat[i + 1]!, flat[i + 2]!, flat[i + 3]!]);
+    return [Number(fap), byLandmark];
+  }),
+);
+
+/**
+ * Replaces a hand-tuned lip field on the face's own landmarks by the data-derived one, inside the hand-tuned
+ * field's region (so the upper-lip FAPs still never move the lower lip). On the FAP's own feature point the
+ * field is exactly its MPEG-4 direction, as the standard defines it.
+ */
+function withDataField(spec: Spec, fapu: Fapu0, featurePoints: ReadonlySet<number>): Spec {
+  const data = DATA_FIELDS.get(spec.fap);
+  if (!data) return spec;
+  const amount = fapuOf(spec.fap, fapu);
+  const own = FDP_LANDMARK[FAP_TABLE[spec.fap - 1]!.fdp];
+  return {
+    ...spec,
+    field: (p, vertex) => {
+      const hand = spec.field(p, vertex);
+      if (vertex >= 468 || !hand) return hand;
+      if (vertex === own) return scaled(fapDirection(spec.fap), amount);
+      // Other FAPs' feature points are theirs: a field that moved them would change what those FAPs mean.
+      if (featurePoints.has(vertex)) return null;
+      const coefficient = data.get(vertex);
+      return coefficient ? scaled(coefficient, amount) : null;
+    },
+  };
+}
 
 /** Which FAP values a target covers: all of them linearly, or only values above / below zero. */
 export type TargetPolarity = 'both' | 'positive' | 'negative';
@@ -433,14 +474,18 @@ export function buildFapMorphTargets(
   landmarks: Float32Array,
   layout: HeadLayout,
   fapu: Fapu0,
+  fieldSource: FieldSource = 'hand',
 ): FapMorphTarget[] {
   const frame = new FaceFrame(landmarks, builder);
-  const faceSpecs = [
-    ...lipSpecs(frame, fapu),
-    ...lidSpecs(frame),
-    ...browSpecs(frame, fapu),
-    ...cheekAndNoseSpecs(frame, fapu),
-  ];
+  const lipFeaturePoints = new Set<number>();
+  for (const fap of DATA_FIELDS.keys()) {
+    const landmark = FDP_LANDMARK[FAP_TABLE[fap - 1]!.fdp];
+    if (landmark !== undefined) lipFeaturePoints.add(landmark);
+  }
+  const lips = lipSpecs(frame, fapu).map((spec) =>
+    fieldSource === 'data' ? withDataField(spec, fapu, lipFeaturePoints) : spec,
+  );
+  const faceSpecs = [...lips, ...lidSpecs(frame), ...browSpecs(frame, fapu), ...cheekAndNoseSpecs(frame, fapu)];
   const targets: FapMorphTarget[] = [];
   const count = builder.vertexCount;
   const bake = (spec: Spec, roles: Set<VertexRole>): void => {

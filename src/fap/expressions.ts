@@ -18,7 +18,7 @@ export const EXPRESSION_PRESETS: Readonly<Record<ExpressionName, FapPreset>> = {
     expandLipPreset({ 31: 260, 33: 60, 35: -110, 37: 70, 19: 260, 12: -200, 59: -230, 18: 160, 5: 40 }),
   ),
   // Brows down and together, eyes wide, lips pressed.
-  anger: symmetric({ 31: -260, 33: -200, 35: -40, 37: 200, 19: -150, 21: 180, 51: 130, 52: 130, 12: -80, 61: 90 }),
+  anger: symmetric({ 31: -190, 33: -150, 35: -30, 37: 60, 19: -150, 21: 180, 51: 130, 52: 130, 12: -80, 61: 90 }),
   // Brows raised and together, upper lids wide, jaw dropped, corners stretched.
   fear: symmetric(
     expandLipPreset({ 31: 360, 33: 240, 35: 100, 37: 160, 19: -300, 3: 260, 4: -90, 5: -260, 6: 200, 12: -100 }),

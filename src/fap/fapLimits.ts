@@ -26,7 +26,7 @@ export const FAP_LIMITS: Readonly<Record<number, readonly [number, number]>> = (
   set([27, 28], [-60, 60]); // eyeball thrust, ES
   set([29, 30], [-250, 350]); // pupil dilation, IRISD
   set([31, 32, 33, 34, 35, 36], [-300, 500]); // brow raise, ENS
-  set([37, 38], [-150, 250]); // brow squeeze, ES
+  set([37, 38], [-100, 120]); // brow squeeze, ES: ±0.75 cm on the default face keeps the brows apart
   set([39, 40], [-100, 250]); // cheek puff, ES
   set([41, 42], [0, 350]); // cheek lift (unidirectional), ENS
   set([43], [-300, 300]); // tongue tip shift, MW

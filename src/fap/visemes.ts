@@ -36,15 +36,15 @@ export const VISEME_PRESETS: readonly FapPreset[] = [
   expandLipPreset({ 3: 220, 4: -140, 5: -260, 45: 380, 44: 150 }), // TH: tongue between the teeth
   expandLipPreset({ 3: 230, 4: -130, 5: -300, 44: 420, 45: 80 }), // DD: tongue tip on the ridge
   expandLipPreset({ 3: 280, 4: -110, 5: -340, 46: 420, 44: -120 }), // kk: tongue body up
-  expandLipPreset({ 3: 160, 4: -220, 5: -260, 6: -160, 16: 380, 17: 380, 44: 250 }), // CH: rounded, protruded
+  expandLipPreset({ 3: 160, 4: -220, 5: -260, 6: -110, 16: 380, 17: 380, 44: 250 }), // CH: rounded, protruded
   expandLipPreset({ 3: 90, 4: -170, 5: -210, 6: 140, 44: 200 }), // SS: teeth nearly shut, lips spread
   expandLipPreset({ 3: 230, 4: -110, 5: -290, 44: 480 }), // nn
-  expandLipPreset({ 3: 190, 4: -150, 5: -260, 6: -140, 16: 220, 17: 220, 44: 200, 47: 20_000 }), // RR
+  expandLipPreset({ 3: 190, 4: -150, 5: -260, 6: -100, 16: 220, 17: 220, 44: 200, 47: 20_000 }), // RR
   expandLipPreset({ 3: 820, 4: -220, 5: -880, 6: 60, 12: -40 }), // aa: jaw wide open
   expandLipPreset({ 3: 460, 4: -210, 5: -500, 6: 170, 12: 70 }), // E
   expandLipPreset({ 3: 300, 4: -190, 5: -330, 6: 240, 12: 90 }), // ih: spread
-  expandLipPreset({ 3: 620, 4: -160, 5: -660, 6: -260, 16: 260, 17: 260 }), // oh: open and rounded
-  expandLipPreset({ 3: 260, 4: -110, 5: -260, 6: -420, 16: 520, 17: 520 }), // ou: small, protruded
+  expandLipPreset({ 3: 620, 4: -160, 5: -660, 6: -120, 16: 260, 17: 260 }), // oh: open and rounded
+  expandLipPreset({ 3: 260, 4: -150, 5: -300, 6: -150, 16: 480, 17: 480 }), // ou: small, protruded
 ];
 
 /**

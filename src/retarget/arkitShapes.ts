@@ -11,7 +11,7 @@
 //  4. mouthStretchLeft/Right 57/58: +700 → −150: +700 would raise the lower lip through the upper one; AU20
 //     stretches the lips sideways and draws the lower lip slightly down.
 //  5. mouthFunnel 57/58: +540 → −300: the outer lower lip follows the inner one (10/11: −630) down, not up.
-//  6. mouthPucker 53: −100 → −150 (mirror of 54) and 6/7: −250 added: the inner corners come in too.
+//  6. mouthPucker 53: −100 → −150 (mirror of 54) and 6/7: −150 added: the inner corners come in too.
 //  7. jawOpen: 41/42 (cheek lift, 300) removed: cheek raising is AU6 (cheekSquint), not the jaw.
 //  8. tongueOut 45: 600 → 450, inside FAP_LIMITS.
 
@@ -150,7 +150,7 @@ export const ARKIT_FAP_SIGNATURES: Readonly<Record<ArkitBlendshape, FapPreset>> 
   mouthLowerDownRight: { 5: -383, 11: -450, 16: 340, 52: -178, 58: -314 },
   mouthPressLeft: { 4: 10, 5: -130, 8: -290, 10: 130, 51: 320, 52: 280, 55: 140, 57: 210 },
   mouthPressRight: { 4: 10, 5: -130, 9: -290, 11: 130, 51: 320, 52: 280, 56: 140, 58: 210 },
-  mouthPucker: { 6: -250, 7: -250, 16: 400, 17: 240, 53: -150, 54: -150, 55: 40, 56: 40, 57: 340, 58: 340 },
+  mouthPucker: { 6: -150, 7: -150, 16: 400, 17: 240, 53: -150, 54: -150, 55: 40, 56: 40, 57: 340, 58: 340 },
   mouthRight: { 6: -200, 7: 200, 53: -200, 54: 200 },
   mouthRollLower: { 16: -300, 52: 150 },
   mouthRollUpper: { 17: -300, 51: 150 },

@@ -309,3 +309,36 @@ describe('the default face', () => {
     expect(roll[0]).toBeLessThan(at(neutral, FDP_LANDMARK['11.1']!)[0] - 0.5);
   });
 });
+
+describe('data-derived lip fields', () => {
+  it('move the lips as the regression on tracked video says (fields: data), unlike the hand-tuned default', async () => {
+    const { DATA_FAP_FIELDS } = await import('../../../src/face/dataFapFields.ts');
+    const data = await Mpeg4Face.create({ idle: false, fields: 'data' });
+    // FAP 51 (top outer lip): pick a landmark the data says it moves, other than any lip feature point.
+    const flat = DATA_FAP_FIELDS[51]!;
+    const featurePoints = new Set(Object.values(FDP_LANDMARK));
+    let landmark = -1;
+    let coefficient: number[] = [];
+    for (let i = 0; i < flat.length; i += 4) {
+      if (!featurePoints.has(flat[i]!) && Math.abs(flat[i + 2]!) > 0.3) {
+        landmark = flat[i]!;
+        coefficient = [flat[i + 1]!, flat[i + 2]!, flat[i + 3]!];
+        break;
+      }
+    }
+    expect(landmark).toBeGreaterThanOrEqual(0);
+    data.rig.apply(frame({ 51: 1024 }));
+    data.rig.root.updateMatrixWorld(true);
+    const moved = data.rig.mesh.getVertexPosition(landmark, new Vector3());
+    const rest = at(neutral, landmark);
+    expect(moved.x - rest[0]).toBeCloseTo(coefficient[0]! * data.rig.fapu.MNS0, 3);
+    expect(moved.y - rest[1]).toBeCloseTo(coefficient[1]! * data.rig.fapu.MNS0, 3);
+    expect(moved.z - rest[2]).toBeCloseTo(coefficient[2]! * data.rig.fapu.MNS0, 3);
+    const handTarget = face.rig.targets.find((target) => target.name === 'FAP51')!;
+    const dataTarget = data.rig.targets.find((target) => target.name === 'FAP51')!;
+    let difference = 0;
+    for (let i = 0; i < 468 * 3; i++) difference += Math.abs(handTarget.offsets[i]! - dataTarget.offsets[i]!);
+    expect(difference).toBeGreaterThan(0.1);
+    data.dispose();
+  });
+});
