@@ -180,4 +180,47 @@ describe('the microphone in Chromium', () => {
       await close();
     }
   });
+
+  it('says AUDIO_CONTEXT_SUSPENDED while the context is held suspended, and works after resume()', async () => {
+    // Headless Chromium under automation lets audio start without a gesture whatever the flags, so the policy is
+    // emulated as Chrome applies it: the context is suspended and resume() stays pending until a user gesture.
+    const { browser, close } = await launchChromium();
+    try {
+      const page = await openPage(browser, url);
+      const before = await page.evaluate(async (modelUrl) => {
+        const { SpeechFace, pushSource } = window.speechface;
+        const context = new AudioContext();
+        await context.suspend();
+        const realResume = context.resume.bind(context);
+        context.resume = () => new Promise<void>(() => undefined); // pending until a gesture
+        const speech = await SpeechFace.create({ model: modelUrl, audioContext: context });
+        const page = window as unknown as { speech: typeof speech; gesture: () => void };
+        page.speech = speech;
+        page.gesture = () => (context.resume = realResume);
+        try {
+          await speech.connect(pushSource());
+          return { code: 'connected', message: '', state: speech.state };
+        } catch (error) {
+          const typed = error as { code?: string; message?: string };
+          return { code: typed.code ?? 'untyped', message: typed.message ?? '', state: speech.state };
+        }
+      }, modelUrl);
+      expect(before.code).toBe('AUDIO_CONTEXT_SUSPENDED');
+      expect(before.message).toMatch(/call `await speechFace.resume\(\)` from a click or key handler/);
+      expect(before.state).toBe('idle');
+      const after = await page.evaluate(async () => {
+        const { pushSource } = window.speechface;
+        const page = window as unknown as { speech: import('../../src/speechface.ts').SpeechFace; gesture: () => void };
+        page.gesture();
+        await page.speech.resume();
+        await page.speech.connect(pushSource());
+        const result = { state: page.speech.state, context: page.speech.context.state };
+        await page.speech.dispose();
+        return result;
+      });
+      expect(after).toEqual({ state: 'running', context: 'running' });
+    } finally {
+      await close();
+    }
+  });
 });
