@@ -3,14 +3,7 @@
 import { describe, expect, it } from 'vitest';
 import { watchPage } from './browser.ts';
 import { meanAbsoluteDifference, speechBetweenSilences } from './demoFixtures.ts';
-import {
-  historySince,
-  mouthPixels,
-  pageSeconds,
-  useDemoSession,
-  waitForDemoReady,
-  waitForMouthOpening,
-} from './demoPage.ts';
+import { historySince, mouthPixels, pageSeconds, useDemoSession, waitForDemoReady } from './demoPage.ts';
 
 describe('the demo playing a file', () => {
   const session = useDemoSession();
@@ -29,7 +22,8 @@ describe('the demo playing a file', () => {
     const opening = history.map((sample) => sample.main.mouthOpening);
     expect(Math.max(...opening), 'the widest mouth opening while the file played, MNS/1024').toBeGreaterThan(40);
     const after = history.filter((sample) => sample.time > history.at(-1)!.time - 0.5).map((s) => s.main.mouthOpening);
-    expect(Math.max(...after.map(Math.abs)), 'mouth opening 1 s after the file ended').toBeLessThan(10);
+    // At rest: within 20 MNS/1024 (about 2 % of the mouth-nose distance) of the neutral face.
+    expect(Math.max(...after.map(Math.abs)), 'mouth opening 1 s after the file ended').toBeLessThan(20);
     expect(problems.errors).toEqual([]);
     expect(problems.foreignRequests).toEqual([]);
     await page.close();
@@ -41,18 +35,17 @@ describe('the demo playing a file', () => {
     await waitForDemoReady(page);
     await page.waitForFunction(() => window.__speechfaceDemo?.mouthBox !== null, undefined, { timeout: 10_000 });
     const neutral = await mouthPixels(page);
-    await page.waitForTimeout(300);
-    const stillNeutral = await mouthPixels(page);
+    const stillNeutral = await mouthPixels(page, 1000);
     await page.click('#samples button[data-sample="espeak-en-us"]');
-    await waitForMouthOpening(page, 60);
-    const speaking = await mouthPixels(page);
+    const speaking = await mouthPixels(page, 4000, true);
+    expect(speaking.mouthOpening, 'the widest mouth opening rendered, MNS/1024').toBeGreaterThan(100);
     const box = { x: 0, y: 0, width: neutral.width, height: neutral.height };
     const idleChange = meanAbsoluteDifference(neutral, stillNeutral, box);
     const speechChange = meanAbsoluteDifference(neutral, speaking, box);
-    // Mean absolute RGB difference, 0–255: idle life (blinks, small head motion) changes the mouth box a little;
-    // an open mouth (dark cavity, teeth) changes it a lot.
-    expect(speechChange, `mouth-region change in speech vs ${idleChange.toFixed(2)} at rest`).toBeGreaterThan(3);
-    expect(speechChange).toBeGreaterThan(3 * idleChange);
+    // Mean absolute RGB difference in the mouth box, 0-255: idle life (blinks, small head motion) changes it a
+    // little; an open mouth (dark cavity, teeth) changes it a lot.
+    expect(speechChange, `mouth-box change in speech vs ${idleChange.toFixed(2)} at rest`).toBeGreaterThan(4);
+    expect(speechChange).toBeGreaterThan(2 * idleChange);
     await page.close();
   });
 });

@@ -74,21 +74,45 @@ export async function waitForMouthOpening(page: Page, threshold: number, timeout
   );
 }
 
-/** The RGBA pixels of the face canvas inside `box` (CSS pixels of the canvas), read back from WebGL. */
-export async function mouthPixels(page: Page): Promise<{ data: Uint8Array; width: number; height: number }> {
-  const pixels = await page.evaluate(() => {
-    const box = window.__speechfaceDemo?.mouthBox;
-    const canvas = document.querySelector<HTMLCanvasElement>('#face-canvas');
-    if (!box || !canvas) throw new Error('no mouth box or face canvas');
-    const scale = canvas.width / canvas.clientWidth;
-    const copy = document.createElement('canvas');
-    copy.width = Math.max(1, Math.round(box.width * scale));
-    copy.height = Math.max(1, Math.round(box.height * scale));
-    const context = copy.getContext('2d');
-    if (!context) throw new Error('no 2D context');
-    context.drawImage(canvas, box.x * scale, box.y * scale, copy.width, copy.height, 0, 0, copy.width, copy.height);
-    const image = context.getImageData(0, 0, copy.width, copy.height);
-    return { data: Array.from(image.data), width: image.width, height: image.height };
-  });
-  return { data: Uint8Array.from(pixels.data), width: pixels.width, height: pixels.height };
+export interface Pixels {
+  /** RGBA, [height, width, 4] flattened. */
+  data: Uint8Array;
+  width: number;
+  height: number;
+  /** The composed mouth opening (MNS/1024) of the rendered frame these pixels show. */
+  mouthOpening: number;
+}
+
+/**
+ * Watches the rendered face for `durationMs` and returns the pixels of the mouth box (the test hook's `mouthBox`,
+ * fixed at the start) in the frame whose mouth opening was the widest, or the first frame if `widest` is false.
+ * Runs in the page right after the demo's own render of each frame, so the pixels and the opening match.
+ */
+export async function mouthPixels(page: Page, durationMs = 0, widest = false): Promise<Pixels> {
+  const pixels = await page.evaluate(
+    async ({ durationMs, widest }) => {
+      const hook = window.__speechfaceDemo;
+      const box = hook?.mouthBox;
+      const canvas = document.querySelector<HTMLCanvasElement>('#face-canvas');
+      if (!hook || !box || !canvas) throw new Error('no mouth box or face canvas');
+      const scale = canvas.width / canvas.clientWidth;
+      const copy = document.createElement('canvas');
+      copy.width = Math.max(1, Math.round(box.width * scale));
+      copy.height = Math.max(1, Math.round(box.height * scale));
+      const context = copy.getContext('2d', { willReadFrequently: true });
+      if (!context) throw new Error('no 2D context');
+      let best = { opening: Number.NEGATIVE_INFINITY, data: [] as number[] };
+      const end = performance.now() + durationMs;
+      do {
+        await new Promise((resolve) => requestAnimationFrame(resolve));
+        const opening = hook.history.at(-1)?.main.mouthOpening ?? 0;
+        if (best.data.length > 0 && !(widest && opening > best.opening)) continue;
+        context.drawImage(canvas, box.x * scale, box.y * scale, copy.width, copy.height, 0, 0, copy.width, copy.height);
+        best = { opening, data: Array.from(context.getImageData(0, 0, copy.width, copy.height).data) };
+      } while (performance.now() < end);
+      return { data: best.data, width: copy.width, height: copy.height, mouthOpening: best.opening };
+    },
+    { durationMs, widest },
+  );
+  return { ...pixels, data: Uint8Array.from(pixels.data) };
 }
