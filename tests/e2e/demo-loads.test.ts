@@ -23,6 +23,20 @@ describe('the demo site', () => {
     await page.close();
   });
 
+  it('switches to the shipped ARKit and VRM avatars and back without errors', async () => {
+    const page = await session.browser.newPage();
+    const problems = watchPage(page, session.url);
+    await page.goto(session.url);
+    await waitForDemoReady(page);
+    for (const face of ['arkit', 'vrm', 'mpeg4']) {
+      await page.check(`input[name="face"][value="${face}"]`);
+      await page.waitForFunction((kind) => window.__speechfaceDemo?.face === kind, face, { timeout: 30_000 });
+    }
+    expect(await page.textContent('#stage-status')).toBe('');
+    expect(problems.errors).toEqual([]);
+    await page.close();
+  });
+
   it('lets the keyboard reach every control', async () => {
     const page = await session.browser.newPage();
     await page.goto(session.url);
