@@ -165,7 +165,8 @@ function addSkull(builder: MeshBuilder, landmarks: Float32Array, layout: HeadLay
 /** Hair: a shell 0.45 cm outside the skull, above a hairline that rises from the nape to the forehead. */
 function addHair(builder: MeshBuilder, skullRings: number[][], layout: HeadLayout): void {
   const [cx, cy, cz] = layout.skullCentre;
-  const hairline = (z: number): number => -4.5 + 11.5 * smoothstep((z - cz + 9) / 15);
+  // Hairline height (cm) by depth: the forehead in front, sideburns down to the ears, the nape behind.
+  const hairline = (z: number): number => -5.5 + 12 * smoothstep((z - cz + 6) / 14);
   const shell = skullRings.map((ring) =>
     ring.map((index) => {
       const [x, y, z] = builder.position(index);
