@@ -22,7 +22,7 @@ export const SPEECH_FACE_STATES = ['loading', 'idle', 'running', 'suspended', 'd
 export type SpeechFaceState = (typeof SPEECH_FACE_STATES)[number];
 
 export interface SpeechFaceOptions {
-  /** The model: sidecar URL, `{ sidecarUrl, onnxUrl? }`, or `{ sidecar, onnx }`. Default: models/default.json on the page's origin. */
+  /** The model: sidecar URL, `{ sidecarUrl, onnxUrl? }`, or `{ sidecar, onnx }`. Default: the shipped default model next to this code (import.meta.url). */
   model?: ModelSource;
   /** onnxruntime-web's wasm files: a folder URL ending in '/' or `{ wasm, mjs }`. Default: next to onnxruntime-web's module. */
   wasmPaths?: string | { wasm?: string; mjs?: string };
@@ -89,6 +89,7 @@ export class SpeechFace {
   private measuredProcessing = 0;
   private measuredFrameDelay: number | undefined;
   private connectGeneration = 0;
+  private cachedAlgorithmicSeconds: number | undefined;
 
   private constructor(model: LoadedModel, context: AudioContext, ownsContext: boolean, options: ValidOptions) {
     this.model = model;
@@ -131,7 +132,7 @@ export class SpeechFace {
     const connection = this.connection;
     if (connection?.mode !== 'live')
       return { algorithmicSeconds: 0, processingSeconds: this.measuredProcessing, outputSeconds, totalSeconds: 0 };
-    const algorithmicSeconds = liveAlgorithmicSeconds(this.model, this.context.sampleRate);
+    const algorithmicSeconds = this.liveAlgorithmicSeconds();
     const delay = this.measuredFrameDelay ?? algorithmicSeconds + this.measuredProcessing;
     const totalSeconds = Math.max(0, delay - (connection.displayDelaySeconds ?? 0));
     return { algorithmicSeconds, processingSeconds: this.measuredProcessing, outputSeconds, totalSeconds };
@@ -199,7 +200,7 @@ export class SpeechFace {
     if (connection?.mode === 'live') {
       if (connection.displayDelaySeconds !== undefined)
         return outputClock(this.context) - connection.displayDelaySeconds;
-      const lag = this.measuredFrameDelay ?? liveAlgorithmicSeconds(this.model, this.context.sampleRate);
+      const lag = this.measuredFrameDelay ?? this.liveAlgorithmicSeconds();
       return this.context.currentTime - lag;
     }
     return outputClock(this.context);
@@ -274,9 +275,7 @@ export class SpeechFace {
         const input = mediaElementNode(context, source.element);
         const capture = await LiveCapture.start(context, input, this.model, workletUrl, sink, this.speechOptions);
         // Delay what is heard by the live path's latency (plus a processing budget) so the face keeps up with it.
-        const delaySeconds = source.syncDelay
-          ? liveAlgorithmicSeconds(this.model, context.sampleRate) + 0.05
-          : undefined;
+        const delaySeconds = source.syncDelay ? this.liveAlgorithmicSeconds() + 0.05 : undefined;
         const delay = context.createDelay(Math.max(1, (delaySeconds ?? 0) + 0.1));
         delay.delayTime.value = delaySeconds ?? 0;
         input.connect(delay).connect(context.destination);
@@ -379,6 +378,12 @@ export class SpeechFace {
     else if (this.context.state === 'running') this.setState(this.connection ? 'running' : 'idle');
   };
 
+  /** The live path's algorithmic latency, s; computed once (it designs the resampler's filter). */
+  private liveAlgorithmicSeconds(): number {
+    this.cachedAlgorithmicSeconds ??= liveAlgorithmicSeconds(this.model, this.context.sampleRate);
+    return this.cachedAlgorithmicSeconds;
+  }
+
   private assertAlive(method: string): void {
     if (this.currentState === 'disposed')
       throw new SpeechFaceError('INVALID_STATE', `${method}() was called on a disposed SpeechFace`);
@@ -423,12 +428,14 @@ function validateOptions(options: SpeechFaceOptions): ValidOptions {
   if (typeof options !== 'object' || options === null) fail('SpeechFace.create(options) takes an object');
   const known = new Set(['model', 'wasmPaths', 'numThreads', 'workletUrl', 'audioContext', 'speech', 'restSeconds']);
   for (const key of Object.keys(options)) if (!known.has(key)) fail(`unknown option "${key}"`);
-  const base = pageBaseUrl();
   let model = options.model;
   if (model === undefined) {
-    if (!base)
-      fail('options.model is required outside a web page (no document to resolve models/default.json against)');
-    model = new URL('models/default.json', base).href;
+    // The shipped default model, named literally so that the library build and the user's bundler copy both files
+    // and serve them from the page's origin (docs/packaging.md).
+    model = {
+      sidecarUrl: new URL('../public/models/default.json', import.meta.url).href,
+      onnxUrl: new URL('../public/models/default.onnx', import.meta.url).href,
+    };
   } else if (typeof model !== 'string' && !(model instanceof URL) && (typeof model !== 'object' || model === null))
     fail('options.model must be a URL or { sidecar, onnx }');
   if (options.numThreads !== undefined && !(Number.isInteger(options.numThreads) && options.numThreads >= 1))
@@ -449,9 +456,4 @@ function validateOptions(options: SpeechFaceOptions): ValidOptions {
   if (!(speech.hangoverSeconds >= 0)) fail('options.speech.hangoverSeconds must be >= 0');
   const workletUrl = String(options.workletUrl ?? captureWorkletUrl);
   return { model: model as ModelSource, workletUrl, restSeconds, speech };
-}
-
-function pageBaseUrl(): string | undefined {
-  const scope = globalThis as { document?: Document; location?: Location };
-  return scope.document?.baseURI ?? scope.location?.href;
 }

@@ -27,9 +27,9 @@ describe('SpeechFace options', () => {
     expect(String(error)).toMatch(/endThresholdDb must be <= startThresholdDb/);
   });
 
-  it('needs a model URL where there is no page to resolve the default against', async () => {
+  it('defaults to the shipped model next to the library code (Node cannot fetch it: a clear MODEL_LOAD_FAILED)', async () => {
     const error = await rejection(SpeechFace.create());
-    expect(String(error)).toMatch(/options.model is required outside a web page/);
+    expect(String(error)).toMatch(/MODEL_LOAD_FAILED: fetching the sidecar file:\/\/.*\/public\/models\/default\.json/);
   });
 });
 
