@@ -443,7 +443,7 @@ def metrics_from_evaluation(evaluation: dict, model_name: str, *, split: str = "
     }
 
 
-def write_model_card(json_path: Path, *, limits: list[str]) -> Path:
+def write_model_card(json_path: Path, *, limits: list[str], robustness: dict | None = None) -> Path:
     """NAME.md beside NAME.json: what the model is, its data and licence, its figures (from the sidecar), limits."""
     sidecar = json.loads(Path(json_path).read_text(encoding="utf-8"))
     metrics, training = sidecar.get("metrics", {}), sidecar.get("training", {})
@@ -501,6 +501,22 @@ def write_model_card(json_path: Path, *, limits: list[str]) -> Path:
         lines += [row(f"{name} (other model)", s) for name, s in metrics.get("otherModels", {}).items()]
         lines += [row(f"{name} ({s['kind']})", s) for name, s in baselines.items()]
         lines.append("")
+    if robustness is not None:
+        names = list(next(iter(robustness["errorSquare"].values())))
+        lines += [
+            f"## Robustness: eq. (1) on {robustness['clips']} `{robustness['split']}` clips with perturbed audio",
+            "",
+            "From `speechface_training/robustness.py` (fixed perturbations; the default model trained on random ones "
+            "of the same kinds, the paper model on clean audio).",
+            "",
+            "| audio | " + " | ".join(names) + " |",
+            "| --- |" + " --- |" * len(names),
+            *[
+                f"| {c} | " + " | ".join(f"{s[n]:.4f}" for n in names) + " |"
+                for c, s in robustness["errorSquare"].items()
+            ],
+            "",
+        ]
     validation = training.get("validation", {})
     if validation:
         lines += ["## Validation (during training, `val` split)", ""]

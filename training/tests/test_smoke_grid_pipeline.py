@@ -61,3 +61,9 @@ def test_smoke_grid_pipeline_trains_a_model_that_beats_the_mean_face_on_unseen_g
     assert scores["default"]["clips"] == TEST_CLIPS
     assert scores["paper"]["clips"] == TEST_CLIPS
     assert scores["default"]["error_square"] < scores["mean face"]["error_square"], scores
+
+    from speechface_training.robustness import CONDITIONS, robustness
+
+    table = robustness(prepared, [models / "default.json"], evaluation["evalFaps"], max_clips=2)["errorSquare"]
+    assert list(table) == list(CONDITIONS)
+    assert all(0 < scores["default"] < 2 for scores in table.values())

@@ -28,6 +28,7 @@ def _add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--name", help="file stem (default: the preset for --run, random-<preset> for fixtures)")
     parser.add_argument("--evaluation", type=Path, help="evaluate's evaluation.json: test figures for sidecar + card")
     parser.add_argument("--card", action="store_true", help="also write the model card NAME.md")
+    parser.add_argument("--robustness", type=Path, help="robustness.py's JSON, for the model card")
     parser.add_argument("--fixtures", type=Path, default=Path("tests/fixtures/models"),
                         help="where the fixture models are, for --model-goldens")  # fmt: skip
 
@@ -63,7 +64,9 @@ def _run(args: argparse.Namespace) -> int:
         sidecar["metrics"]["runtimeCost"] = cost  # measured here, on this machine
         json_path.write_text(json.dumps(sidecar, indent=2) + "\n", encoding="utf-8")
         if args.card:
-            print(f"wrote {export.write_model_card(json_path, limits=export.KNOWN_LIMITS[description.preset])}")
+            robustness = json.loads(args.robustness.read_text(encoding="utf-8")) if args.robustness else None
+            limits = export.KNOWN_LIMITS[description.preset]
+            print(f"wrote {export.write_model_card(json_path, limits=limits, robustness=robustness)}")
     return 0
 
 
