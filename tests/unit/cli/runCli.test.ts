@@ -86,6 +86,9 @@ describe('speechface analyze', () => {
     ['default preset, 16 kHz mono 16-bit', 2e-4, async () => GRID_WAV, MODEL],
     ['default preset, 44.1 kHz stereo 24-bit', 0.1, gridAt44k, MODEL],
     ['paper preset, 16 kHz → 8040 Hz', 1e-3, async () => GRID_WAV, PAPER_MODEL],
+    // The shipped, trained models (public/models/): FAPs up to ~2600 units, so float32 rounding reaches ~5e-4.
+    ['shipped default model', 2e-3, async () => GRID_WAV, join(root, 'public/models/default.json')],
+    ['shipped paper model', 1e-3, async () => GRID_WAV, join(root, 'public/models/paper.json')],
   ] as const) {
     it(`gives the Python reference runtime's FAPs on a GRID clip (${label})`, async () => {
       const path = await wav();
