@@ -184,4 +184,40 @@ describe('a buffer source in Chromium', () => {
     // The analyser only reveals the onset at the first tick after it was rendered: allow that tick's jitter.
     expect(Math.abs(errorMs)).toBeLessThan(1000 / record.frameRateHz + tickMs);
   });
+
+  it('with the shipped default model (the default option), opens the jaw in speech more than in silence', async () => {
+    const frames = await page.evaluate(async (wavUrl) => {
+      const { SpeechFace, bufferSource } = window.speechface;
+      const speech = await SpeechFace.create(); // public/models/default.{json,onnx}
+      const frames: { time: number; jaw: number }[] = [];
+      speech.on('frame', (frame) => frames.push({ time: frame.time, jaw: frame.values[3] ?? NaN }));
+      let ended = false;
+      speech.on('sourceend', () => (ended = true));
+      await speech.connect(bufferSource(wavUrl));
+      await new Promise<void>((resolve) => {
+        const tick = (): void => {
+          speech.update(1 / 60);
+          if (ended) resolve();
+          else requestAnimationFrame(tick);
+        };
+        requestAnimationFrame(tick);
+      });
+      await speech.dispose();
+      return frames;
+    }, servedPath(wav.path));
+    const start = frames[0]!.time;
+    const mean = (from: number, to: number) => {
+      const values = frames.filter((f) => f.time - start >= from && f.time - start < to).map((f) => f.jaw);
+      return values.reduce((sum, v) => sum + v, 0) / values.length;
+    };
+    const before = mean(0, record.onsetSeconds - 0.1);
+    const during = mean(record.onsetSeconds + 0.1, record.offsetSeconds - 0.1);
+    const after = mean(record.offsetSeconds + 0.2, wav.totalSeconds);
+    console.log(
+      `shipped default model, open_jaw (FAP 3) mean: ${before.toFixed(1)} before, ${during.toFixed(1)} in speech, ` +
+        `${after.toFixed(1)} after`,
+    );
+    expect(frames.every((f) => Number.isFinite(f.jaw))).toBe(true);
+    expect(during).toBeGreaterThan(2 * Math.max(before, after));
+  });
 });
