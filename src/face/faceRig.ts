@@ -214,7 +214,7 @@ function buildGeometry(
     let jaw = 0;
     let head = 1;
     if (role === VERTEX_ROLES.tongue) jaw = 1;
-    else if (role === VERTEX_ROLES.mouthLower) jaw = source === v ? 1 : 0.4;
+    else if (role === VERTEX_ROLES.mouthLower) jaw = source === v ? 1 : 1 - 0.6 * builder.fieldScales[v]!;
     else if (role === VERTEX_ROLES.mouthUpper) jaw = 0;
     else if (role === VERTEX_ROLES.neck)
       head = smoothstep((builder.position(v)[1] - neckBottom) / (neckTop - neckBottom));

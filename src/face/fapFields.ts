@@ -496,9 +496,10 @@ export function buildFapMorphTargets(
       if (!roles.has(builder.roles[source]!)) continue;
       const offset = spec.field(builder.position(source), source);
       if (!offset) continue;
-      offsets[3 * v] = offset[0];
-      offsets[3 * v + 1] = offset[1];
-      offsets[3 * v + 2] = offset[2];
+      const scale = builder.fieldScales[v]!;
+      offsets[3 * v] = offset[0] * scale;
+      offsets[3 * v + 1] = offset[1] * scale;
+      offsets[3 * v + 2] = offset[2] * scale;
       moved = true;
     }
     if (!moved) throw new Error(`the field of FAP ${spec.fap} moves no vertex`);

@@ -285,7 +285,9 @@ function addLipsAndMouth(builder: MeshBuilder, landmarks: Float32Array, layout: 
         my + ry * Math.sin(angle),
         mz + 0.6 - depth - 0.4 * Math.abs(Math.cos(angle)),
         role,
-        { fieldSource: k === 0 ? index : undefined },
+        // The first two rings follow their lip point (fully, then half), so the cavity stays behind the lips
+        // when the corners move in or out.
+        k < 2 ? { fieldSource: index, fieldScale: k === 0 ? 1 : 0.5 } : {},
       );
     });
     builder.bridgeRings(MATERIAL_SLOTS.mouth, previous, ring, true, towards(layout.mouthCentre));

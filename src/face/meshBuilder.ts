@@ -44,6 +44,8 @@ export class MeshBuilder {
    * their contour exactly.
    */
   readonly fieldSources: number[] = [];
+  /** How much of its source's FAP displacement a vertex takes (1 for most; less deeper inside the mouth). */
+  readonly fieldScales: number[] = [];
   /** [vertices, 3] flattened, linear RGB 0..1. */
   readonly colors: number[] = [];
   private readonly trianglesBySlot = new Map<MaterialSlot, number[]>();
@@ -57,12 +59,13 @@ export class MeshBuilder {
     y: number,
     z: number,
     role: VertexRole,
-    options: { fieldSource?: number; color?: readonly [number, number, number] } = {},
+    options: { fieldSource?: number; fieldScale?: number; color?: readonly [number, number, number] } = {},
   ): number {
     const index = this.roles.length;
     this.positions.push(x, y, z);
     this.roles.push(role);
     this.fieldSources.push(options.fieldSource ?? index);
+    this.fieldScales.push(options.fieldScale ?? 1);
     const color = options.color ?? [1, 1, 1];
     this.colors.push(color[0], color[1], color[2]);
     return index;
