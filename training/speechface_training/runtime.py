@@ -99,24 +99,16 @@ def resample(samples: np.ndarray, from_rate_hz: float, to_rate_hz: float) -> np.
 
 
 def check_audio(samples: np.ndarray, sample_rate_hz: float) -> np.ndarray:
-    """Validate a mono signal; returns it as (N,) float64. Raises RuntimeInputError naming the problem."""
-    array = np.asarray(samples)
-    if array.ndim != 1:
-        raise RuntimeInputError(
-            "UNSUPPORTED_INPUT", f"audio must be mono (N,), got shape {array.shape}: mix down first"
-        )
-    if not np.issubdtype(array.dtype, np.floating):
-        raise RuntimeInputError(
-            "UNSUPPORTED_INPUT",
-            f"audio must be float in [-1, 1], got {array.dtype}: divide integer PCM by its full scale",
-        )
-    if not (math.isfinite(sample_rate_hz) and sample_rate_hz > 0):
-        raise RuntimeInputError(
-            "UNSUPPORTED_INPUT", f"sample rate must be a positive number of Hz, got {sample_rate_hz}"
-        )
-    if not np.all(np.isfinite(array)):
-        raise RuntimeInputError("UNSUPPORTED_INPUT", "audio contains NaN or infinite samples: clean the signal first")
-    return array.astype(np.float64)
+    """Validate a mono float signal in [-1, 1] with the features' own check (`features.check_samples`), before
+    resampling, as the TypeScript runtime does where audio enters; returns it as (N,) float64.
+    Raises RuntimeInputError (code UNSUPPORTED_INPUT) naming the problem and the fix."""
+    from speechface_training.features import FeatureError
+    from speechface_training.features.extractor import check_samples
+
+    try:
+        return check_samples(samples, sample_rate_hz)
+    except FeatureError as error:
+        raise RuntimeInputError("UNSUPPORTED_INPUT", str(error)) from error
 
 
 def centre_feature_frames(output_count: int, *, frame_rate_hz: float, sample_rate_hz: float, window: int, hop: int):

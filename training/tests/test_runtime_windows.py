@@ -60,3 +60,5 @@ def test_bad_audio_gets_a_typed_error_naming_the_problem():
         check_audio(np.zeros(10, dtype=np.int16), 16_000)
     with pytest.raises(RuntimeInputError, match="sample rate"):
         check_audio(np.zeros(10), 0)
+    with pytest.raises(RuntimeInputError, match="outside"):
+        check_audio(np.full(10, 3000.0), 16_000)  # integer PCM values passed as float: a wrong scale

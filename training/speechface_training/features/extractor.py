@@ -45,7 +45,8 @@ def check_samples(samples: np.ndarray, sample_rate_hz: float) -> np.ndarray:
     if not np.issubdtype(array.dtype, np.floating):
         raise FeatureError(
             "bad_samples_dtype",
-            f"samples must be float in [-1, 1], got {array.dtype}: divide 16-bit PCM by 32768",
+            f"samples must be float in [-1, 1], got {array.dtype}: "
+            "divide integer PCM by its full scale (16-bit: 32768)",
         )
     array = array.astype(np.float64)
     if not np.all(np.isfinite(array)):
@@ -58,7 +59,7 @@ def check_samples(samples: np.ndarray, sample_rate_hz: float) -> np.ndarray:
             f"peak |sample| is {peak:.4g}, outside [-1, 1]: scale the audio (16-bit PCM: divide by 32768)",
         )
     if not (np.isfinite(sample_rate_hz) and sample_rate_hz > 0):
-        raise FeatureError("bad_sample_rate", f"sample_rate_hz must be a positive number of Hz, got {sample_rate_hz}")
+        raise FeatureError("bad_sample_rate", f"the sample rate must be a positive number of Hz, got {sample_rate_hz}")
     return array
 
 
