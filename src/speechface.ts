@@ -13,6 +13,7 @@ import type { ModelFrame } from './inference/fapStream.ts';
 import { FapTimeline } from './inference/fapTimeline.ts';
 import { loadModel, type LoadedModel, type ModelSource } from './inference/loadModel.ts';
 import { DEFAULT_SPEECH_ACTIVITY, type SpeechActivityOptions, type SpeechEvent } from './inference/speechActivity.ts';
+import { DEFAULT_LOAD_TIMEOUT_SECONDS } from './inference/withTimeout.ts';
 
 export const SPEECH_FACE_STATES = ['loading', 'idle', 'running', 'suspended', 'disposed'] as const;
 /**
@@ -36,6 +37,11 @@ export interface SpeechFaceOptions {
   speech?: Partial<SpeechActivityOptions>;
   /** Time constant (s) with which the face returns to rest when no frame covers the present. Default 0.08. */
   restSeconds?: number;
+  /**
+   * Seconds each loading step may take (fetching the sidecar and the ONNX file, onnxruntime-web's wasm runtime)
+   * before `create()` fails with MODEL_LOAD_FAILED naming the URL; > 0, or Infinity. Default 30.
+   */
+  loadTimeoutSeconds?: number;
 }
 
 /** Seconds; see docs/api-runtime.md. */
@@ -108,6 +114,7 @@ export class SpeechFace {
     const model = await loadModel(valid.model, {
       ...(options.wasmPaths !== undefined ? { wasmPaths: options.wasmPaths } : {}),
       ...(options.numThreads !== undefined ? { numThreads: options.numThreads } : {}),
+      timeoutSeconds: valid.loadTimeoutSeconds,
     });
     let context = options.audioContext;
     const ownsContext = !context;
@@ -419,6 +426,8 @@ interface ValidOptions {
   workletUrl: string;
   restSeconds: number;
   speech: SpeechActivityOptions;
+  /** Seconds per loading step (loadModel's timeoutSeconds). */
+  loadTimeoutSeconds: number;
 }
 
 function validateOptions(options: SpeechFaceOptions): ValidOptions {
@@ -426,7 +435,16 @@ function validateOptions(options: SpeechFaceOptions): ValidOptions {
     throw new SpeechFaceError('INVALID_OPTIONS', problem);
   };
   if (typeof options !== 'object' || options === null) fail('SpeechFace.create(options) takes an object');
-  const known = new Set(['model', 'wasmPaths', 'numThreads', 'workletUrl', 'audioContext', 'speech', 'restSeconds']);
+  const known = new Set([
+    'model',
+    'wasmPaths',
+    'numThreads',
+    'workletUrl',
+    'audioContext',
+    'speech',
+    'restSeconds',
+    'loadTimeoutSeconds',
+  ]);
   for (const key of Object.keys(options)) if (!known.has(key)) fail(`unknown option "${key}"`);
   let model = options.model;
   if (model === undefined) {
@@ -454,6 +472,9 @@ function validateOptions(options: SpeechFaceOptions): ValidOptions {
   if (!(speech.endThresholdDb <= speech.startThresholdDb))
     fail('options.speech.endThresholdDb must be <= startThresholdDb');
   if (!(speech.hangoverSeconds >= 0)) fail('options.speech.hangoverSeconds must be >= 0');
+  const loadTimeoutSeconds = options.loadTimeoutSeconds ?? DEFAULT_LOAD_TIMEOUT_SECONDS;
+  if (typeof loadTimeoutSeconds !== 'number' || !(loadTimeoutSeconds > 0))
+    fail(`options.loadTimeoutSeconds must be seconds > 0 (or Infinity), got ${String(loadTimeoutSeconds)}`);
   const workletUrl = String(options.workletUrl ?? captureWorkletUrl);
-  return { model: model as ModelSource, workletUrl, restSeconds, speech };
+  return { model: model as ModelSource, workletUrl, restSeconds, speech, loadTimeoutSeconds };
 }

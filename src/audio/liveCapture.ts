@@ -5,6 +5,7 @@ import { SpeechFaceError } from '../errors.ts';
 import { createFapStream } from '../inference/analyzeAudio.ts';
 import type { LoadedModel } from '../inference/loadModel.ts';
 import { SpeechActivityDetector, type SpeechActivityOptions } from '../inference/speechActivity.ts';
+import { DEFAULT_LOAD_TIMEOUT_SECONDS, withTimeout } from '../inference/withTimeout.ts';
 import {
   CAPTURE_PROCESSOR_NAME,
   type CaptureCommand,
@@ -16,13 +17,22 @@ import { StreamingResampler } from './resample/StreamingResampler.ts';
 
 const loadedWorklets = new WeakMap<BaseAudioContext, Map<string, Promise<void>>>();
 
-/** Adds the capture worklet module to `context` once per URL. */
-export function loadCaptureWorklet(context: BaseAudioContext, url: string): Promise<void> {
+/** Adds the capture worklet module to `context` once per URL; a module that does not arrive in time fails. */
+export function loadCaptureWorklet(
+  context: BaseAudioContext,
+  url: string,
+  timeoutSeconds = DEFAULT_LOAD_TIMEOUT_SECONDS,
+): Promise<void> {
   let byUrl = loadedWorklets.get(context);
   if (!byUrl) loadedWorklets.set(context, (byUrl = new Map()));
   let loading = byUrl.get(url);
   if (!loading) {
-    loading = context.audioWorklet.addModule(url).catch((error: unknown) => {
+    const added = withTimeout(
+      context.audioWorklet.addModule(url),
+      timeoutSeconds,
+      () => new Error(`it did not arrive within ${timeoutSeconds} s`),
+    );
+    loading = added.catch((error: unknown) => {
       byUrl.delete(url);
       throw new SpeechFaceError(
         'INVALID_OPTIONS',

@@ -5,10 +5,17 @@ import { createDecoder, type Decoder } from './decode.ts';
 import { featureTimingFromConfig } from './featureTiming.ts';
 import { type WindowTiming } from './frameTiming.ts';
 import { configureOnnxRuntime, ort, type OnnxRuntimeOptions } from './onnxRuntime.ts';
+import {
+  describeOrtRuntimeLocation,
+  ORT_RUNTIME_FIX,
+  ortRuntimeUrls,
+  probeOrtRuntimeFiles,
+} from './onnxRuntimeFiles.ts';
 import { parseSidecar, type ModelSidecar } from './sidecar.ts';
 import { parseSmoothing, type MovingAverage } from './smoothing.ts';
 import { windowFrameCount } from './contextWindows.ts';
 import { modelFeatureConfig } from './modelFeatures.ts';
+import { DEFAULT_LOAD_TIMEOUT_SECONDS, withTimeout } from './withTimeout.ts';
 
 export type ModelSource =
   /** URL of the sidecar `NAME.json`; the ONNX file is fetched from its `modelFile`, relative to it. */
@@ -50,10 +57,23 @@ export interface LoadModelOptions extends OnnxRuntimeOptions {
   fetch?: typeof fetch;
   /** Accept a feature configuration this runtime cannot compute (tests that bring their own feature code). */
   skipFeatureCheck?: boolean;
+  /**
+   * Seconds (> 0, or Infinity) that each step may take: fetching the sidecar, fetching the ONNX file, probing and
+   * initialising onnxruntime-web's wasm runtime, opening the session. A step that takes longer fails with
+   * MODEL_LOAD_FAILED naming its URL. Default 30 s.
+   */
+  timeoutSeconds?: number;
 }
 
+/** Set once a session opened: onnxruntime-web's wasm runtime is initialised for this page and is not probed again. */
+let runtimeReady = false;
+
 export async function loadModel(source: ModelSource, options: LoadModelOptions = {}): Promise<LoadedModel> {
-  const { sidecarJson, onnxBytes, label } = await readModelSource(source, options.fetch ?? globalThis.fetch);
+  const timeoutSeconds = options.timeoutSeconds ?? DEFAULT_LOAD_TIMEOUT_SECONDS;
+  if (!(timeoutSeconds > 0))
+    throw new SpeechFaceError('INVALID_OPTIONS', `timeoutSeconds must be > 0 s (or Infinity), got ${timeoutSeconds}`);
+  const fetchFunction = options.fetch ?? globalThis.fetch;
+  const { sidecarJson, onnxBytes, label } = await readModelSource(source, fetchFunction, timeoutSeconds);
   const sidecar = parseSidecar(sidecarJson, label);
   const timing = { ...featureTimingFromConfig(sidecar.features, label), ...windowContext(sidecar) };
   const smoothing = parseSmoothing(sidecar.smoothing);
@@ -61,21 +81,7 @@ export async function loadModel(source: ModelSource, options: LoadModelOptions =
   if (!options.skipFeatureCheck) modelFeatureConfig(sidecar, label);
 
   configureOnnxRuntime(options);
-  let session: ort.InferenceSession;
-  try {
-    session = await ort.InferenceSession.create(onnxBytes, {
-      executionProviders: ['wasm'],
-      graphOptimizationLevel: 'all',
-    });
-  } catch (error) {
-    throw new SpeechFaceError(
-      'MODEL_LOAD_FAILED',
-      `onnxruntime-web could not open ${label}'s ONNX model: ${String(error)}`,
-      {
-        cause: error,
-      },
-    );
-  }
+  const session = await openSession(onnxBytes, label, fetchFunction, timeoutSeconds);
   if (!session.inputNames.includes(sidecar.input.name) || !session.outputNames.includes(sidecar.output.name)) {
     await session.release();
     throw new SpeechFaceError(
@@ -129,6 +135,55 @@ export async function loadModel(source: ModelSource, options: LoadModelOptions =
   };
 }
 
+/**
+ * Opens the ONNX session. Before onnxruntime-web's first initialisation its runtime files (from `wasmPaths`) are
+ * probed, so that a missing one is named; the whole step is bounded by `timeoutSeconds`, because a runtime file that
+ * never arrives leaves onnxruntime-web's own promise pending for ever.
+ */
+async function openSession(
+  onnxBytes: Uint8Array,
+  label: string,
+  fetchFunction: typeof fetch,
+  timeoutSeconds: number,
+): Promise<ort.InferenceSession> {
+  const pageUrl = (globalThis as { location?: Location }).location?.href;
+  const wasmPaths: unknown = ort.env.wasm.wasmPaths;
+  if (!runtimeReady) await probeOrtRuntimeFiles(ortRuntimeUrls(wasmPaths, pageUrl), fetchFunction, timeoutSeconds);
+  const initialising = !runtimeReady;
+  let session: ort.InferenceSession;
+  try {
+    session = await withTimeout(
+      ort.InferenceSession.create(onnxBytes, { executionProviders: ['wasm'], graphOptimizationLevel: 'all' }),
+      timeoutSeconds,
+      () =>
+        new SpeechFaceError(
+          'MODEL_LOAD_FAILED',
+          initialising
+            ? `onnxruntime-web did not initialise within ${timeoutSeconds} s (its runtime from ` +
+                `${describeOrtRuntimeLocation(wasmPaths, pageUrl)} never arrived); ${ORT_RUNTIME_FIX}`
+            : `onnxruntime-web did not open ${label}'s ONNX model within ${timeoutSeconds} s`,
+        ),
+    );
+  } catch (error) {
+    if (error instanceof SpeechFaceError) throw error;
+    // "no available backend found": the wasm runtime itself failed to load (a missing or non-wasm file), not the model.
+    const runtimeFailed =
+      /no available backend|initializeWebAssembly|initWasm|fetching of the wasm|dynamically imported/i.test(
+        String(error),
+      );
+    throw new SpeechFaceError(
+      'MODEL_LOAD_FAILED',
+      runtimeFailed
+        ? `onnxruntime-web could not load its wasm runtime from ${describeOrtRuntimeLocation(wasmPaths, pageUrl)} ` +
+            `(${String(error)}); ${ORT_RUNTIME_FIX}`
+        : `onnxruntime-web could not open ${label}'s ONNX model: ${String(error)}`,
+      { cause: error },
+    );
+  }
+  runtimeReady = true;
+  return session;
+}
+
 function windowContext(sidecar: ModelSidecar): Pick<WindowTiming, 'pastFrames' | 'futureFrames' | 'outputFrameRateHz'> {
   return {
     pastFrames: sidecar.context.pastFrames,
@@ -140,9 +195,10 @@ function windowContext(sidecar: ModelSidecar): Pick<WindowTiming, 'pastFrames' |
 async function readModelSource(
   source: ModelSource,
   fetchFunction: typeof fetch,
+  timeoutSeconds: number,
 ): Promise<{ sidecarJson: unknown; onnxBytes: Uint8Array; label: string }> {
   if (typeof source === 'object' && 'sidecarUrl' in source)
-    return fetchModel(source.sidecarUrl, source.onnxUrl, fetchFunction);
+    return fetchModel(source.sidecarUrl, source.onnxUrl, fetchFunction, timeoutSeconds);
   if (typeof source === 'object' && !(source instanceof URL)) {
     const label = source.label ?? 'the model';
     let sidecarJson = source.sidecar;
@@ -157,7 +213,7 @@ async function readModelSource(
     if (onnxBytes.length === 0) throw new SpeechFaceError('MODEL_LOAD_FAILED', `${label}'s ONNX bytes are empty`);
     return { sidecarJson, onnxBytes, label };
   }
-  return fetchModel(source, undefined, fetchFunction);
+  return fetchModel(source, undefined, fetchFunction, timeoutSeconds);
 }
 
 /** Fetches the sidecar, then the ONNX file at `onnxUrl` or, by default, the sidecar's `modelFile` next to it. */
@@ -165,11 +221,12 @@ async function fetchModel(
   source: string | URL,
   onnxUrl: string | URL | undefined,
   fetchFunction: typeof fetch,
+  timeoutSeconds: number,
 ): Promise<{ sidecarJson: unknown; onnxBytes: Uint8Array; label: string }> {
   const pageUrl = (globalThis as { location?: Location }).location?.href;
   const sidecarUrl = new URL(String(source), pageUrl);
   const label = sidecarUrl.href;
-  const sidecarText = new TextDecoder().decode(await fetchBytes(sidecarUrl, fetchFunction, 'sidecar'));
+  const sidecarText = new TextDecoder().decode(await fetchBytes(sidecarUrl, fetchFunction, 'sidecar', timeoutSeconds));
   let sidecarJson: unknown;
   try {
     sidecarJson = JSON.parse(sidecarText);
@@ -187,20 +244,42 @@ async function fetchModel(
       `${label}: "modelFile" must name the ONNX file next to the sidecar`,
     );
   const onnxLocation = onnxUrl === undefined ? new URL(modelFile, sidecarUrl) : new URL(String(onnxUrl), pageUrl);
-  const onnxBytes = await fetchBytes(onnxLocation, fetchFunction, 'ONNX model');
+  const onnxBytes = await fetchBytes(onnxLocation, fetchFunction, 'ONNX model', timeoutSeconds);
   return { sidecarJson, onnxBytes, label };
 }
 
-async function fetchBytes(url: URL, fetchFunction: typeof fetch, what: string): Promise<Uint8Array> {
+/** Fetches a file whole; the request and its body together are bounded by `timeoutSeconds`. */
+async function fetchBytes(
+  url: URL,
+  fetchFunction: typeof fetch,
+  what: string,
+  timeoutSeconds: number,
+): Promise<Uint8Array> {
+  const controller = new AbortController();
+  const onTimeout = (): SpeechFaceError => {
+    controller.abort();
+    return new SpeechFaceError(
+      'MODEL_LOAD_FAILED',
+      `fetching the ${what} ${url.href} did not finish within ${timeoutSeconds} s (the server did not answer)`,
+    );
+  };
   let response: Response;
   try {
-    response = await fetchFunction(url);
+    response = await withTimeout(fetchFunction(url, { signal: controller.signal }), timeoutSeconds, onTimeout);
   } catch (error) {
+    if (error instanceof SpeechFaceError) throw error;
     throw new SpeechFaceError('MODEL_LOAD_FAILED', `fetching the ${what} ${url.href} failed: ${String(error)}`, {
       cause: error,
     });
   }
   if (!response.ok)
     throw new SpeechFaceError('MODEL_LOAD_FAILED', `fetching the ${what} ${url.href} gave HTTP ${response.status}`);
-  return new Uint8Array(await response.arrayBuffer());
+  try {
+    return new Uint8Array(await withTimeout(response.arrayBuffer(), timeoutSeconds, onTimeout));
+  } catch (error) {
+    if (error instanceof SpeechFaceError) throw error;
+    throw new SpeechFaceError('MODEL_LOAD_FAILED', `reading the ${what} ${url.href} failed: ${String(error)}`, {
+      cause: error,
+    });
+  }
 }

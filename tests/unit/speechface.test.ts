@@ -1,7 +1,9 @@
+import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import { SpeechFace } from '../../src/speechface.ts';
 import { bufferSource, mediaStreamSource, pushSource } from '../../src/audio/sources.ts';
 import { isSpeechFaceError } from '../../src/errors.ts';
+import { startStubServer } from './inference/helpers/stubServer.ts';
 
 async function rejection(promise: Promise<unknown>): Promise<unknown> {
   return promise.then(
@@ -25,6 +27,31 @@ describe('SpeechFace options', () => {
   it('refuses speech thresholds in the wrong order', async () => {
     const error = await rejection(SpeechFace.create({ model: 'm.json', speech: { startThresholdDb: -60 } }));
     expect(String(error)).toMatch(/endThresholdDb must be <= startThresholdDb/);
+  });
+
+  it('refuses a load timeout that is not seconds > 0', async () => {
+    const error = await rejection(SpeechFace.create({ model: 'm.json', loadTimeoutSeconds: -1 }));
+    expect(String(error)).toMatch(/INVALID_OPTIONS: options.loadTimeoutSeconds must be seconds > 0/);
+  });
+
+  it("fails with MODEL_LOAD_FAILED naming the URL, never hangs, when onnxruntime-web's .wasm answers 404", async () => {
+    const server = await startStubServer((_, response) => response.writeHead(404).end('not found'));
+    try {
+      const models = new URL('../../public/models/', import.meta.url);
+      const model = {
+        sidecar: readFileSync(new URL('default.json', models), 'utf8'),
+        onnx: readFileSync(new URL('default.onnx', models)),
+      };
+      const wasm = `${server.url}ort/ort-wasm-simd-threaded.wasm`;
+      const started = performance.now();
+      const error = await rejection(SpeechFace.create({ model, wasmPaths: { wasm }, loadTimeoutSeconds: 2 }));
+      expect(isSpeechFaceError(error, 'MODEL_LOAD_FAILED')).toBe(true);
+      expect(String(error)).toContain(`${wasm} gave HTTP 404`);
+      expect(String(error)).toContain('`wasmPaths` option');
+      expect(performance.now() - started).toBeLessThan(4000);
+    } finally {
+      await server.close();
+    }
   });
 
   it('defaults to the shipped model next to the library code (Node cannot fetch it: a clear MODEL_LOAD_FAILED)', async () => {
