@@ -1,6 +1,7 @@
 // FAP presets: sparse sets of low-level FAP values (FAP units) that the high-level FAPs 1 and 2 stand for.
 
 import { createFapValues, type FapValues } from './fapFrame.ts';
+import { MIRRORED_FAP_PAIRS } from './mirroredFapPairs.ts';
 
 /** FAP number → value in FAP units. */
 export type FapPreset = Readonly<Record<number, number>>;
@@ -25,25 +26,11 @@ export function expandLipPreset(core: FapPreset): FapPreset {
   return out;
 }
 
-/** Mirrors a preset's left-side FAPs onto the right (FAP pairs that differ by one: 19/20, 31/32, ...). */
+/** Mirrors a preset's left-side FAPs onto the right where the preset gives no right value (`MIRRORED_FAP_PAIRS`). */
 export function symmetric(core: FapPreset): FapPreset {
   const out: Record<number, number> = { ...core };
-  const pairs = [
-    [6, 7],
-    [12, 13],
-    [19, 20],
-    [21, 22],
-    [31, 32],
-    [33, 34],
-    [35, 36],
-    [37, 38],
-    [39, 40],
-    [41, 42],
-    [53, 54],
-    [59, 60],
-    [61, 62],
-  ] as const;
-  for (const [left, right] of pairs) if (out[right] === undefined && out[left] !== undefined) out[right] = out[left]!;
+  for (const [left, right] of MIRRORED_FAP_PAIRS)
+    if (out[right] === undefined && out[left] !== undefined) out[right] = out[left]!;
   return out;
 }
 

@@ -3,6 +3,7 @@ export * from './fapFrame.ts';
 export * from './faceError.ts';
 export * from './fapLimits.ts';
 export * from './fapPreset.ts';
+export * from './mirroredFapPairs.ts';
 export * from './visemes.ts';
 export * from './expressions.ts';
 export * from './idleBehaviour.ts';

@@ -3,6 +3,7 @@ import { beforeAll, describe, expect, it } from 'vitest';
 import { FDP_LANDMARK } from '../../../src/face/canonicalFaceData.ts';
 import { fapDirection } from '../../../src/face/fapFields.ts';
 import { EYE_OPENING_CM } from '../../../src/face/neutralFace.ts';
+import { MIRRORED_FAP_PAIRS } from '../../../src/fap/mirroredFapPairs.ts';
 import {
   Mpeg4Face,
   constrainFaps,
@@ -193,28 +194,9 @@ describe('the default face', () => {
     const mirror = mirrorMap(neutral);
     const paired = mirror.filter((m) => m >= 0).length / mirror.length;
     expect(paired).toBeGreaterThan(0.95);
-    const pairs = [
-      [6, 7],
-      [8, 9],
-      [10, 11],
-      [12, 13],
-      [19, 20],
-      [21, 22],
-      [31, 32],
-      [33, 34],
-      [35, 36],
-      [37, 38],
-      [39, 40],
-      [41, 42],
-      [53, 54],
-      [55, 56],
-      [57, 58],
-      [59, 60],
-      [61, 62],
-    ];
-    for (const [left, right] of pairs) {
-      const a = pose({ [left!]: 300 });
-      const b = pose({ [right!]: 300 });
+    for (const [left, right] of MIRRORED_FAP_PAIRS) {
+      const a = pose({ [left]: 300 });
+      const b = pose({ [right]: 300 });
       let worst = 0;
       for (let i = 0; i < mirror.length; i++) {
         const m = mirror[i]!;
