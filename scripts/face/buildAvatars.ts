@@ -3,7 +3,7 @@
 // (morph fields + jaw bone) with the shape's FAP frame. Eyes are separate nodes (LeftEye / RightEye) that a
 // binding turns as bones; the head is a node (Head) at FDP 7.1. Metres, facing +z.
 
-import { BufferAttribute, BufferGeometry, Color, Vector3, type Mesh, type MeshStandardMaterial } from 'three';
+import { BufferAttribute, BufferGeometry, Color, type Mesh, type MeshStandardMaterial } from 'three';
 import {
   ARKIT_BLENDSHAPES,
   ARKIT_FAP_SIGNATURES,
@@ -15,6 +15,7 @@ import {
   createFapValues,
   type FapPreset,
 } from '../../src/index.ts';
+import { posedVertexPositions } from '../../src/face/faceRig.ts';
 import { writeGlb, type GlbPrimitive, type GlbScene } from './glbWriter.ts';
 
 const METRES_PER_CM = 0.01;
@@ -49,16 +50,7 @@ function posedPositions(face: Mpeg4Face, preset: FapPreset): Float32Array {
   const values = addPreset(createFapValues(), preset, 1);
   constrainFaps(values, face.rig.lipClearance);
   face.rig.apply(values);
-  face.rig.root.updateMatrixWorld(true);
-  const mesh = face.rig.mesh;
-  const count = mesh.geometry.getAttribute('position').count;
-  const out = new Float32Array(count * 3);
-  const v = new Vector3();
-  for (let i = 0; i < count; i++) {
-    mesh.getVertexPosition(i, v);
-    out.set([v.x, v.y, v.z], 3 * i);
-  }
-  return out;
+  return posedVertexPositions(face.rig);
 }
 
 async function buildAvatar(shapes: Record<string, FapPreset>, label: string): Promise<Uint8Array> {

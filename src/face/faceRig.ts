@@ -12,6 +12,7 @@ import {
   Uint16BufferAttribute,
   type Material,
   type Mesh,
+  Vector3,
 } from 'three';
 import type { FapValues } from '../fap/fapFrame.ts';
 import type { LipClearance } from '../fap/fapLimits.ts';
@@ -48,6 +49,22 @@ export interface FaceRig {
   /** Applies a composed, already-constrained FAP frame. */
   apply(values: FapValues): void;
   dispose(): void;
+}
+
+/**
+ * Every head vertex where the rig's current pose puts it, [vertices, 3] flattened, cm: morph targets and bones
+ * applied on the CPU exactly as the vertex shader does (SkinnedMesh.getVertexPosition). For tests and bakes.
+ */
+export function posedVertexPositions(rig: FaceRig): Float32Array {
+  rig.root.updateMatrixWorld(true);
+  const count = rig.mesh.geometry.getAttribute('position').count;
+  const out = new Float32Array(count * 3);
+  const v = new Vector3();
+  for (let i = 0; i < count; i++) {
+    rig.mesh.getVertexPosition(i, v);
+    out.set([v.x, v.y, v.z], 3 * i);
+  }
+  return out;
 }
 
 export function buildFaceRig(materials: FaceMaterials, fieldSource: FieldSource = 'hand'): FaceRig {

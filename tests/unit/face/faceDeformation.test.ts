@@ -1,6 +1,7 @@
 import { Vector3 } from 'three';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { FDP_LANDMARK } from '../../../src/face/canonicalFaceData.ts';
+import { posedVertexPositions } from '../../../src/face/faceRig.ts';
 import { fapDirection } from '../../../src/face/fapFields.ts';
 import { EYE_OPENING_CM } from '../../../src/face/neutralFace.ts';
 import { MIRRORED_FAP_PAIRS } from '../../../src/fap/mirroredFapPairs.ts';
@@ -29,16 +30,7 @@ function frame(values: Record<number, number>): FapValues {
 /** Applies raw FAP values to the rig (no layers, no limits) and returns every vertex position, [n, 3]. */
 function pose(values: Record<number, number> | FapValues): Float32Array {
   face.rig.apply(values instanceof Float32Array ? values : frame(values));
-  face.rig.root.updateMatrixWorld(true);
-  const mesh = face.rig.mesh;
-  const count = mesh.geometry.getAttribute('position').count;
-  const out = new Float32Array(count * 3);
-  const v = new Vector3();
-  for (let i = 0; i < count; i++) {
-    mesh.getVertexPosition(i, v);
-    out.set([v.x, v.y, v.z], 3 * i);
-  }
-  return out;
+  return posedVertexPositions(face.rig);
 }
 
 function at(positions: Float32Array, vertex: number): [number, number, number] {
