@@ -1,6 +1,6 @@
 // The newcomer's experience of the npm package: `npm pack`, install the tarball into a fresh Vite + three.js app
-// offline (npm cache only), build it with the README's own example as its main.js, serve the build from a plain
-// static server with a strict CSP, and check in Chromium that the face moves with speech.
+// (its vite, three and onnxruntime-web at the lockfile's versions), build it with the README's own example as its
+// main.js, serve the build from a plain static server with a strict CSP, and check in Chromium that the face moves.
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';

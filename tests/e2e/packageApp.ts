@@ -1,8 +1,13 @@
 // A fresh app that uses the packed package, as a newcomer would: `npm pack` the repository, install the tarball
-// into an empty folder with vite and three from the npm cache only (offline), build it with vite. Used by
+// into an empty folder with vite, three and onnxruntime-web, build it with vite. Used by
 // tests/e2e/package-install.test.ts.
+//
+// The app's vite, three and onnxruntime-web are pinned to the exact versions of the project's own lockfile and
+// installed with `--prefer-offline`: from the npm cache when it has them, else from the registry. An `--offline`
+// install of bare names only works on a cache that happens to hold their registry metadata (a cache filled by
+// `npm install` from a lockfile holds tarballs only), so it failed on every fresh machine.
 import { execFileSync } from 'node:child_process';
-import { mkdirSync, mkdtempSync, readdirSync, writeFileSync } from 'node:fs';
+import { mkdirSync, mkdtempSync, readFileSync, readdirSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { REPOSITORY_ROOT } from './browser.ts';
@@ -40,9 +45,24 @@ export function packRepository(): { tarball: string; packedFiles: string[] } {
   return { tarball: join(destination, packed.filename), packedFiles: packed.files.map((file) => file.path) };
 }
 
+/** The app's own dependencies, each at the exact version of the project's package-lock.json. */
+const APP_DEPENDENCIES = ['vite', 'three', 'onnxruntime-web'] as const;
+
+/** `name@version` for each of `names`, the version read from the project's package-lock.json. */
+export function lockedVersions(names: readonly string[]): string[] {
+  const lock = JSON.parse(readFileSync(join(REPOSITORY_ROOT, 'package-lock.json'), 'utf8')) as {
+    packages?: Record<string, { version?: string }>;
+  };
+  return names.map((name) => {
+    const version = lock.packages?.[`node_modules/${name}`]?.version;
+    if (!version) throw new Error(`package-lock.json has no node_modules/${name}: run npm install in the repository`);
+    return `${name}@${version}`;
+  });
+}
+
 /**
  * Creates an app in a temporary folder from `files` (path → content; index.html and main.js at least, public/ for
- * static files), installs the tarball with vite, three and onnxruntime-web offline, and builds it with vite.
+ * static files), installs the tarball with vite, three and onnxruntime-web (the lockfile's versions), and builds it with vite.
  */
 export function createPackageApp(files: Record<string, string | Uint8Array>): PackageApp {
   const { tarball, packedFiles } = packRepository();
@@ -55,7 +75,15 @@ export function createPackageApp(files: Record<string, string | Uint8Array>): Pa
     mkdirSync(join(dir, path, '..'), { recursive: true });
     writeFileSync(join(dir, path), content);
   }
-  run('npm', ['install', '--offline', '--no-audit', '--no-fund', tarball, 'vite', 'three', 'onnxruntime-web'], dir);
+  const install = [
+    'install',
+    '--prefer-offline',
+    '--no-audit',
+    '--no-fund',
+    tarball,
+    ...lockedVersions(APP_DEPENDENCIES),
+  ];
+  run('npm', install, dir);
   run(join(dir, 'node_modules', '.bin', 'vite'), ['build', '--logLevel', 'error'], dir);
   return { dir, tarball, packedFiles };
 }
