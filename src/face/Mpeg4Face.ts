@@ -2,7 +2,7 @@
 
 import { Group, PerspectiveCamera, Vector3, type ColorRepresentation } from 'three';
 import { EXPRESSIONS, type ExpressionName } from '../fap/expressions.ts';
-import { FaceError } from '../fap/faceError.ts';
+import { SpeechFaceError } from '../errors.ts';
 import { createFapValues, type FapValues } from '../fap/fapFrame.ts';
 import { FapLayers, checkFapValues } from '../fap/fapLayers.ts';
 import { constrainFaps } from '../fap/fapLimits.ts';
@@ -58,17 +58,20 @@ export class Mpeg4Face extends Group {
   private constructor(options: Mpeg4FaceOptions) {
     super();
     if (typeof options !== 'object' || options === null) {
-      throw new FaceError('INVALID_FACE_OPTIONS', `options must be an object, got ${String(options)}`);
+      throw new SpeechFaceError('INVALID_FACE_OPTIONS', `options must be an object, got ${String(options)}`);
     }
     const idle = options.idle ?? true;
     if (typeof idle !== 'boolean') validateIdleOptions(idle);
     const lipCoupling = options.lipCoupling ?? 'auto';
     if (lipCoupling !== 'auto' && lipCoupling !== 'none') {
-      throw new FaceError('INVALID_FACE_OPTIONS', `lipCoupling must be 'auto' or 'none', got ${String(lipCoupling)}`);
+      throw new SpeechFaceError(
+        'INVALID_FACE_OPTIONS',
+        `lipCoupling must be 'auto' or 'none', got ${String(lipCoupling)}`,
+      );
     }
     const fields = options.fields ?? 'hand';
     if (fields !== 'data' && fields !== 'hand') {
-      throw new FaceError('INVALID_FACE_OPTIONS', `fields must be 'data' or 'hand', got ${String(fields)}`);
+      throw new SpeechFaceError('INVALID_FACE_OPTIONS', `fields must be 'data' or 'hand', got ${String(fields)}`);
     }
     this.name = 'Mpeg4Face';
     this.lipCoupling = lipCoupling;
@@ -104,7 +107,7 @@ export class Mpeg4Face extends Group {
     this.assertReady();
     if (viseme === null) return this.fapLayers.setViseme(null);
     if (!Number.isFinite(intensity) || intensity < 0 || intensity > 1) {
-      throw new FaceError('INVALID_FACE_OPTIONS', `viseme intensity must be 0..1, got ${intensity}`);
+      throw new SpeechFaceError('INVALID_FACE_OPTIONS', `viseme intensity must be 0..1, got ${intensity}`);
     }
     this.fapLayers.setViseme({ first: this.visemeNumber(viseme), second: 0, blend: intensity * 63 });
   }
@@ -133,7 +136,7 @@ export class Mpeg4Face extends Group {
       if (typeof value === 'number') {
         const found = EXPRESSIONS[value];
         if (!Number.isInteger(value) || !found) {
-          throw new FaceError('UNKNOWN_VISEME_OR_EXPRESSION', `expression ${value} does not exist`);
+          throw new SpeechFaceError('UNKNOWN_VISEME_OR_EXPRESSION', `expression ${value} does not exist`);
         }
         return found;
       }
@@ -188,11 +191,11 @@ export class Mpeg4Face extends Group {
     try {
       return visemeId(viseme);
     } catch (error) {
-      throw new FaceError('UNKNOWN_VISEME_OR_EXPRESSION', (error as Error).message);
+      throw new SpeechFaceError('UNKNOWN_VISEME_OR_EXPRESSION', (error as Error).message);
     }
   }
 
   private assertReady(): void {
-    if (this.state === 'disposed') throw new FaceError('FACE_DISPOSED', 'this Mpeg4Face was disposed');
+    if (this.state === 'disposed') throw new SpeechFaceError('FACE_DISPOSED', 'this Mpeg4Face was disposed');
   }
 }

@@ -12,7 +12,7 @@
 // The caller then clamps with `constrainFaps`.
 
 import { EXPRESSIONS, EXPRESSION_PRESETS, expressionName, type ExpressionName } from './expressions.ts';
-import { FaceError } from './faceError.ts';
+import { SpeechFaceError } from '../errors.ts';
 import { createFapValues, type FapValues } from './fapFrame.ts';
 import { addPreset } from './fapPreset.ts';
 import { FAP_COUNT } from './fapTable.ts';
@@ -71,7 +71,7 @@ export class FapLayers {
       try {
         addVisemeBlend(this.visemeValues, viseme.first, viseme.second, viseme.blend);
       } catch (error) {
-        throw new FaceError('UNKNOWN_VISEME_OR_EXPRESSION', (error as Error).message);
+        throw new SpeechFaceError('UNKNOWN_VISEME_OR_EXPRESSION', (error as Error).message);
       }
     }
     this.viseme = viseme;
@@ -85,18 +85,18 @@ export class FapLayers {
       first = expressionName(state.first);
       second = expressionName(state.second);
     } catch (error) {
-      throw new FaceError('UNKNOWN_VISEME_OR_EXPRESSION', (error as Error).message);
+      throw new SpeechFaceError('UNKNOWN_VISEME_OR_EXPRESSION', (error as Error).message);
     }
     for (const [label, intensity] of [
       ['intensity', state.firstIntensity],
       ['second intensity', state.secondIntensity],
     ] as const) {
       if (!Number.isFinite(intensity) || intensity < 0 || intensity > 1) {
-        throw new FaceError('INVALID_FACE_OPTIONS', `expression ${label} must be 0..1, got ${intensity}`);
+        throw new SpeechFaceError('INVALID_FACE_OPTIONS', `expression ${label} must be 0..1, got ${intensity}`);
       }
     }
     if (!Number.isFinite(fadeSeconds) || fadeSeconds < 0) {
-      throw new FaceError('INVALID_FACE_OPTIONS', `fadeSeconds must be a finite number >= 0, got ${fadeSeconds}`);
+      throw new SpeechFaceError('INVALID_FACE_OPTIONS', `fadeSeconds must be a finite number >= 0, got ${fadeSeconds}`);
     }
     this.expressionFrom.set(this.expressionNow);
     this.expressionTo.fill(0);
@@ -117,7 +117,7 @@ export class FapLayers {
   /** Advances fades and idle life by `deltaTime` seconds and returns the combined frame (owned by the layers). */
   compose(deltaTime: number): FapValues {
     if (!Number.isFinite(deltaTime) || deltaTime < 0) {
-      throw new FaceError(
+      throw new SpeechFaceError(
         'INVALID_FACE_OPTIONS',
         `deltaTime must be a finite number of seconds >= 0, got ${deltaTime}`,
       );
@@ -179,11 +179,14 @@ export class FapLayers {
   }
 }
 
-/** Throws a FaceError unless `values` is a Float32Array of 69 (FAP_COUNT + 1). */
+/** Throws a SpeechFaceError unless `values` is a Float32Array of 69 (FAP_COUNT + 1). */
 export function checkFapValues(values: unknown): asserts values is FapValues {
   if (!(values instanceof Float32Array) || values.length !== FAP_COUNT + 1) {
     const what = values instanceof Float32Array ? `a Float32Array of ${values.length}` : typeof values;
-    throw new FaceError('INVALID_FAP_VALUES', `expected a Float32Array of ${FAP_COUNT + 1} FAP values, got ${what}`);
+    throw new SpeechFaceError(
+      'INVALID_FAP_VALUES',
+      `expected a Float32Array of ${FAP_COUNT + 1} FAP values, got ${what}`,
+    );
   }
 }
 

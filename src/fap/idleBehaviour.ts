@@ -1,7 +1,7 @@
 // Idle life: blinks at natural intervals, gaze saccades, and slow small head motion. Deterministic for a given
 // seed and sequence of time steps, frame-rate independent (the state advances in seconds, not frames).
 
-import { FaceError } from './faceError.ts';
+import { SpeechFaceError } from '../errors.ts';
 import { createFapValues, type FapValues } from './fapFrame.ts';
 
 export interface IdleOptions {
@@ -74,7 +74,7 @@ export class IdleBehaviour {
   /** Advances by `deltaTime` seconds and refreshes `values` and `blinkClosure`. */
   update(deltaTime: number): void {
     if (!Number.isFinite(deltaTime) || deltaTime < 0) {
-      throw new FaceError(
+      throw new SpeechFaceError(
         'INVALID_FACE_OPTIONS',
         `deltaTime must be a finite number of seconds >= 0, got ${deltaTime}`,
       );
@@ -150,18 +150,19 @@ function ease(t: number): number {
 
 export function validateIdleOptions(options: IdleOptions): Required<IdleOptions> {
   if (typeof options !== 'object' || options === null) {
-    throw new FaceError('INVALID_FACE_OPTIONS', `idle must be true, false or an object, got ${String(options)}`);
+    throw new SpeechFaceError('INVALID_FACE_OPTIONS', `idle must be true, false or an object, got ${String(options)}`);
   }
   for (const key of ['blinks', 'saccades', 'headMotion'] as const) {
     if (options[key] !== undefined && typeof options[key] !== 'boolean') {
-      throw new FaceError('INVALID_FACE_OPTIONS', `idle.${key} must be a boolean, got ${String(options[key])}`);
+      throw new SpeechFaceError('INVALID_FACE_OPTIONS', `idle.${key} must be a boolean, got ${String(options[key])}`);
     }
   }
   const seed = options.seed ?? 1;
-  if (!Number.isInteger(seed)) throw new FaceError('INVALID_FACE_OPTIONS', `idle.seed must be an integer, got ${seed}`);
+  if (!Number.isInteger(seed))
+    throw new SpeechFaceError('INVALID_FACE_OPTIONS', `idle.seed must be an integer, got ${seed}`);
   const mean = options.meanBlinkIntervalSeconds ?? 3.5;
   if (!Number.isFinite(mean) || mean < 1.5 || mean > 30) {
-    throw new FaceError('INVALID_FACE_OPTIONS', `idle.meanBlinkIntervalSeconds must be 1.5-30 s, got ${mean}`);
+    throw new SpeechFaceError('INVALID_FACE_OPTIONS', `idle.meanBlinkIntervalSeconds must be 1.5-30 s, got ${mean}`);
   }
   return {
     blinks: options.blinks ?? true,

@@ -1,6 +1,5 @@
 export * from './fapTable.ts';
 export * from './fapFrame.ts';
-export * from './faceError.ts';
 export * from './fapLimits.ts';
 export * from './fapPreset.ts';
 export * from './mirroredFapPairs.ts';

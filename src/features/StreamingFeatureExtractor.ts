@@ -56,7 +56,7 @@ export class StreamingFeatureExtractor {
 
   /**
    * Append `chunk` (any length, mono at `config.sampleRateHz`) and return the frames it completes,
-   * [frames, dimension] row-major. Throws `FeatureError` on NaN/∞ samples (nothing is consumed).
+   * [frames, dimension] row-major. Throws `SpeechFaceError` on NaN/∞ samples (nothing is consumed).
    */
   push(chunk: Float32Array): FeatureFrames {
     checkSamples(chunk, this.samplesReceived);

@@ -14,7 +14,7 @@ export interface FeatureFrames {
 /**
  * Raw (unnormalised) features of a whole signal already at `config.sampleRateHz` (resample first with
  * `resample()` from the audio module): frame i covers samples [i·hop, i·hop + window), no padding
- * (extractor.py `extract_features_at_rate`). Throws `FeatureError` on NaN/∞ samples.
+ * (extractor.py `extract_features_at_rate`). Throws `SpeechFaceError` on NaN/∞ samples.
  */
 export function computeFeatures(samples: Float32Array, config: FeatureConfig): FeatureFrames {
   checkSamples(samples);

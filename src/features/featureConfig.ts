@@ -1,4 +1,4 @@
-import { FEATURE_ERROR_CODES, FeatureError } from './featureError.ts';
+import { SpeechFaceError } from '../errors.ts';
 
 /**
  * The sidecar's `features` object: exactly what `training/speechface_training/features/config.py`
@@ -142,7 +142,7 @@ const TOP_FIELDS = {
 const BLOCKS = ['lpc', 'mel', 'rastaPlp', 'pitch', 'energy', 'normalization'] as const;
 
 function fail(message: string): never {
-  throw new FeatureError(FEATURE_ERROR_CODES.badFeatureConfig, message);
+  throw new SpeechFaceError('INVALID_FEATURE_CONFIG', message);
 }
 
 function isRecord(value: unknown): value is Record<string, unknown> {
@@ -246,7 +246,7 @@ function validateFeatureConfig(config: FeatureConfig): void {
 }
 
 /**
- * Read a sidecar's `features` object, or throw a `FeatureError` (`bad_feature_config`) that names the field:
+ * Read a sidecar's `features` object, or throw a `SpeechFaceError` (`INVALID_FEATURE_CONFIG`) that names the field:
  * unknown fields and values this runtime does not implement, missing fields, wrong types, impossible values.
  */
 export function parseFeatureConfig(json: unknown): FeatureConfig {

@@ -11,7 +11,7 @@
  */
 import { logEnergyDb } from './energy.ts';
 import { type FeatureConfig, featureDimension, maxYinLag, minYinLag, pitchHistorySamples } from './featureConfig.ts';
-import { FEATURE_ERROR_CODES, FeatureError } from './featureError.ts';
+import { SpeechFaceError } from '../errors.ts';
 import { RealFft } from './fft.ts';
 import { autocorrelation, levinsonDurbin } from './levinsonDurbin.ts';
 import { lpcToCepstrum } from './lpcCepstrum.ts';
@@ -113,10 +113,7 @@ export class FrameAnalyzer {
     for (let c = offset; c < column; c++) {
       // A bug, never an input problem: fail loudly rather than put NaN on a face.
       if (!Number.isFinite(out[c])) {
-        throw new FeatureError(
-          FEATURE_ERROR_CODES.internalNonFinite,
-          `feature ${c - offset} of a frame is ${out[c]}: please report this with the audio`,
-        );
+        throw new SpeechFaceError('NON_FINITE_FEATURES', `feature ${c - offset} of a frame is ${out[c]}`);
       }
     }
   }

@@ -1,7 +1,7 @@
 // Audio features: pure DSP on Float32Array that mirrors training/speechface_training/features/ (the reference),
 // matched against its golden vectors (tests/fixtures/golden) to float32 rounding.
 //
-//   const config = parseFeatureConfig(sidecar.features);        // typed FeatureError naming what is unsupported
+//   const config = parseFeatureConfig(sidecar.features);        // typed SpeechFaceError naming what is unsupported
 //   const { frames, dimension, data } = computeFeatures(samplesAtConfigRate, config);   // data [frames, dimension]
 //   const stream = new StreamingFeatureExtractor(config);       // push(chunk) → the frames it completes
 //   const normalizer = new CausalNormalizer(config, sidecar.normalization.mean, sidecar.normalization.std);
@@ -11,7 +11,6 @@ export * from './checkSamples.ts';
 export * from './computeFeatures.ts';
 export * from './energy.ts';
 export * from './featureConfig.ts';
-export * from './featureError.ts';
 export * from './fft.ts';
 export * from './frameAnalyzer.ts';
 export * from './framing.ts';

@@ -11,14 +11,14 @@
  */
 import type { FeatureFrames } from './computeFeatures.ts';
 import type { FeatureConfig } from './featureConfig.ts';
-import { FEATURE_ERROR_CODES, FeatureError } from './featureError.ts';
+import { SpeechFaceError } from '../errors.ts';
 
 function checkStatistic(values: ArrayLike<number>, name: string, dimension?: number): Float64Array {
   const array = Float64Array.from(values);
   if (!array.every(Number.isFinite) || (dimension !== undefined && array.length !== dimension)) {
-    throw new FeatureError(
-      FEATURE_ERROR_CODES.badNormalization,
-      `normalization ${name} must be ${dimension ?? 'n'} finite numbers, got ${array.length}: check the sidecar`,
+    throw new SpeechFaceError(
+      'INVALID_NORMALIZATION',
+      `normalization ${name} must be ${dimension ?? 'n'} finite numbers, got ${array.length}`,
     );
   }
   return array;
@@ -26,10 +26,10 @@ function checkStatistic(values: ArrayLike<number>, name: string, dimension?: num
 
 function checkFrames(features: FeatureFrames, dimension: number): void {
   if (features.dimension !== dimension || features.data.length !== features.frames * dimension) {
-    throw new FeatureError(
-      FEATURE_ERROR_CODES.badNormalization,
+    throw new SpeechFaceError(
+      'INVALID_NORMALIZATION',
       `features must be [frames, ${dimension}], got [${features.frames}, ${features.dimension}] with ` +
-        `${features.data.length} values: check featureDimension`,
+        `${features.data.length} values`,
     );
   }
 }

@@ -1,6 +1,6 @@
 // The feature code a sidecar asks for: src/features/'s streaming extractor for its FeatureConfig, and the
 // normaliser its `normalization` names (causal: running statistics from the sidecar's prior; global: fixed).
-import { SpeechFaceError } from '../errors.ts';
+import { SpeechFaceError, isSpeechFaceError } from '../errors.ts';
 import {
   CausalNormalizer,
   featureDimension,
@@ -18,13 +18,8 @@ export function modelFeatureConfig(sidecar: ModelSidecar, label = 'the sidecar')
   try {
     config = parseFeatureConfig(sidecar.features);
   } catch (error) {
-    throw new SpeechFaceError(
-      'MODEL_INCOMPATIBLE',
-      `${label}: ${error instanceof Error ? error.message : String(error)}`,
-      {
-        cause: error,
-      },
-    );
+    const problem = isSpeechFaceError(error) ? error.problem : String(error);
+    throw new SpeechFaceError('MODEL_INCOMPATIBLE', `${label}: ${problem}`, { cause: error });
   }
   const dimension = featureDimension(config);
   if (dimension !== sidecar.featureDimension)

@@ -3,7 +3,7 @@
 
 import { Euler, Matrix4, Quaternion, Vector3, type Mesh, type Object3D } from 'three';
 import { EXPRESSIONS, type ExpressionName } from '../fap/expressions.ts';
-import { FaceError } from '../fap/faceError.ts';
+import { SpeechFaceError } from '../errors.ts';
 import { createFapValues, type FapValues } from '../fap/fapFrame.ts';
 import { FapLayers, checkFapValues } from '../fap/fapLayers.ts';
 import { constrainFaps } from '../fap/fapLimits.ts';
@@ -96,18 +96,18 @@ export class AvatarBinding {
   ) {
     const convention = options.convention ?? 'auto';
     if (convention !== 'auto' && !(AVATAR_CONVENTIONS as readonly string[]).includes(convention)) {
-      throw new FaceError(
+      throw new SpeechFaceError(
         'INVALID_FACE_OPTIONS',
         `convention must be 'auto' or one of ${AVATAR_CONVENTIONS.join(', ')}, got ${String(convention)}`,
       );
     }
     const facing = options.facing ?? '+z';
     if (facing !== '+z' && facing !== '-z')
-      throw new FaceError('INVALID_FACE_OPTIONS', `facing must be '+z' or '-z', got ${String(facing)}`);
+      throw new SpeechFaceError('INVALID_FACE_OPTIONS', `facing must be '+z' or '-z', got ${String(facing)}`);
     this.facingSign = facing === '+z' ? 1 : -1;
     this.jawRadiansPer1024 = options.jawRadiansPer1024 ?? 0.2;
     if (!Number.isFinite(this.jawRadiansPer1024))
-      throw new FaceError('INVALID_FACE_OPTIONS', 'jawRadiansPer1024 must be a finite number');
+      throw new SpeechFaceError('INVALID_FACE_OPTIONS', 'jawRadiansPer1024 must be a finite number');
     const idle = options.idle ?? true;
     if (typeof idle !== 'boolean') validateIdleOptions(idle);
     this.layers = new FapLayers(idle === false ? false : idle === true ? {} : idle);
@@ -122,7 +122,7 @@ export class AvatarBinding {
     const detected = detectConvention([...allNames, ...Object.keys(overrides)]);
     const chosen = convention === 'auto' ? detected.convention : convention;
     if (!chosen) {
-      throw new FaceError(
+      throw new SpeechFaceError(
         'NO_MORPH_TARGETS',
         `found ${allNames.length} morph targets (${allNames.slice(0, 8).join(', ') || 'none'}) and none named as ARKit, VRM or Oculus visemes`,
       );
@@ -171,7 +171,7 @@ export class AvatarBinding {
     try {
       id = visemeId(viseme);
     } catch (error) {
-      throw new FaceError('UNKNOWN_VISEME_OR_EXPRESSION', (error as Error).message);
+      throw new SpeechFaceError('UNKNOWN_VISEME_OR_EXPRESSION', (error as Error).message);
     }
     this.layers.setViseme({ first: id, second: 0, blend: Math.min(1, Math.max(0, intensity)) * 63 });
   }
@@ -179,7 +179,7 @@ export class AvatarBinding {
   setExpression(expression: ExpressionName | number, intensity = 1, fadeSeconds = 0.3): void {
     this.assertReady();
     const name = typeof expression === 'number' ? EXPRESSIONS[expression] : expression;
-    if (!name) throw new FaceError('UNKNOWN_VISEME_OR_EXPRESSION', `expression ${expression} does not exist`);
+    if (!name) throw new SpeechFaceError('UNKNOWN_VISEME_OR_EXPRESSION', `expression ${expression} does not exist`);
     this.layers.setExpression(
       { first: name, firstIntensity: intensity, second: 'neutral', secondIntensity: 0 },
       fadeSeconds,
@@ -292,11 +292,11 @@ export class AvatarBinding {
       if (option ? object.name === option : BONE_PATTERNS[name].test(object.name)) found = object;
     });
     if (option && !found)
-      throw new FaceError('INVALID_FACE_OPTIONS', `bones.${name}: no object named '${option}' in the avatar`);
+      throw new SpeechFaceError('INVALID_FACE_OPTIONS', `bones.${name}: no object named '${option}' in the avatar`);
     return found;
   }
 
   private assertReady(): void {
-    if (this.state === 'disposed') throw new FaceError('FACE_DISPOSED', 'this AvatarBinding was disposed');
+    if (this.state === 'disposed') throw new SpeechFaceError('FACE_DISPOSED', 'this AvatarBinding was disposed');
   }
 }

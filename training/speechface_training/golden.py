@@ -60,7 +60,7 @@ def encode_array(values: np.ndarray) -> dict[str, Any]:
 def decode_array(encoded: dict[str, Any]) -> np.ndarray:
     """Inverse of `encode_array` → float32 array of the stored shape."""
     if encoded.get("dtype") != "float32":
-        raise FeatureError("bad_golden", f"golden arrays are float32, got {encoded.get('dtype')!r}")
+        raise FeatureError("INVALID_GOLDEN", f"golden arrays are float32, got {encoded.get('dtype')!r}")
     flat = np.frombuffer(base64.b64decode(encoded["data"]), dtype="<f4")
     return flat.reshape(encoded["shape"]).astype(np.float32)
 
@@ -68,7 +68,7 @@ def decode_array(encoded: dict[str, Any]) -> np.ndarray:
 def load_speech_clip(path: Path = SPEECH_WAV) -> tuple[np.ndarray, float]:
     """The fixture speech clip: (N,) float64 in [−1, 1] (16-bit PCM / 32768) and its rate, Hz."""
     if not path.is_file():
-        raise FeatureError("missing_fixture", f"{path} not found: run from a repository checkout (tests/fixtures)")
+        raise FeatureError("MISSING_FIXTURE", f"{path} not found: run from a repository checkout (tests/fixtures)")
     pcm, rate_hz = soundfile.read(str(path), dtype="int16")
     return pcm.astype(np.float64) / 32768.0, float(rate_hz)
 
@@ -92,7 +92,7 @@ def golden_signal(name: str, sample_rate_hz: float, *, speech_path: Path = SPEEC
         rate = np.log(end_hz / start_hz)
         phase = 2.0 * np.pi * start_hz * duration_s / rate * (np.exp(t / duration_s * rate) - 1.0)
         return (0.5 * np.sin(phase)).astype(np.float32)
-    raise FeatureError("unknown_signal", f"no golden signal {name!r}; choose one of {list(GOLDEN_SIGNAL_NAMES)}")
+    raise FeatureError("UNKNOWN_GOLDEN_SIGNAL", f"no golden signal {name!r}; choose one of {list(GOLDEN_SIGNAL_NAMES)}")
 
 
 def normalization_statistics(preset: str, *, speech_path: Path = SPEECH_WAV) -> tuple[np.ndarray, np.ndarray]:
@@ -157,7 +157,7 @@ def read_golden(path: Path) -> dict[str, Any]:
     """Read a golden file, with its arrays decoded to float32 numpy arrays."""
     record = json.loads(Path(path).read_text(encoding="utf-8"))
     if record.get("format") != GOLDEN_FORMAT or record.get("formatVersion") != GOLDEN_FORMAT_VERSION:
-        raise FeatureError("bad_golden", f"{path} is not a {GOLDEN_FORMAT} v{GOLDEN_FORMAT_VERSION} file")
+        raise FeatureError("INVALID_GOLDEN", f"{path} is not a {GOLDEN_FORMAT} v{GOLDEN_FORMAT_VERSION} file")
     for key in ("samples", "raw", "causalNormalized", "globalNormalized"):
         record[key] = decode_array(record[key])
     return record

@@ -51,7 +51,7 @@ def test_unknown_field_in_features_object_is_refused_with_its_name():
     data["surprise"] = 1
     with pytest.raises(FeatureError, match="surprise") as excinfo:
         FeatureConfig.from_dict(data)
-    assert excinfo.value.code == "bad_feature_config"
+    assert excinfo.value.code == "INVALID_FEATURE_CONFIG"
 
 
 def test_missing_field_in_a_sub_config_is_refused():

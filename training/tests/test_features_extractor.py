@@ -84,10 +84,10 @@ def test_resampling_keeps_a_tone_and_the_duration():
 @pytest.mark.parametrize(
     ("samples", "code", "hint"),
     [
-        (np.zeros((100, 2)), "bad_samples_shape", "mix channels down"),
-        (np.zeros(100, dtype=np.int16), "bad_samples_dtype", "32768"),
-        (np.array([0.0, np.nan, 0.0]), "non_finite_samples", "sample 1"),
-        (np.full(500, 2000.0), "samples_out_of_range", "32768"),
+        (np.zeros((100, 2)), "INVALID_SAMPLE_TYPE", "mix channels down"),
+        (np.zeros(100, dtype=np.int16), "INVALID_SAMPLE_TYPE", "32768"),
+        (np.array([0.0, np.nan, 0.0]), "NON_FINITE_SAMPLES", "sample 1"),
+        (np.full(500, 2000.0), "SAMPLES_OUT_OF_RANGE", "32768"),
     ],
 )
 def test_bad_audio_is_refused_with_a_typed_error_naming_the_fix(samples, code, hint):
@@ -100,4 +100,4 @@ def test_bad_audio_is_refused_with_a_typed_error_naming_the_fix(samples, code, h
 def test_bad_sample_rate_is_refused(rate):
     with pytest.raises(FeatureError) as excinfo:
         extract_features(np.zeros(1000), rate, preset_config("default"))
-    assert excinfo.value.code == "bad_sample_rate"
+    assert excinfo.value.code == "UNSUPPORTED_SAMPLE_RATE"

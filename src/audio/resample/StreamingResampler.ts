@@ -4,7 +4,7 @@ import {
   type ResamplerFilter,
   type ResamplerSpec,
 } from './resamplerDesign.ts';
-import { RESAMPLER_ERROR_CODES, ResamplerError } from './resamplerError.ts';
+import { SpeechFaceError } from '../../errors.ts';
 
 /** Input samples copied into the work buffer per step; bounds the buffer whatever the caller's chunk size. */
 const BLOCK_SAMPLES = 4096;
@@ -104,16 +104,12 @@ export class StreamingResampler {
 
   private checkWritable(output: Float32Array, needed: number, method: string): void {
     if (this.ended) {
-      throw new ResamplerError(
-        RESAMPLER_ERROR_CODES.streamEnded,
-        `StreamingResampler.${method}() after flush(): call reset() to start a new stream`,
-      );
+      throw new SpeechFaceError('STREAM_ENDED', `StreamingResampler.${method}() was called after flush()`);
     }
     if (output.length < needed) {
-      throw new ResamplerError(
-        RESAMPLER_ERROR_CODES.outputTooSmall,
-        `StreamingResampler.${method}() needs an output buffer of at least ${needed} samples, got ` +
-          `${output.length}: size it with maxOutputLength(input.length) or maxFlushLength()`,
+      throw new SpeechFaceError(
+        'OUTPUT_BUFFER_TOO_SMALL',
+        `StreamingResampler.${method}() needs an output buffer of at least ${needed} samples, got ${output.length}`,
       );
     }
   }

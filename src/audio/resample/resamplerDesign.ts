@@ -1,5 +1,5 @@
 import { kaiserBeta, kaiserOrder, kaiserWindowAt } from './kaiserWindow.ts';
-import { RESAMPLER_ERROR_CODES, ResamplerError } from './resamplerError.ts';
+import { SpeechFaceError } from '../../errors.ts';
 
 /**
  * A filter designed to a spec, as fractions of the Nyquist frequency of the lower of the two rates (the
@@ -91,10 +91,10 @@ function greatestCommonDivisor(a: number, b: number): number {
 
 function checkRate(name: string, rateHz: number): void {
   if (!Number.isInteger(rateHz) || rateHz < MIN_RESAMPLER_RATE_HZ || rateHz > MAX_RESAMPLER_RATE_HZ) {
-    throw new ResamplerError(
-      RESAMPLER_ERROR_CODES.unsupportedRate,
-      `${name} ${rateHz} Hz is not supported: use an integer rate from ${MIN_RESAMPLER_RATE_HZ} to ` +
-        `${MAX_RESAMPLER_RATE_HZ} Hz (create the AudioContext with such a sampleRate)`,
+    throw new SpeechFaceError(
+      'UNSUPPORTED_SAMPLE_RATE',
+      `${name} ${rateHz} Hz is not supported: the resampler takes integer rates from ${MIN_RESAMPLER_RATE_HZ} to ` +
+        `${MAX_RESAMPLER_RATE_HZ} Hz`,
     );
   }
 }
@@ -103,8 +103,8 @@ function checkSpec(spec: ResamplerSpec): void {
   if (spec.kind === 'scipy-resample-poly') return;
   const { passbandEdge, stopbandEdge, stopbandAttenuationDb } = spec;
   if (!(passbandEdge > 0 && passbandEdge < stopbandEdge && stopbandEdge <= 1.5 && stopbandAttenuationDb >= 21)) {
-    throw new ResamplerError(
-      RESAMPLER_ERROR_CODES.unsupportedRate,
+    throw new SpeechFaceError(
+      'INVALID_OPTIONS',
       `resampler spec ${JSON.stringify(spec)} is invalid: need 0 < passbandEdge < stopbandEdge ≤ 1.5 and ` +
         `stopbandAttenuationDb ≥ 21`,
     );

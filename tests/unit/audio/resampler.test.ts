@@ -3,11 +3,11 @@ import {
   ANTI_ALIASED_RESAMPLER_SPEC,
   DEFAULT_RESAMPLER_SPEC,
   resample,
-  ResamplerError,
   type ResamplerSpec,
   SCIPY_RESAMPLE_POLY_SPEC,
   StreamingResampler,
 } from '../../../src/audio/index.ts';
+import { SpeechFaceError } from '../../../src/errors.ts';
 import { randomChunkSizes, whiteNoise } from '../features/testSignals.ts';
 import { passbandReport, sine, stopbandReport } from './resampleMeasure.ts';
 
@@ -144,7 +144,8 @@ describe('StreamingResampler', () => {
   });
 
   it('rejects rates outside 8-96 kHz or not whole Hz with a typed error', () => {
-    expect(() => new StreamingResampler(7000, 16000)).toThrow(ResamplerError);
+    expect(() => new StreamingResampler(7000, 16000)).toThrow(SpeechFaceError);
+    expect(() => new StreamingResampler(7000, 16000)).toThrow(/^UNSUPPORTED_SAMPLE_RATE: /);
     expect(() => new StreamingResampler(192000, 16000)).toThrow(/8000 to 96000 Hz/);
     expect(() => new StreamingResampler(44100.5, 16000)).toThrow(/integer rate/);
   });

@@ -1,10 +1,10 @@
 import { describe, expect, it } from 'vitest';
-import { FaceError, Mpeg4Face, createFapValues } from '../../../src/index.ts';
+import { SpeechFaceError, Mpeg4Face, createFapValues } from '../../../src/index.ts';
 
 describe('Mpeg4Face', () => {
   it('rejects bad options with a typed error that names the option', async () => {
     await expect(Mpeg4Face.create({ lipCoupling: 'sometimes' as 'auto' })).rejects.toThrow(/lipCoupling/);
-    await expect(Mpeg4Face.create({ fields: 'learned' as 'data' })).rejects.toThrow(FaceError);
+    await expect(Mpeg4Face.create({ fields: 'learned' as 'data' })).rejects.toThrow(SpeechFaceError);
     await expect(Mpeg4Face.create({ idle: { seed: 0.5 } })).rejects.toThrow(/idle.seed/);
   });
 

@@ -1,7 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import {
   EXPRESSION_PRESETS,
-  FaceError,
+  SpeechFaceError,
   FapLayers,
   IdleBehaviour,
   VISEME_PRESETS,
@@ -47,7 +47,7 @@ describe('visemes and expressions (FAP 1 and 2)', () => {
 
   it('rejects a viseme or expression that does not exist with a typed error', () => {
     const layers = new FapLayers(false);
-    expect(() => layers.setViseme({ first: 15, second: 0, blend: 63 })).toThrow(FaceError);
+    expect(() => layers.setViseme({ first: 15, second: 0, blend: 63 })).toThrow(SpeechFaceError);
     expect(() =>
       layers.setExpression({ first: 'smug' as 'joy', firstIntensity: 1, second: 'neutral', secondIntensity: 0 }, 0),
     ).toThrow(/UNKNOWN_VISEME_OR_EXPRESSION/);
@@ -108,7 +108,7 @@ describe('FAP layers', () => {
   it('refuses frames that are not 69 FAP values', () => {
     const layers = new FapLayers(false);
     expect(() => layers.setSpeech(new Float32Array(10))).toThrow(/INVALID_FAP_VALUES/);
-    expect(() => layers.compose(Number.NaN)).toThrow(FaceError);
+    expect(() => layers.compose(Number.NaN)).toThrow(SpeechFaceError);
   });
 });
 

@@ -1,5 +1,6 @@
 import { describe, expect, it } from 'vitest';
-import { FeatureError, featureDimension, featureNames, parseFeatureConfig } from '../../../src/features/index.ts';
+import { featureDimension, featureNames, parseFeatureConfig } from '../../../src/features/index.ts';
+import { SpeechFaceError } from '../../../src/errors.ts';
 import { readSidecarFeatures } from './goldenFiles.ts';
 
 function withChange(json: unknown, change: (copy: Record<string, any>) => void): unknown {
@@ -26,7 +27,8 @@ describe('parseFeatureConfig', () => {
 
   it('names a field this runtime does not know', () => {
     const json = withChange(readSidecarFeatures('paper'), (c) => (c['rastaPlp'].newKnob = 1));
-    expect(() => parseFeatureConfig(json)).toThrow(FeatureError);
+    expect(() => parseFeatureConfig(json)).toThrow(SpeechFaceError);
+    expect(() => parseFeatureConfig(json)).toThrow(/^INVALID_FEATURE_CONFIG: /);
     expect(() => parseFeatureConfig(json)).toThrow(
       /features\.rastaPlp has fields this runtime does not implement: newKnob/,
     );

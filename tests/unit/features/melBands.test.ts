@@ -1,7 +1,7 @@
 import { describe, expect, it } from 'vitest';
+import { SpeechFaceError } from '../../../src/errors.ts';
 import {
   checkSamples,
-  FeatureError,
   hammingWindow,
   hzToMel,
   logMelDb,
@@ -82,7 +82,9 @@ describe('checkSamples', () => {
   it('names a non-finite sample, and an out-of-range one when asked to check the range', () => {
     expect(() => checkSamples(Float32Array.of(0, Infinity), 10)).toThrow(/sample 11 is Infinity/);
     expect(() => checkSamples(Float32Array.of(0, 1.5))).not.toThrow();
-    expect(() => checkSamples(Float32Array.of(0, 1.5), 0, true)).toThrow(FeatureError);
+    expect(() => checkSamples(Float32Array.of(0, 1.5), 0, true)).toThrow(SpeechFaceError);
+    expect(() => checkSamples(Float32Array.of(0, NaN))).toThrow(/^NON_FINITE_SAMPLES: /);
+    expect(() => checkSamples(Float32Array.of(0, 1.5), 0, true)).toThrow(/^SAMPLES_OUT_OF_RANGE: /);
     expect(() => checkSamples(Float32Array.of(0, 1.5), 0, true)).toThrow(/divide by 32768/);
   });
 });

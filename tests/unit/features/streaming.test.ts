@@ -1,9 +1,9 @@
 import { describe, expect, it } from 'vitest';
+import { SpeechFaceError } from '../../../src/errors.ts';
 import {
   CausalNormalizer,
   causalNormalize,
   computeFeatures,
-  FeatureError,
   type FeatureFrames,
   globalNormalize,
   parseFeatureConfig,
@@ -78,7 +78,8 @@ describe.each(['paper', 'default'] as const)('StreamingFeatureExtractor, %s pres
   it('refuses NaN samples with a typed error naming the sample', () => {
     const bad = new Float32Array(500);
     bad[321] = NaN;
-    expect(() => computeFeatures(bad, config)).toThrow(FeatureError);
+    expect(() => computeFeatures(bad, config)).toThrow(SpeechFaceError);
+    expect(() => computeFeatures(bad, config)).toThrow(/^NON_FINITE_SAMPLES: sample 321 is NaN/);
     const extractor = new StreamingFeatureExtractor(config);
     extractor.push(new Float32Array(1000));
     expect(() => extractor.push(bad)).toThrow(/sample 1321 is NaN/);
@@ -122,7 +123,7 @@ describe('CausalNormalizer', () => {
   });
 
   it('refuses statistics of the wrong length, naming the fix', () => {
-    expect(() => new CausalNormalizer(config, [0, 0], [1])).toThrow(/check the sidecar/);
+    expect(() => new CausalNormalizer(config, [0, 0], [1])).toThrow(/^INVALID_NORMALIZATION: .*Fix: check the sidecar/);
     expect(() => new CausalNormalizer(config, [0, 0], [1, 1]).normalize(raw)).toThrow(/featureDimension/);
   });
 });

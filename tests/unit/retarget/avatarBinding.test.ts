@@ -4,7 +4,7 @@ import {
   ARKIT_BLENDSHAPES,
   ARKIT_FAP_SIGNATURES,
   AvatarBinding,
-  FaceError,
+  SpeechFaceError,
   VISEME_PRESETS,
   VRM1_PRESETS,
   addPreset,
@@ -161,7 +161,7 @@ describe('retargeting the same FAPs to an ARKit avatar and a VRM avatar', () => 
 
   it('uses morphTargetNames to bind differently named targets, and rejects an avatar without known names', async () => {
     const root = await loadTestAvatar(['MouthOpenCustom', 'EyesShutLeft', 'EyesShutRight']);
-    expect(() => AvatarBinding.fromObject(root)).toThrow(FaceError);
+    expect(() => AvatarBinding.fromObject(root)).toThrow(SpeechFaceError);
     expect(() => AvatarBinding.fromObject(root)).toThrow(/NO_MORPH_TARGETS/);
     const binding = AvatarBinding.fromObject(root, {
       idle: false,

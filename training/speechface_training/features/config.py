@@ -137,12 +137,12 @@ class FeatureConfig:
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> FeatureConfig:
-        """Inverse of `to_dict`; raises `FeatureError("bad_feature_config")` on unknown, missing or wrong fields."""
+        """Inverse of `to_dict`; raises `FeatureError("INVALID_FEATURE_CONFIG")` on unknown, missing or wrong fields."""
         if not isinstance(data, dict):
-            raise FeatureError("bad_feature_config", "the features object must be a JSON object")
+            raise FeatureError("INVALID_FEATURE_CONFIG", "the features object must be a JSON object")
         if data.get("formatVersion") != CONFIG_FORMAT_VERSION:
             raise FeatureError(
-                "bad_feature_config",
+                "INVALID_FEATURE_CONFIG",
                 f"features.formatVersion is {data.get('formatVersion')!r}; this package reads "
                 f"{CONFIG_FORMAT_VERSION}. Re-export the model with a matching speechface-training.",
             )
@@ -171,13 +171,13 @@ _SUB_CONFIGS: dict[str, type] = {
 
 def _from_json_value(cls: type, data: dict[str, Any], where: str) -> Any:
     if not isinstance(data, dict):
-        raise FeatureError("bad_feature_config", f"{where} must be an object, got {type(data).__name__}")
+        raise FeatureError("INVALID_FEATURE_CONFIG", f"{where} must be an object, got {type(data).__name__}")
     names = [field.name for field in dataclasses.fields(cls)]
     unknown = sorted(set(data) - set(names))
     missing = sorted(set(names) - set(data))
     if unknown or missing:
         raise FeatureError(
-            "bad_feature_config",
+            "INVALID_FEATURE_CONFIG",
             f"{where}: unknown fields {unknown}, missing fields {missing}. Write it with FeatureConfig.to_dict().",
         )
     values: dict[str, Any] = {}
@@ -206,14 +206,14 @@ def _checked_value(raw: Any, type_name: str, where: str) -> Any:
         return raw
     if type_name.startswith("tuple") and isinstance(raw, list) and all(is_number(item) for item in raw):
         return tuple(float(item) for item in raw)
-    raise FeatureError("bad_feature_config", f"{where} must be of type {type_name}, got {raw!r}")
+    raise FeatureError("INVALID_FEATURE_CONFIG", f"{where} must be of type {type_name}, got {raw!r}")
 
 
 def validate_config(config: FeatureConfig) -> None:
-    """Raise `FeatureError("bad_feature_config")` naming the first impossible parameter."""
+    """Raise `FeatureError("INVALID_FEATURE_CONFIG")` naming the first impossible parameter."""
 
     def fail(message: str) -> None:
-        raise FeatureError("bad_feature_config", message)
+        raise FeatureError("INVALID_FEATURE_CONFIG", message)
 
     if not (math.isfinite(config.sampleRateHz) and config.sampleRateHz > 0):
         fail(f"sampleRateHz must be a positive number of Hz, got {config.sampleRateHz}")
@@ -298,7 +298,9 @@ def preset_config(name: str) -> FeatureConfig:
         return paper_config()
     if name == "default":
         return default_config()
-    raise FeatureError("unknown_preset", f"no feature preset named {name!r}; choose one of {list(PRESET_NAMES)}")
+    raise FeatureError(
+        "UNKNOWN_FEATURE_PRESET", f"no feature preset named {name!r}; choose one of {list(PRESET_NAMES)}"
+    )
 
 
 @dataclass(frozen=True)
@@ -318,7 +320,9 @@ def preset_timing(name: str) -> PresetTiming:
         return PresetTiming(pastFrames=3, futureFrames=2, outputFrameRateHz=15.0)
     if name == "default":
         return PresetTiming(pastFrames=20, futureFrames=2, outputFrameRateHz=25.0)
-    raise FeatureError("unknown_preset", f"no feature preset named {name!r}; choose one of {list(PRESET_NAMES)}")
+    raise FeatureError(
+        "UNKNOWN_FEATURE_PRESET", f"no feature preset named {name!r}; choose one of {list(PRESET_NAMES)}"
+    )
 
 
 def feature_names(config: FeatureConfig) -> list[str]:

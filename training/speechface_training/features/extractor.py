@@ -40,26 +40,28 @@ def check_samples(samples: np.ndarray, sample_rate_hz: float) -> np.ndarray:
     array = np.asarray(samples)
     if array.ndim != 1:
         raise FeatureError(
-            "bad_samples_shape", f"samples must be mono (N,), got shape {array.shape}: mix channels down first"
+            "INVALID_SAMPLE_TYPE", f"samples must be mono (N,), got shape {array.shape}: mix channels down first"
         )
     if not np.issubdtype(array.dtype, np.floating):
         raise FeatureError(
-            "bad_samples_dtype",
+            "INVALID_SAMPLE_TYPE",
             f"samples must be float in [-1, 1], got {array.dtype}: "
             "divide integer PCM by its full scale (16-bit: 32768)",
         )
     array = array.astype(np.float64)
     if not np.all(np.isfinite(array)):
         bad = int(np.flatnonzero(~np.isfinite(array))[0])
-        raise FeatureError("non_finite_samples", f"sample {bad} is {array[bad]}: remove NaN/inf from the audio")
+        raise FeatureError("NON_FINITE_SAMPLES", f"sample {bad} is {array[bad]}: remove NaN/inf from the audio")
     peak = float(np.max(np.abs(array))) if array.size else 0.0
     if peak > MAX_ABS_SAMPLE:
         raise FeatureError(
-            "samples_out_of_range",
+            "SAMPLES_OUT_OF_RANGE",
             f"peak |sample| is {peak:.4g}, outside [-1, 1]: scale the audio (16-bit PCM: divide by 32768)",
         )
     if not (np.isfinite(sample_rate_hz) and sample_rate_hz > 0):
-        raise FeatureError("bad_sample_rate", f"the sample rate must be a positive number of Hz, got {sample_rate_hz}")
+        raise FeatureError(
+            "UNSUPPORTED_SAMPLE_RATE", f"the sample rate must be a positive number of Hz, got {sample_rate_hz}"
+        )
     return array
 
 
@@ -123,5 +125,5 @@ def extract_features_at_rate(samples: np.ndarray, config: FeatureConfig) -> np.n
     blocks.append(energy_db[:, None])
     features = np.concatenate(blocks, axis=1)  # (frames, dim)
     if not np.all(np.isfinite(features)):  # a bug, never an input problem: fail loudly rather than feed NaN on
-        raise FeatureError("internal_non_finite", "non-finite feature produced; please report with the audio")
+        raise FeatureError("NON_FINITE_FEATURES", "non-finite feature produced; please report with the audio")
     return features

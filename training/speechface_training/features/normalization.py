@@ -52,7 +52,7 @@ def initial_normalizer_state(
     prior_mean = _check_statistic(prior_mean, "prior_mean")
     prior_std = _check_statistic(prior_std, "prior_std")
     if prior_mean.shape != prior_std.shape:
-        raise FeatureError("bad_normalization", "prior_mean and prior_std must have the same length")
+        raise FeatureError("INVALID_NORMALIZATION", "prior_mean and prior_std must have the same length")
     weight = config.normalization.priorWeightSeconds * config.sampleRateHz / config.hopLengthSamples
     return CausalNormalizerState(weight=weight, mean=prior_mean.copy(), scatter=prior_std**2 * weight)
 
@@ -75,7 +75,7 @@ def causal_normalize(
         state = initial_normalizer_state(config, prior_mean=prior_mean, prior_std=prior_std)
     if features.ndim != 2 or features.shape[1] != state.mean.shape[0]:
         raise FeatureError(
-            "bad_normalization",
+            "INVALID_NORMALIZATION",
             f"features must be (frames, {state.mean.shape[0]}), got {features.shape}: check featureDimension",
         )
     alpha = forgetting_factor(config)
@@ -108,7 +108,7 @@ def feature_statistics(feature_arrays: Iterable[np.ndarray]) -> tuple[np.ndarray
     stacked = [np.asarray(a, dtype=np.float64) for a in feature_arrays]
     stacked = [a for a in stacked if a.shape[0] > 0]
     if not stacked:
-        raise FeatureError("bad_normalization", "no frames to compute statistics from: pass non-empty features")
+        raise FeatureError("INVALID_NORMALIZATION", "no frames to compute statistics from: pass non-empty features")
     frames = np.concatenate(stacked, axis=0)  # (total frames, dim)
     mean = frames.mean(axis=0)
     return mean, np.sqrt(np.mean((frames - mean) ** 2, axis=0))
@@ -117,5 +117,5 @@ def feature_statistics(feature_arrays: Iterable[np.ndarray]) -> tuple[np.ndarray
 def _check_statistic(values: np.ndarray, name: str) -> np.ndarray:
     values = np.asarray(values, dtype=np.float64)
     if values.ndim != 1 or not np.all(np.isfinite(values)):
-        raise FeatureError("bad_normalization", f"{name} must be a finite 1-D array (dim,), got {values.shape}")
+        raise FeatureError("INVALID_NORMALIZATION", f"{name} must be a finite 1-D array (dim,), got {values.shape}")
     return values

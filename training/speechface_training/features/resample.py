@@ -20,7 +20,7 @@ def resample_to_rate(samples: np.ndarray, from_hz: float, to_hz: float) -> np.nd
     The ratio is taken exactly for integer rates (8040/44100 = 134/735) and to 1 part in 10⁶ otherwise.
     """
     if not (np.isfinite(from_hz) and np.isfinite(to_hz) and from_hz > 0 and to_hz > 0):
-        raise FeatureError("bad_sample_rate", f"sample rates must be positive Hz, got {from_hz} → {to_hz}")
+        raise FeatureError("UNSUPPORTED_SAMPLE_RATE", f"sample rates must be positive Hz, got {from_hz} → {to_hz}")
     samples = np.asarray(samples, dtype=np.float64)
     if from_hz == to_hz:
         return samples.copy()
