@@ -6,7 +6,7 @@ import type { BrowserContext, Page } from 'playwright-core';
 import type { ViteDevServer } from 'vite';
 import { launchChromium } from './browser.ts';
 import { speechBetweenSilences } from './demoFixtures.ts';
-import { exportEnergyJawModel, servedPath, startRuntimeServer } from './runtime-server.ts';
+import { ENERGY_JAW_MODEL, servedPath, startRuntimeServer } from './runtime-server.ts';
 
 interface LiveRecord {
   frames: { time: number; jaw: number }[];
@@ -34,7 +34,7 @@ describe('the microphone in Chromium', () => {
   const wav = speechBetweenSilences(1.5);
 
   beforeAll(async () => {
-    modelUrl = servedPath(exportEnergyJawModel());
+    modelUrl = servedPath(ENERGY_JAW_MODEL);
     ({ server, url } = await startRuntimeServer());
   });
 

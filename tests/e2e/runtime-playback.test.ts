@@ -5,7 +5,7 @@ import type { BrowserContext, Page } from 'playwright-core';
 import type { ViteDevServer } from 'vite';
 import { launchChromium } from './browser.ts';
 import { speechBetweenSilences } from './demoFixtures.ts';
-import { exportEnergyJawModel, servedPath, startRuntimeServer } from './runtime-server.ts';
+import { ENERGY_JAW_MODEL, servedPath, startRuntimeServer } from './runtime-server.ts';
 
 interface PlaybackRecord {
   /** Model frames: context time (s) and FAP 3 (FAP units). */
@@ -34,7 +34,7 @@ describe('a buffer source in Chromium', () => {
   const wav = speechBetweenSilences(silenceSeconds);
 
   beforeAll(async () => {
-    const modelPath = exportEnergyJawModel();
+    const modelPath = ENERGY_JAW_MODEL;
     ({ server, url } = await startRuntimeServer());
     ({ browser, close } = await launchChromium());
     page = await browser.newPage();

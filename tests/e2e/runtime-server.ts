@@ -1,7 +1,5 @@
 // Shared set-up of the runtime's browser tests: a Vite dev server over the repository (the test page imports the
 // library's sources) that may also serve temporary files through /@fs/, and the deterministic energy→jaw model.
-import { execFileSync } from 'node:child_process';
-import { mkdtempSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { createServer, type ViteDevServer } from 'vite';
@@ -27,13 +25,9 @@ export function servedPath(path: string): string {
   return `/@fs${path}`;
 }
 
-/** Exports tests/e2e/runtime-energy-jaw-model.py's model into a temporary folder; returns the sidecar's path. */
-export function exportEnergyJawModel(): string {
-  const folder = mkdtempSync(join(tmpdir(), 'speechface-energy-jaw-'));
-  execFileSync(
-    join(REPOSITORY_ROOT, 'training/.venv/bin/python'),
-    ['-W', 'ignore', join(REPOSITORY_ROOT, 'tests/e2e/runtime-energy-jaw-model.py'), folder],
-    { stdio: 'pipe' },
-  );
-  return join(folder, 'energy-jaw.json');
-}
+/**
+ * The deterministic energy→jaw model (tests/fixtures/models/energy-jaw.{json,onnx}, written by
+ * scripts/make-test-fixtures.py): the default features, and a jaw (FAP 3) that opens by 400·sigmoid((E + 45 dB) / 4 dB)
+ * for the centre frame's energy E in dBFS, every other FAP 0. The sidecar's path.
+ */
+export const ENERGY_JAW_MODEL = join(REPOSITORY_ROOT, 'tests/fixtures/models/energy-jaw.json');

@@ -6,7 +6,7 @@ import type { BrowserContext, Page } from 'playwright-core';
 import type { ViteDevServer } from 'vite';
 import { launchChromium } from './browser.ts';
 import { speechBetweenSilences } from './demoFixtures.ts';
-import { exportEnergyJawModel, servedPath, startRuntimeServer } from './runtime-server.ts';
+import { ENERGY_JAW_MODEL, servedPath, startRuntimeServer } from './runtime-server.ts';
 
 describe('push and media-element sources in Chromium', () => {
   let server: ViteDevServer;
@@ -19,7 +19,7 @@ describe('push and media-element sources in Chromium', () => {
   const wav = speechBetweenSilences(silenceSeconds);
 
   beforeAll(async () => {
-    modelUrl = servedPath(exportEnergyJawModel());
+    modelUrl = servedPath(ENERGY_JAW_MODEL);
     ({ server, url } = await startRuntimeServer());
     ({ browser, close } = await launchChromium());
     page = await browser.newPage();

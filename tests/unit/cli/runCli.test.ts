@@ -1,18 +1,13 @@
-import { execFileSync } from 'node:child_process';
 import { readFile, writeFile } from 'node:fs/promises';
-import { mkdtempSync } from 'node:fs';
+import { mkdtempSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { describe, expect, it, vi } from 'vitest';
-import { decodeWav, encodeWav } from '../../../src/audio/wavFile.ts';
+import { describe, expect, it } from 'vitest';
+import { decodeWav } from '../../../src/audio/wavFile.ts';
 import { runCli, type CliIo } from '../../../src/cli/runCli.ts';
 import { parseArguments } from '../../../src/cli/parseArguments.ts';
 import { analyzeAudio } from '../../../src/inference/analyzeAudio.ts';
 import { loadModel } from '../../../src/inference/loadModel.ts';
-import { resample } from '../../../src/audio/resample/resample.ts';
-
-// The parity tests run the Python reference runtime (a few seconds each).
-vi.setConfig({ testTimeout: 30_000 });
 
 const folder = mkdtempSync(join(tmpdir(), 'speechface-cli-'));
 const root = new URL('../../../', import.meta.url).pathname;
@@ -20,7 +15,29 @@ const root = new URL('../../../', import.meta.url).pathname;
 const MODEL = join(root, 'tests/fixtures/models/random-default.json');
 const PAPER_MODEL = join(root, 'tests/fixtures/models/random-paper.json');
 const GRID_WAV = join(root, 'tests/fixtures/audio/grid-s1-bbaf3s.wav');
-const PYTHON = join(root, 'training/.venv/bin/python');
+// The same clip at 44.1 kHz, stereo, 24-bit: resampling, mixdown and 24-bit reading all take part.
+const GRID_44K_WAV = join(root, 'tests/fixtures/audio/grid-s1-bbaf3s-44k-stereo-24bit.wav');
+
+/** The Python reference runtime's FAP tracks (`predict_faps`), written by scripts/make-test-fixtures.py. */
+interface ReferenceTrack {
+  /** Paths from the repository root. */
+  model: string;
+  input: string;
+  /** `[frames]`, s from the first sample. */
+  times: number[];
+  faps: number[];
+  /** `[frames, faps]`, FAP units. */
+  values: number[][];
+}
+const REFERENCE = JSON.parse(readFileSync(join(root, 'tests/fixtures/golden/cli-reference.json'), 'utf8')) as {
+  cases: ReferenceTrack[];
+};
+
+function referenceTrack(model: string, input: string): ReferenceTrack {
+  const found = REFERENCE.cases.find((track) => join(root, track.model) === model && join(root, track.input) === input);
+  if (!found) throw new Error(`no reference track for ${model} on ${input}: run scripts/make-test-fixtures.py`);
+  return found;
+}
 
 function capture(): CliIo & { out: string; err: string } {
   const io = {
@@ -38,20 +55,6 @@ function capture(): CliIo & { out: string; err: string } {
 function parseCsv(text: string): { header: string[]; rows: number[][] } {
   const [header, ...rows] = text.trimEnd().split('\n');
   return { header: header!.split(','), rows: rows.map((row) => row.split(',').map(Number)) };
-}
-
-/** The GRID clip as a 44.1 kHz stereo 24-bit WAV: resampling, mixdown and 24-bit reading all take part. */
-async function gridAt44k(): Promise<string> {
-  const { samples, sampleRateHz } = decodeWav(await readFile(GRID_WAV));
-  const resampled = resample(samples, sampleRateHz, 44100);
-  const stereo = new Float32Array(resampled.length * 2);
-  resampled.forEach((value, i) => {
-    stereo[2 * i] = value * 0.9;
-    stereo[2 * i + 1] = value * 0.9;
-  });
-  const path = join(folder, 'grid-44k-stereo.wav');
-  await writeFile(path, encodeWav(stereo, 44100, { channels: 2, bitsPerSample: 24 }));
-  return path;
 }
 
 describe('speechface analyze', () => {
@@ -83,24 +86,19 @@ describe('speechface analyze', () => {
   // The paper preset resamples 16 kHz to 8040 Hz on both sides; its binary pattern codes could in principle flip on
   // a bit within the resamplers' difference of 0.5, which would show as a whole pattern's jump: none does here.
   for (const [label, tolerance, wav, model] of [
-    ['default preset, 16 kHz mono 16-bit', 2e-4, async () => GRID_WAV, MODEL],
-    ['default preset, 44.1 kHz stereo 24-bit', 0.1, gridAt44k, MODEL],
-    ['paper preset, 16 kHz → 8040 Hz', 1e-3, async () => GRID_WAV, PAPER_MODEL],
+    ['default preset, 16 kHz mono 16-bit', 2e-4, GRID_WAV, MODEL],
+    ['default preset, 44.1 kHz stereo 24-bit', 0.1, GRID_44K_WAV, MODEL],
+    ['paper preset, 16 kHz → 8040 Hz', 1e-3, GRID_WAV, PAPER_MODEL],
     // The shipped, trained models (public/models/): FAPs up to ~2600 units, so float32 rounding reaches ~5e-4.
-    ['shipped default model', 2e-3, async () => GRID_WAV, join(root, 'public/models/default.json')],
-    ['shipped paper model', 1e-3, async () => GRID_WAV, join(root, 'public/models/paper.json')],
+    ['shipped default model', 2e-3, GRID_WAV, join(root, 'public/models/default.json')],
+    ['shipped paper model', 1e-3, GRID_WAV, join(root, 'public/models/paper.json')],
   ] as const) {
     it(`gives the Python reference runtime's FAPs on a GRID clip (${label})`, async () => {
-      const path = await wav();
       const io = capture();
-      expect(await runCli(['analyze', path, '--model', model], io)).toBe(0);
-      const { rows } = parseCsv(io.out);
-      const reference = JSON.parse(
-        execFileSync(PYTHON, [join(root, 'tests/unit/cli/helpers/predict_reference.py'), model, path], {
-          encoding: 'utf8',
-          maxBuffer: 64 * 1024 * 1024,
-        }),
-      ) as { times: number[]; values: number[][] };
+      expect(await runCli(['analyze', wav, '--model', model], io)).toBe(0);
+      const { header, rows } = parseCsv(io.out);
+      const reference = referenceTrack(model, wav);
+      expect(header).toEqual(['time', ...reference.faps.map((fap) => `fap${fap}`)]);
       expect(rows.length).toBe(reference.times.length);
       let worst = 0;
       rows.forEach(([time, ...values], n) => {

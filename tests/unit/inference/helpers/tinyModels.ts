@@ -1,15 +1,9 @@
-// Tiny random-weight ONNX models + sidecars exported by the venv's torch (helpers/export_tiny_model.py), with the
-// outputs Python onnxruntime gives on fixed inputs. Exported once into a temporary folder named by the script's hash.
-import { execFileSync } from 'node:child_process';
-import { createHash } from 'node:crypto';
-import { existsSync, mkdirSync, readFileSync, renameSync } from 'node:fs';
-import { tmpdir } from 'node:os';
-import { join } from 'node:path';
+// Tiny random-weight ONNX models + sidecars, with the outputs Python onnxruntime gives on fixed inputs: committed
+// fixtures (tests/fixtures/models/tiny-*), written by scripts/make-test-fixtures.py and checked fresh by the Python
+// suite (training/tests/test_committed_test_fixtures.py).
+import { readFileSync } from 'node:fs';
 
-const PYTHON = new URL('../../../../training/.venv/bin/python', import.meta.url).pathname;
-const SCRIPT = new URL('./export_tiny_model.py', import.meta.url).pathname;
-
-let folder: string | undefined;
+const MODELS = new URL('../../../fixtures/models/', import.meta.url);
 
 export interface TinyModel {
   sidecar: Record<string, unknown>;
@@ -19,24 +13,10 @@ export interface TinyModel {
 }
 
 export function tinyModel(name: 'tiny-direct' | 'tiny-pattern'): TinyModel {
-  if (!folder) {
-    const hash = createHash('sha256').update(readFileSync(SCRIPT)).digest('hex').slice(0, 12);
-    folder = join(tmpdir(), `speechface-tiny-${hash}`);
-    if (!existsSync(folder)) {
-      if (!existsSync(PYTHON)) throw new Error(`no Python venv at ${PYTHON}: run bash scripts/setup-python.sh`);
-      const partial = `${folder}.${process.pid}`;
-      mkdirSync(partial, { recursive: true });
-      execFileSync(PYTHON, ['-W', 'ignore', SCRIPT, partial], { stdio: 'pipe' });
-      try {
-        renameSync(partial, folder);
-      } catch (error) {
-        if (!existsSync(folder)) throw error; // another test file exported it first
-      }
-    }
-  }
+  const read = (file: string) => readFileSync(new URL(file, MODELS));
   return {
-    sidecar: JSON.parse(readFileSync(join(folder, `${name}.json`), 'utf8')) as Record<string, unknown>,
-    onnx: new Uint8Array(readFileSync(join(folder, `${name}.onnx`))),
-    io: JSON.parse(readFileSync(join(folder, `${name}-io.json`), 'utf8')) as TinyModel['io'],
+    sidecar: JSON.parse(read(`${name}.json`).toString('utf8')) as Record<string, unknown>,
+    onnx: new Uint8Array(read(`${name}.onnx`)),
+    io: JSON.parse(read(`${name}-io.json`).toString('utf8')) as TinyModel['io'],
   };
 }
