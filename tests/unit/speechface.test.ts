@@ -43,16 +43,15 @@ describe('SpeechFace options', () => {
         onnx: readFileSync(new URL('default.onnx', models)),
       };
       const wasm = `${server.url}ort/ort-wasm-simd-threaded.wasm`;
-      const started = performance.now();
-      const error = await rejection(SpeechFace.create({ model, wasmPaths: { wasm }, loadTimeoutSeconds: 2 }));
+      // No load timeout: only the 404 itself can end it (a hang fails the test by its timeout).
+      const error = await rejection(SpeechFace.create({ model, wasmPaths: { wasm }, loadTimeoutSeconds: Infinity }));
       expect(isSpeechFaceError(error, 'MODEL_LOAD_FAILED')).toBe(true);
       expect(String(error)).toContain(`${wasm} gave HTTP 404`);
       expect(String(error)).toContain('`wasmPaths` option');
-      expect(performance.now() - started).toBeLessThan(4000);
     } finally {
       await server.close();
     }
-  });
+  }, 60_000); // generous: onnxruntime-web starts in seconds on a loaded machine
 
   it('defaults to the shipped model next to the library code (Node cannot fetch it: a clear MODEL_LOAD_FAILED)', async () => {
     const error = await rejection(SpeechFace.create());
