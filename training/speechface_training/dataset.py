@@ -7,7 +7,8 @@ tracked FAP track linearly interpolated at t_n (the prepared tracks are at the v
 are at 15 fps); a target is valid only when both video frames around t_n had a tracked face.
 
 Raw features are cached on disk (`CACHE/features/<config hash>/<clip>-<augmentation>.npy`), so a second run, or the
-other preset's run on the same configuration, does not extract them again.
+other preset's run on the same configuration, does not extract them again. Entries are written atomically
+(`atomic.py`) and an entry that does not load as a finite (F, D) float32 array is computed again, not trusted.
 
 Augmentation (the `default` preset; `Augmentation` documents each perturbation) perturbs the audio only; the face
 targets stay those of the clean clip, time-scaled when the perturbation changes the speed.
@@ -23,6 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
+from speechface_training.atomic import atomic_writer, remove_partials, write_json_atomic
 from speechface_training.runtime import assemble_windows, centre_feature_frames, output_frame_count, resample
 
 DEFAULT_OUTPUT_FAPS: tuple[int, ...] = (
@@ -168,16 +170,30 @@ class FeatureCache:
         digest = hashlib.sha1(json.dumps(config_json, sort_keys=True).encode()).hexdigest()[:12]
         self.directory = Path(directory) / "features" / digest
         self.directory.mkdir(parents=True, exist_ok=True)
-        (self.directory / "config.json").write_text(json.dumps(config_json, indent=2), encoding="utf-8")
+        remove_partials(self.directory)  # what a run killed mid-write left behind
+        write_json_atomic(self.directory / "config.json", config_json, indent=2)
+        self.recomputed = 0  # entries that were present but did not load, so were computed again
+
+    def _load(self, path: Path) -> np.ndarray | None:
+        """The entry at `path`, or None when it is absent or not a whole, finite (F, D) float32 array."""
+        if not path.is_file():
+            return None
+        try:
+            features = np.load(path, allow_pickle=False)
+        except (OSError, ValueError, EOFError):
+            return None
+        whole = features.ndim == 2 and features.dtype == np.float32 and bool(np.all(np.isfinite(features)))
+        return features if whole else None
 
     def get(self, clip: str, augmentation: str, compute: Callable[[], np.ndarray]) -> np.ndarray:
         path = self.directory / f"{clip}-{augmentation}.npy"
-        if path.is_file():
-            return np.load(path)
+        cached = self._load(path)
+        if cached is not None:
+            return cached
+        self.recomputed += path.exists()
         features = np.asarray(compute(), dtype=np.float32)
-        temporary = path.with_suffix(".tmp.npy")
-        np.save(temporary, features)
-        temporary.replace(path)  # atomic: an interrupted run leaves no half-written cache entry
+        with atomic_writer(path) as handle:
+            np.save(handle, features)
         return features
 
 

@@ -16,7 +16,7 @@ sequence jitters because the face has only 29 patterns, so the output sequence i
    paper's "glue the piecewise-constant pattern segments with linear interpolation"); `interpolate_frames` is the
    reference for that step, the TypeScript face does it per rendered frame.
 
-Sidecar form: `{"kind": "linear_interpolation", "movingAverageFrames": 3}`.
+Sidecar form: `{"kind": "linear_interpolation", "movingAverageFrames": 3}`; `{"kind": "none"}` means 1.
 """
 
 from __future__ import annotations
@@ -50,8 +50,10 @@ class Smoothing:
 
     @staticmethod
     def from_json(spec: dict) -> Smoothing:
+        if spec.get("kind") == "none":  # the sidecar schema's short form of movingAverageFrames = 1
+            return Smoothing()
         if spec.get("kind") != "linear_interpolation":
-            raise DecodeError(f"smoothing.kind must be 'linear_interpolation', got {spec.get('kind')!r}")
+            raise DecodeError(f"smoothing.kind must be 'linear_interpolation' or 'none', got {spec.get('kind')!r}")
         return Smoothing(moving_average_frames=int(spec.get("movingAverageFrames", 1)))
 
 

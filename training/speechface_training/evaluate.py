@@ -124,14 +124,22 @@ class ModelPredictor:
     pattern_book: dict | None = None  # {"faps", "centroids"} from the sidecar, when it has one
 
     def __post_init__(self) -> None:
-        from speechface_training.runtime import load_sidecar
+        from speechface_training.sidecar import preset_mismatches, read_sidecar
 
-        sidecar = load_sidecar(self.sidecar_path)
-        self.name = self.name or str(sidecar.get("name") or Path(self.sidecar_path).stem)
-        self.frame_rate_hz = float(sidecar["output"]["frameRateHz"])
-        self.fap_ids = tuple(int(fap) for fap in sidecar["output"]["faps"])
-        patterns = sidecar.get("patterns")
-        if patterns and patterns.get("centroids"):
+        sidecar = read_sidecar(self.sidecar_path)
+        mismatches = preset_mismatches(sidecar)
+        if mismatches:
+            raise EvaluationError(
+                f"MODEL_PRESET_MISMATCH: {self.sidecar_path} says preset {sidecar.preset!r} (features preset "
+                f"{sidecar.features.preset!r}), but " + "; ".join(mismatches) + ". Fix: re-export the model from "
+                "its training run (`python -m speechface_training export --run RUN_DIR`), whose preset and "
+                "features agree, or correct the sidecar's `preset`"
+            )
+        self.name = self.name or sidecar.name
+        self.frame_rate_hz = sidecar.output.frame_rate_hz
+        self.fap_ids = tuple(int(fap) for fap in sidecar.output.faps)
+        if sidecar.patterns is not None:
+            patterns = sidecar.json["patterns"]
             self.pattern_book = {"faps": list(patterns["faps"]), "centroids": patterns["centroids"]}
 
     def predict(self, clip: ClipData) -> Prediction:

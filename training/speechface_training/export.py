@@ -18,10 +18,10 @@ import torch
 from torch import nn
 
 from speechface_training import __version__
+from speechface_training.atomic import PARTIAL_SUFFIX, replace_atomic, write_json_atomic, write_text_atomic
 from speechface_training.decode import Smoothing, smooth_frames
+from speechface_training.sidecar import SIDECAR_FORMAT, SIDECAR_FORMAT_VERSION, check_sidecar, sidecar_json_text
 
-SIDECAR_FORMAT = "speechface-model"
-SIDECAR_FORMAT_VERSION = 1
 ONNX_OPSET = 17
 INPUT_NAME = "features"
 OUTPUT_NAME = "output"
@@ -75,7 +75,7 @@ class ModelDescription:
 
 
 def build_sidecar(description: ModelDescription) -> dict[str, Any]:
-    """The sidecar as a JSON-ready dict, validated for internal consistency."""
+    """The sidecar as a JSON-ready dict, checked against sidecar.schema.json and across its fields."""
     d = description
     dimension = len(d.feature_names)
     if d.decode["kind"] not in ("direct", "binary_pattern"):
@@ -123,6 +123,7 @@ def build_sidecar(description: ModelDescription) -> dict[str, Any]:
         if list(d.patterns["faps"]) != list(d.output_faps):
             raise ExportError("patterns.faps must equal output.faps (the centroids' columns are the output FAPs)")
         sidecar["patterns"] = {"faps": list(d.output_faps), "centroids": centroids.round(4).tolist()}
+    check_sidecar(sidecar, f"the sidecar of {d.name!r}")
     return sidecar
 
 
@@ -131,16 +132,18 @@ def export_onnx(model: nn.Module, *, window_frames: int, feature_dimension: int,
     model = model.eval()
     example = torch.zeros(1, window_frames, feature_dimension)
     path.parent.mkdir(parents=True, exist_ok=True)
+    finished = path.with_name(f".{path.name}.export{PARTIAL_SUFFIX}")  # moved into place once whole
     torch.onnx.export(
         model,
         (example,),
-        str(path),
+        str(finished),
         input_names=[INPUT_NAME],
         output_names=[OUTPUT_NAME],
         dynamic_axes={INPUT_NAME: {0: "batch"}, OUTPUT_NAME: {0: "batch"}},
         opset_version=ONNX_OPSET,
         dynamo=False,  # the TorchScript exporter: one file, small graph, no onnxscript rewrite passes
     )
+    replace_atomic(finished, path)
 
 
 def max_torch_onnx_difference(
@@ -172,7 +175,7 @@ def export_model(model: nn.Module, description: ModelDescription, out_dir: Path)
     if not difference <= TORCH_ONNX_TOLERANCE:
         onnx_path.unlink(missing_ok=True)
         raise ExportError(f"onnxruntime differs from torch by {difference:.3g} (> {TORCH_ONNX_TOLERANCE}): not written")
-    json_path.write_text(json.dumps(sidecar, indent=2) + "\n", encoding="utf-8")
+    write_text_atomic(json_path, sidecar_json_text(sidecar))
     return onnx_path, json_path
 
 
@@ -333,14 +336,14 @@ def compute_model_golden(sidecar_path: Path, feature_golden_path: Path) -> dict[
     times_s, windows = model_windows(sidecar, samples, rate)
     outputs = run_model(model, windows)
     decoded, patterns = decode_outputs(sidecar, outputs)
-    smoothed = smooth_frames(decoded, Smoothing.from_json(sidecar["smoothing"]))
-    features = sidecar["features"]
+    smoothed = smooth_frames(decoded, sidecar.smoothing)
+    features = sidecar.features
     centres = centre_feature_frames(
         len(times_s),
-        frame_rate_hz=float(sidecar["output"]["frameRateHz"]),
-        sample_rate_hz=float(features["sampleRateHz"]),
-        window=int(features["windowLengthSamples"]),
-        hop=int(features["hopLengthSamples"]),
+        frame_rate_hz=sidecar.output.frame_rate_hz,
+        sample_rate_hz=float(features.sampleRateHz),
+        window=features.windowLengthSamples,
+        hop=features.hopLengthSamples,
     )
     record: dict[str, Any] = {
         "format": MODEL_GOLDEN_FORMAT,
@@ -358,7 +361,7 @@ def compute_model_golden(sidecar_path: Path, feature_golden_path: Path) -> dict[
         "outputs": encode_array(outputs),
         "decoded": encode_array(decoded),
         "faps": encode_array(smoothed),
-        "fapIds": list(sidecar["output"]["faps"]),
+        "fapIds": list(sidecar.output.faps),
         "tolerance": {
             "outputsFromWindows": {"relative": 1e-5, "absolute": 1e-5},
             "windowsAndFapsFromSamples": {"relative": 1e-4, "absolute": 1e-4},
@@ -381,7 +384,7 @@ def write_model_goldens(golden_dir: Path, *, fixtures_dir: Path) -> list[Path]:
             raise ExportError(f"no fixture model {sidecar_path}: run `export --random-fixture {preset}` first")
         record = compute_model_golden(sidecar_path, feature_golden)
         path = Path(golden_dir) / feature_golden.name.replace("features-", "model-", 1)
-        path.write_text(json.dumps(record, indent=1) + "\n", encoding="utf-8")
+        write_json_atomic(path, record)
         written.append(path)
     if not written:
         raise ExportError(f"no features-*.json in {golden_dir}: run `python -m speechface_training golden` first")
@@ -529,7 +532,7 @@ def write_model_card(json_path: Path, *, limits: list[str], robustness: dict | N
         lines += ["## Cost", "", f"{speed}, {cost['how']}, on the 2-core development machine shared with others.", ""]
     lines += ["## Known limits", "", *[f"- {limit}" for limit in limits], ""]
     card = Path(json_path).with_suffix(".md")
-    card.write_text("\n".join(lines), encoding="utf-8")
+    write_text_atomic(card, "\n".join(lines))
     return card
 
 

@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from speechface_training import __version__
+from speechface_training.atomic import remove_partials, write_json_atomic, write_text_atomic
 from speechface_training.video.decode import VIDEO_EXTENSIONS, VideoFileError
 from speechface_training.video.prepare_clip import PrepareSettings, prepare_clip
 from speechface_training.video.prepared_dataset import FAPU_NAMES, FORMAT_NAME, FORMAT_VERSION
@@ -82,15 +83,24 @@ def _read_json(path: Path) -> dict | None:
 
 
 def _write_json(path: Path, value: dict) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    partial = path.with_suffix(".partial.json")
-    partial.write_text(json.dumps(value, indent=1) + "\n", encoding="utf-8")
-    partial.replace(path)
+    write_json_atomic(path, value)
+
+
+def _prepared_files_load(out_dir: Path, record: dict) -> bool:
+    """Whether a cached clip's npz and wav are whole: an entry that fails to load is prepared again, not trusted."""
+    from speechface_training.video.prepared_dataset import load_prepared_clip
+
+    try:
+        clip = load_prepared_clip(out_dir / record["entry"]["npz"])
+        samples, _ = clip.load_audio()
+    except Exception:  # noqa: BLE001 - any failure to read means the entry is not usable
+        return False
+    return clip.faps.shape[0] == record["entry"]["frames"] and samples.shape[0] == record["entry"]["audio_samples"]
 
 
 def _cached_record(out_dir: Path, name: str, key: dict, *, retry_failed: bool) -> dict | None:
     record = _read_json(out_dir / "clips" / f"{name}.json")
-    if record and record.get("key") == key and (out_dir / "clips" / f"{name}.npz").is_file():
+    if record and record.get("key") == key and _prepared_files_load(out_dir, record):
         return record
     record = _read_json(out_dir / "failures" / f"{name}.json")
     if record and record.get("key") == key and not retry_failed:
@@ -238,9 +248,7 @@ def _earlier_runs(out_dir: Path, keep: int = 20) -> list[dict]:
 
 def write_manifest(out_dir: Path, manifest: dict) -> None:
     _write_json(out_dir / "manifest.json", manifest)
-    partial = out_dir / "README.partial.md"
-    partial.write_text(readme_text(manifest), encoding="utf-8")
-    partial.replace(out_dir / "README.md")
+    write_text_atomic(out_dir / "README.md", readme_text(manifest))
 
 
 def prepare_folder(
@@ -265,6 +273,9 @@ def prepare_folder(
     split_path = split_file or default_split_file(videos_dir)
     split = read_split(split_path) if split_path else None
     out_dir.mkdir(parents=True, exist_ok=True)
+    for folder in (out_dir, out_dir / "clips", out_dir / "audio", out_dir / "failures"):
+        if folder.is_dir():
+            remove_partials(folder)  # what a run killed mid-write left behind
     hash_ = settings_hash(settings)
 
     records: dict[str, dict] = {}

@@ -1,6 +1,8 @@
 """The Python reference runtime: sidecar + ONNX model + audio at any rate → FAP frames at the model's rate.
 
 It follows docs/contract.md step by step, and the TypeScript runtime (`src/inference/`) mirrors it:
+0. read the sidecar, check it against `sidecar.schema.json` and the checks across its fields (sidecar.py), and
+   work from the typed `Sidecar`;
 1. resample the mono signal to `features.sampleRateHz` (polyphase, scipy `resample_poly`, features/resample.py);
 2. extract the feature frames (B, D) with the sidecar's feature configuration; frame i covers samples
    [i·hop, i·hop + window);
@@ -16,7 +18,6 @@ signal), none when the signal is shorter than one analysis window.
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass
 from functools import lru_cache
@@ -25,17 +26,10 @@ from typing import Any
 
 import numpy as np
 
-from speechface_training.decode import Smoothing, decode_patterns, smooth_frames
+from speechface_training.decode import decode_patterns, smooth_frames
+from speechface_training.sidecar import SIDECAR_FORMAT_VERSION, RuntimeInputError, Sidecar, read_sidecar
 
-SUPPORTED_FORMAT_VERSION = 1
-
-
-class RuntimeInputError(ValueError):
-    """Bad audio or a bad sidecar given to the runtime; `code` names the problem, the message says the fix."""
-
-    def __init__(self, code: str, message: str) -> None:
-        super().__init__(f"{code}: {message}")
-        self.code = code
+__all__ = ["SIDECAR_FORMAT_VERSION", "RuntimeInputError", "Sidecar", "load_sidecar", "predict_faps"]
 
 
 @dataclass(frozen=True)
@@ -49,24 +43,13 @@ class PredictedTrack:
 
 @dataclass(frozen=True)
 class LoadedModel:
-    sidecar: dict[str, Any]
+    sidecar: Sidecar
     session: Any  # onnxruntime.InferenceSession
 
 
-def load_sidecar(sidecar_path: Path | str) -> dict[str, Any]:
-    """Read and check a sidecar's format; raises RuntimeInputError naming the field."""
-    path = Path(sidecar_path)
-    if not path.is_file():
-        raise RuntimeInputError("MODEL_NOT_FOUND", f"no sidecar at {path}: pass the NAME.json next to NAME.onnx")
-    sidecar = json.loads(path.read_text(encoding="utf-8"))
-    if sidecar.get("format") != "speechface-model":
-        raise RuntimeInputError("MODEL_INCOMPATIBLE", f"{path}: 'format' is not 'speechface-model'")
-    if sidecar.get("formatVersion") != SUPPORTED_FORMAT_VERSION:
-        raise RuntimeInputError(
-            "MODEL_INCOMPATIBLE",
-            f"{path}: formatVersion {sidecar.get('formatVersion')!r}; this runtime reads {SUPPORTED_FORMAT_VERSION}",
-        )
-    return sidecar
+def load_sidecar(sidecar_path: Path | str) -> Sidecar:
+    """Read a sidecar and check it against the schema (sidecar.py); raises RuntimeInputError naming the field."""
+    return read_sidecar(sidecar_path)
 
 
 @lru_cache(maxsize=8)
@@ -75,7 +58,7 @@ def _load_cached(sidecar_path: str, modified_ns: int) -> LoadedModel:
 
     del modified_ns  # part of the cache key only: a rewritten model is reloaded
     sidecar = load_sidecar(sidecar_path)
-    onnx_path = Path(sidecar_path).parent / sidecar["modelFile"]
+    onnx_path = Path(sidecar_path).parent / sidecar.model_file
     if not onnx_path.is_file():
         raise RuntimeInputError("MODEL_NOT_FOUND", f"the sidecar names {onnx_path}, which does not exist")
     options = onnxruntime.SessionOptions()
@@ -133,61 +116,50 @@ def assemble_windows(normalised: np.ndarray, centres: np.ndarray, *, past_frames
     return normalised[indices].astype(np.float32)
 
 
-def sidecar_features(sidecar: dict[str, Any], samples: np.ndarray) -> np.ndarray:
+def sidecar_features(sidecar: Sidecar, samples: np.ndarray) -> np.ndarray:
     """(N,) samples already at the model's rate → (F, D) raw features, with the sidecar's feature configuration."""
-    from speechface_training.features import FeatureConfig, extract_features_at_rate
+    from speechface_training.features import extract_features_at_rate
 
-    return extract_features_at_rate(samples, FeatureConfig.from_dict(sidecar["features"]))
+    return extract_features_at_rate(samples, sidecar.features)
 
 
-def normalise(sidecar: dict[str, Any], features: np.ndarray) -> np.ndarray:
+def normalise(sidecar: Sidecar, features: np.ndarray) -> np.ndarray:
     """(F, D) raw features → (F, D) normalised as `sidecar.normalization` says (constants in features.normalization)."""
-    from speechface_training.features import FeatureConfig, causal_normalize, global_normalize
+    from speechface_training.features import causal_normalize, global_normalize
 
-    config = FeatureConfig.from_dict(sidecar["features"])
-    spec = sidecar["normalization"]
-    mean = np.asarray(spec["mean"], dtype=np.float64)  # (D,)
-    std = np.asarray(spec["std"], dtype=np.float64)  # (D,)
-    if spec["kind"] == "global":
-        return global_normalize(features, config, mean=mean, std=std)
-    if spec["kind"] == "causal":
-        return causal_normalize(features, config, prior_mean=mean, prior_std=std)[0]
-    raise RuntimeInputError("MODEL_INCOMPATIBLE", f"normalization.kind {spec['kind']!r} is not 'global' or 'causal'")
+    spec = sidecar.normalization
+    if spec.kind == "global":
+        return global_normalize(features, sidecar.features, mean=spec.mean, std=spec.std)
+    return causal_normalize(features, sidecar.features, prior_mean=spec.mean, prior_std=spec.std)[0]
 
 
-def model_windows(sidecar: dict[str, Any], samples: np.ndarray, sample_rate_hz: float) -> tuple[np.ndarray, np.ndarray]:
+def model_windows(sidecar: Sidecar, samples: np.ndarray, sample_rate_hz: float) -> tuple[np.ndarray, np.ndarray]:
     """Audio → (times_s (N,), windows (N, T, D) float32): steps 1-4 of the module docstring."""
-    features_spec = sidecar["features"]
-    model_rate_hz = float(features_spec["sampleRateHz"])
-    window, hop = int(features_spec["windowLengthSamples"]), int(features_spec["hopLengthSamples"])
-    frame_rate_hz = float(sidecar["output"]["frameRateHz"])
+    config = sidecar.features
+    model_rate_hz = float(config.sampleRateHz)
+    window, hop = config.windowLengthSamples, config.hopLengthSamples
+    frame_rate_hz = sidecar.output.frame_rate_hz
     signal = resample(check_audio(samples, sample_rate_hz), sample_rate_hz, model_rate_hz)  # (M,)
     raw = sidecar_features(sidecar, signal)  # (F, D)
     count = output_frame_count(
         len(signal), sample_rate_hz=model_rate_hz, frame_rate_hz=frame_rate_hz, feature_frames=raw.shape[0]
     )
     times_s = np.arange(count) / frame_rate_hz  # (N,)
-    dimension = int(sidecar["featureDimension"])
-    context = sidecar["context"]
-    window_frames = int(context["pastFrames"]) + 1 + int(context["futureFrames"])
     if count == 0:
-        return times_s, np.zeros((0, window_frames, dimension), dtype=np.float32)
+        return times_s, np.zeros((0, sidecar.window_frames, sidecar.feature_dimension), dtype=np.float32)
     centres = centre_feature_frames(
         count, frame_rate_hz=frame_rate_hz, sample_rate_hz=model_rate_hz, window=window, hop=hop
     )
     windows = assemble_windows(
-        normalise(sidecar, raw),
-        centres,
-        past_frames=int(context["pastFrames"]),
-        future_frames=int(context["futureFrames"]),
+        normalise(sidecar, raw), centres, past_frames=sidecar.past_frames, future_frames=sidecar.future_frames
     )
     return times_s, windows
 
 
 def run_model(model: LoadedModel, windows: np.ndarray, *, batch: int = 4096) -> np.ndarray:
     """(N, T, D) float32 windows → (N, outputs) raw model outputs, in batches."""
-    input_name = model.sidecar["input"]["name"]
-    output_name = model.sidecar["output"]["name"]
+    input_name = model.sidecar.input_name
+    output_name = model.sidecar.output.name
     outputs = [
         model.session.run([output_name], {input_name: windows[i : i + batch]})[0] for i in range(0, len(windows), batch)
     ]
@@ -195,15 +167,14 @@ def run_model(model: LoadedModel, windows: np.ndarray, *, batch: int = 4096) -> 
     return np.concatenate(outputs, axis=0) if outputs else np.zeros((0, int(width)), dtype=np.float32)
 
 
-def decode_outputs(sidecar: dict[str, Any], outputs: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
+def decode_outputs(sidecar: Sidecar, outputs: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
     """(N, outputs) → (FAP values (N, K) float64 before smoothing, pattern indices (N,) or None)."""
-    decode = sidecar["decode"]
-    if decode["kind"] == "direct":
+    if sidecar.decode_kind == "direct":
         return outputs.astype(np.float64), None
-    if decode["kind"] == "binary_pattern":
-        indices, values = decode_patterns(outputs, np.asarray(sidecar["patterns"]["centroids"], dtype=np.float64))
-        return values, indices
-    raise RuntimeInputError("MODEL_INCOMPATIBLE", f"decode.kind {decode['kind']!r} is not 'direct' or 'binary_pattern'")
+    if sidecar.patterns is None:  # the schema requires patterns for binary_pattern; kept for a clear error
+        raise RuntimeInputError("MODEL_INCOMPATIBLE", f"{sidecar.name}: a binary_pattern model needs `patterns`")
+    indices, values = decode_patterns(outputs, sidecar.patterns.centroids)
+    return values, indices
 
 
 def predict_faps(sidecar_path: Path | str, samples: np.ndarray, sample_rate_hz: float) -> PredictedTrack:
@@ -213,12 +184,12 @@ def predict_faps(sidecar_path: Path | str, samples: np.ndarray, sample_rate_hz: 
     times_s, windows = model_windows(sidecar, samples, sample_rate_hz)
     outputs = run_model(model, windows)
     raw_values, pattern_indices = decode_outputs(sidecar, outputs)
-    values = smooth_frames(raw_values, Smoothing.from_json(sidecar["smoothing"]))
+    values = smooth_frames(raw_values, sidecar.smoothing)
     if not np.all(np.isfinite(values)):
         raise RuntimeInputError("MODEL_OUTPUT_INVALID", "the model produced non-finite FAPs: the model file is broken")
     return PredictedTrack(
         times_s=times_s,
-        fap_ids=np.asarray(sidecar["output"]["faps"], dtype=np.int64),
+        fap_ids=np.asarray(sidecar.output.faps, dtype=np.int64),
         values=values,
         raw_values=raw_values,
         pattern_indices=pattern_indices,

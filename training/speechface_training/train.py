@@ -31,6 +31,7 @@ import numpy as np
 import torch
 from tqdm import tqdm
 
+from speechface_training.atomic import atomic_writer, write_json_atomic
 from speechface_training.dataset import (
     DEFAULT_OUTPUT_FAPS,
     Augmentation,
@@ -192,7 +193,8 @@ def save_loss_plot(history: list[dict], path: Path, title: str) -> None:
     axis.set_title(title)
     axis.legend()
     figure.tight_layout()
-    figure.savefig(path, dpi=100)
+    with atomic_writer(path) as handle:
+        figure.savefig(handle, dpi=100, format="png")
     plt.close(figure)
 
 
@@ -472,7 +474,8 @@ def train(config: TrainConfig, prepared_dir: Path, out_dir: Path, *, patterns_pa
         pair_counts = (sum(len(t) for t in train_seq.targets), sum(len(t) for t in val_seq.targets))
     training_seconds = time.monotonic() - training_started
 
-    torch.save(model.state_dict(), out_dir / "checkpoint.pt")
+    with atomic_writer(out_dir / "checkpoint.pt") as handle:  # a killed run never leaves half a checkpoint
+        torch.save(model.state_dict(), handle)
     save_loss_plot(history, out_dir / "loss.png", f"{config.preset}: squared error per output")
     run = {
         "preset": config.preset,
@@ -503,5 +506,5 @@ def train(config: TrainConfig, prepared_dir: Path, out_dir: Path, *, patterns_pa
             "total": round(time.monotonic() - started, 1),
         },  # fmt: skip
     }
-    (out_dir / "run.json").write_text(json.dumps(run, indent=2) + "\n", encoding="utf-8")
+    write_json_atomic(out_dir / "run.json", run, indent=2)  # written last: a run.json means a finished run
     return run

@@ -60,9 +60,12 @@ def _run(args: argparse.Namespace) -> int:
             onnx_path, window_frames=description.window_frames, feature_dimension=len(description.feature_names)
         )
         print(f"cost per output frame: median {cost['msPerFrameMedian']} ms, p90 {cost['msPerFrameP90']} ms")
-        sidecar = json.loads(json_path.read_text(encoding="utf-8"))
-        sidecar["metrics"]["runtimeCost"] = cost  # measured here, on this machine
-        json_path.write_text(json.dumps(sidecar, indent=2) + "\n", encoding="utf-8")
+        from speechface_training.atomic import write_text_atomic
+        from speechface_training.sidecar import read_sidecar, sidecar_json_text
+
+        sidecar = dict(read_sidecar(json_path).json)
+        sidecar["metrics"] = {**sidecar.get("metrics", {}), "runtimeCost": cost}  # measured here, on this machine
+        write_text_atomic(json_path, sidecar_json_text(sidecar))
         if args.card:
             robustness = json.loads(args.robustness.read_text(encoding="utf-8")) if args.robustness else None
             limits = export.KNOWN_LIMITS[description.preset]

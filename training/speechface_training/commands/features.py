@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 
 from speechface_training.cli import Command
@@ -19,6 +18,7 @@ def _run(args: argparse.Namespace) -> int:
     import numpy as np
     import soundfile
 
+    from speechface_training.atomic import write_json_atomic
     from speechface_training.features import FeatureError, extract_features, feature_names, preset_config
     from speechface_training.golden import encode_array
 
@@ -45,7 +45,7 @@ def _run(args: argparse.Namespace) -> int:
             args.out.mkdir(parents=True, exist_ok=True)
             record = {"source": str(path), "features": config.to_dict(), "featureNames": names,
                       "raw": encode_array(features)}  # fmt: skip
-            (args.out / f"{path.stem}.features.json").write_text(json.dumps(record) + "\n", encoding="utf-8")
+            write_json_atomic(args.out / f"{path.stem}.features.json", record, indent=None)
     return 1 if failures else 0
 
 

@@ -176,6 +176,8 @@ def extract_audio(path: Path, wav_path: Path) -> tuple[np.ndarray, int]:
     """Write the first audio stream as mono 16-bit PCM at its original rate; return float32 (N,) and the rate."""
     import soundfile
 
+    from speechface_training.atomic import replace_atomic
+
     ffmpeg = _require_tool("ffmpeg")
     wav_path.parent.mkdir(parents=True, exist_ok=True)
     partial = wav_path.with_suffix(".partial.wav")
@@ -189,5 +191,5 @@ def extract_audio(path: Path, wav_path: Path) -> tuple[np.ndarray, int]:
     if samples.size == 0:
         partial.unlink(missing_ok=True)
         raise VideoFileError(path, "no_audio", "has an audio stream with no samples; give a video with sound")
-    partial.replace(wav_path)
+    replace_atomic(partial, wav_path)
     return samples, int(sample_rate_hz)

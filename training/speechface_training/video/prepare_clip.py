@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from speechface_training.atomic import atomic_writer
 from speechface_training.video.decode import VideoFileError, decode_frames, extract_audio, probe_video
 from speechface_training.video.head_pose import canonical_face_cm, remove_head_pose, rotation_to_pitch_yaw_roll
 from speechface_training.video.landmarks_to_faps import PREPARED_FAP_IDS, landmarks_to_faps
@@ -117,8 +118,7 @@ def prepare_clip(source: Path, out_dir: Path, name: str, settings: PrepareSettin
 
     clips_dir = out_dir / "clips"
     clips_dir.mkdir(parents=True, exist_ok=True)
-    partial = clips_dir / f"{name}.partial.npz"
-    with open(partial, "wb") as handle:
+    with atomic_writer(clips_dir / f"{name}.npz") as handle:
         np.savez_compressed(
             handle,
             faps=faps,
@@ -135,7 +135,6 @@ def prepare_clip(source: Path, out_dir: Path, name: str, settings: PrepareSettin
             neutral_frames=neutral_frames.astype(np.int32),
             head_rotation_rad=head_rad.astype(np.float32),
         )
-    partial.replace(clips_dir / f"{name}.npz")
     return {
         "name": name,
         "source": source.name,
