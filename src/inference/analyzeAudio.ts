@@ -1,7 +1,9 @@
 // Whole-signal analysis: mono samples at any rate → the model's FAP frames. The same code as a live stream
-// (resample, then FapStream push + flush), so the CLI, playback sources and the Python reference agree.
+// (resample, then FapStream push + flush), so the CLI, playback sources and the Python reference agree. The signal
+// goes through in blocks of ANALYSIS_BLOCK_SAMPLES: memory stays bounded whatever its length (an hour of audio
+// would otherwise make gigabytes of context windows and one huge inference batch).
 import { SpeechFaceError } from '../errors.ts';
-import { resample } from '../audio/resample/resample.ts';
+import { StreamingResampler } from '../audio/resample/StreamingResampler.ts';
 import { FapStream, type ModelFrame } from './fapStream.ts';
 import type { FeatureNormalizer, StreamingFeatures } from './featureSource.ts';
 import { createModelFeatures } from './modelFeatures.ts';
@@ -12,7 +14,7 @@ export const MIN_INPUT_RATE_HZ = 8000;
 export const MAX_INPUT_RATE_HZ = 96000;
 
 /** Throws UNSUPPORTED_INPUT unless `samples` is finite mono audio in [−1, 1] at an integer rate the runtime takes. */
-export function checkAudio(samples: Float32Array, sampleRateHz: number, label = 'the audio'): void {
+export function checkAudio(samples: Float32Array, sampleRateHz: number, label = 'the audio', firstIndex = 0): void {
   if (!(samples instanceof Float32Array))
     throw new SpeechFaceError('UNSUPPORTED_INPUT', `${label} must be a Float32Array of mono samples`);
   if (!Number.isInteger(sampleRateHz) || sampleRateHz < MIN_INPUT_RATE_HZ || sampleRateHz > MAX_INPUT_RATE_HZ)
@@ -25,7 +27,7 @@ export function checkAudio(samples: Float32Array, sampleRateHz: number, label = 
     if (!Number.isFinite(sample) || Math.abs(sample) > 1.001)
       throw new SpeechFaceError(
         'UNSUPPORTED_INPUT',
-        `${label}: sample ${i} is ${sample}, outside [-1, 1] (scale integer PCM by its full scale, remove NaN)`,
+        `${label}: sample ${firstIndex + i} is ${sample}, outside [-1, 1] (scale integer PCM by its full scale, remove NaN)`,
       );
   }
 }
@@ -41,18 +43,50 @@ export function createFapStream(model: LoadedModel, options: AnalyzeOptions = {}
   return new FapStream(model, features, normalizer);
 }
 
+/** Input samples analysed per step (4.1 s at 16 kHz): bounds the windows and the inference batch of one step. */
+export const ANALYSIS_BLOCK_SAMPLES = 1 << 16;
+
+/**
+ * The model frames of a signal given in blocks (any lengths, mono at `sampleRateHz`), yielded as they complete:
+ * memory stays bounded by the block size, not the signal's length. Each block is checked as it comes (a bad
+ * sample is named by its index in the whole signal); the frames equal `analyzeAudio` on the concatenation.
+ */
+export async function* analyzeBlocks(
+  model: LoadedModel,
+  blocks: Iterable<Float32Array> | AsyncIterable<Float32Array>,
+  sampleRateHz: number,
+  options: AnalyzeOptions & { label?: string; blockSamples?: number } = {},
+): AsyncGenerator<ModelFrame[]> {
+  const { label = 'the audio', blockSamples = ANALYSIS_BLOCK_SAMPLES } = options;
+  checkAudio(new Float32Array(0), sampleRateHz, label);
+  const modelRateHz = model.timing.sampleRateHz;
+  const resampler = sampleRateHz === modelRateHz ? undefined : new StreamingResampler(sampleRateHz, modelRateHz);
+  const scratch = new Float32Array(
+    resampler ? resampler.maxOutputLength(blockSamples) + resampler.maxFlushLength() : 0,
+  );
+  const stream = createFapStream(model, options);
+  let received = 0;
+  for await (const block of blocks) {
+    checkAudio(block, sampleRateHz, label, received);
+    received += block.length;
+    for (let start = 0; start < block.length; start += blockSamples) {
+      const piece = block.subarray(start, start + blockSamples);
+      yield await stream.push(resampler ? scratch.subarray(0, resampler.process(piece, scratch)) : piece);
+    }
+  }
+  if (resampler) yield await stream.push(scratch.subarray(0, resampler.flush(scratch)));
+  yield await stream.flush();
+}
+
 /** All model frames of `samples` (mono, `[N]`, any supported rate), times in seconds from the first sample. */
 export async function analyzeAudio(
   model: LoadedModel,
   samples: Float32Array,
   sampleRateHz: number,
-  options: AnalyzeOptions = {},
+  options: AnalyzeOptions & { blockSamples?: number } = {},
 ): Promise<ModelFrame[]> {
-  checkAudio(samples, sampleRateHz);
-  const modelRateHz = model.timing.sampleRateHz;
-  const atModelRate = sampleRateHz === modelRateHz ? samples : resample(samples, sampleRateHz, modelRateHz);
-  const stream = createFapStream(model, options);
-  const frames = await stream.push(atModelRate);
-  frames.push(...(await stream.flush()));
+  checkAudio(samples, sampleRateHz); // all of it first: a bad sample fails before any inference
+  const frames: ModelFrame[] = [];
+  for await (const ready of analyzeBlocks(model, [samples], sampleRateHz, options)) frames.push(...ready);
   return frames;
 }
