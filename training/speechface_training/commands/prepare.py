@@ -1,4 +1,8 @@
-"""Track faces in a folder of talking-face videos and write MPEG-4 FAPs, landmarks and audio per clip."""
+"""Track faces in a folder of talking-face videos and write MPEG-4 FAPs, landmarks and audio per clip.
+
+Exit status: 0 when every file prepared, 1 when any failed (each is listed with its failure code and reason, the
+others are prepared), 2 for a usage error (no such folder, no video files, a bad split file).
+"""
 
 from __future__ import annotations
 
@@ -47,9 +51,16 @@ def _run(args: argparse.Namespace) -> int:
         f"{counts['valid_frames']}/{counts['frames']} frames valid, {counts['failures']} failures, "
         f"{result.wall_time_s:.1f} s → {args.out / 'manifest.json'}"
     )
-    for failure in result.manifest["failures"]:
+    failures = result.manifest["failures"]
+    if failures:
+        print(
+            f"prepare: {len(failures)} of {len(failures) + counts['clips']} files failed (also listed in "
+            f"{args.out / 'README.md'}):",
+            file=sys.stderr,
+        )
+    for failure in failures:
         print(f"  failed {failure['source']} ({failure['code']}): {failure['reason']}", file=sys.stderr)
-    return 0 if counts["clips"] > 0 else 1
+    return 1 if failures else 0
 
 
 COMMAND = Command(help=__doc__.strip().splitlines()[0], add_arguments=_add_arguments, run=_run)

@@ -9,6 +9,7 @@ container's start times are.
 from __future__ import annotations
 
 import json
+import re
 import shutil
 import subprocess
 from dataclasses import dataclass
@@ -47,6 +48,11 @@ class VideoProbe:
     audio_start_s: float  # the audio stream's start time on the container clock, s
 
 
+def _ffmpeg_message(stderr: bytes) -> str:
+    """ffmpeg's error lines without their `[demuxer @ 0x55d0…]` prefixes (a memory address differs every run)."""
+    return re.sub(r"\[[^\]]* @ 0x[0-9a-fA-F]+\] ", "", stderr.decode("utf-8", "replace")).strip()
+
+
 def _require_tool(name: str) -> str:
     path = shutil.which(name)
     if path is None:
@@ -57,7 +63,7 @@ def _require_tool(name: str) -> str:
 def _run(command: list[str], *, path: Path, what: str) -> subprocess.CompletedProcess:
     result = subprocess.run(command, capture_output=True, check=False)
     if result.returncode != 0:
-        message = result.stderr.decode("utf-8", "replace").strip().splitlines()
+        message = _ffmpeg_message(result.stderr).splitlines()
         detail = message[-1] if message else f"exit status {result.returncode}"
         raise VideoFileError(path, "corrupt", f"{what} failed ({detail}); the file is damaged or not a video")
     return result
@@ -81,7 +87,7 @@ def probe_video(path: Path) -> VideoProbe:
     video = next((s for s in streams if s.get("codec_type") == "video"), None)
     audio = next((s for s in streams if s.get("codec_type") == "audio"), None)
     if video is None:
-        raise VideoFileError(path, "corrupt", "has no video stream; give a file with a face video track")
+        raise VideoFileError(path, "no_video", "has no video stream (audio only?); give a file with a face video track")
     if audio is None:
         raise VideoFileError(
             path, "no_audio", "has no audio stream; the speech→face model needs the speech, so give a video with sound"
@@ -103,7 +109,7 @@ def probe_video(path: Path) -> VideoProbe:
         path=path,
         what="ffprobe frame scan",
     )
-    errors = frames.stderr.decode("utf-8", "replace").strip()
+    errors = _ffmpeg_message(frames.stderr)
     if errors:
         raise VideoFileError(path, "corrupt", f"is damaged: {errors.splitlines()[0]}; re-encode or replace the file")
     times = [float(line.split(",")[0]) for line in frames.stdout.decode().split() if line and line != "N/A"]

@@ -25,7 +25,7 @@ Layout of an output folder `OUT/`:
       "clips": [ {"name", "source", "split", "frames", "valid_frames", "fps", "duration_s",
                   "audio_sample_rate_hz", "audio_samples", "fapu": {"IRISD0": cm, ...},
                   "neutral_method", "neutral_frame_count", "median_confidence", "npz", "wav"} ],
-      "failures": [ {"source", "code", "reason"} ]   # code: no_audio | no_face | several_faces |
+      "failures": [ {"source", "code", "reason"} ]   # code: no_audio | no_video | no_face | several_faces |
                                                      #       variable_frame_rate | corrupt | too_few_frames | error
     }
 
@@ -71,6 +71,7 @@ FAPU_NAMES: tuple[str, ...] = ("IRISD0", "ES0", "ENS0", "MNS0", "MW0")
 LANDMARK_COUNT = 478
 FAILURE_CODES: tuple[str, ...] = (
     "no_audio",
+    "no_video",
     "no_face",
     "several_faces",
     "variable_frame_rate",
