@@ -140,8 +140,9 @@ def test_a_second_run_takes_everything_from_the_cache(prepared):
     assert again.manifest["counts"] == manifest["counts"]
 
 
-def test_the_command_exits_zero_when_something_prepared(prepared, capsys):
+def test_the_command_exits_one_when_any_file_failed_and_still_prepares_the_rest(prepared, capsys):
     videos, out, _ = prepared
-    assert main(["prepare", "--videos", str(videos), "--out", str(out), "--no-progress"]) == 0
+    assert main(["prepare", "--videos", str(videos), "--out", str(out), "--no-progress"]) == 1
     captured = capsys.readouterr()
     assert "prepared 1 clips" in captured.out and "truncated.mp4 (corrupt)" in captured.err
+    assert "5 of 6 files failed" in captured.err
