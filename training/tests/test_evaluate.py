@@ -180,3 +180,44 @@ def test_the_evaluate_command_scores_baselines_and_models_and_writes_the_report(
 def test_the_evaluate_command_refuses_a_missing_prepared_folder(tmp_path, capsys):
     assert main(["evaluate", "--prepared", str(tmp_path / "none"), "--out", str(tmp_path / "o")]) == 2
     assert "prepare" in capsys.readouterr().out
+
+
+def _sidecar_copy(tmp_path: Path, change) -> Path:
+    """random-default.{json,onnx} copied into tmp_path with `change(sidecar)` applied to the JSON."""
+    sidecar = json.loads((FIXTURE_MODELS / "random-default.json").read_text())
+    change(sidecar)
+    (tmp_path / "random-default.onnx").write_bytes((FIXTURE_MODELS / "random-default.onnx").read_bytes())
+    path = tmp_path / "changed.json"
+    path.write_text(json.dumps(sidecar))
+    return path
+
+
+def test_evaluate_refuses_a_sidecar_whose_preset_its_features_contradict_naming_both_and_the_fix(tmp_path, capsys):
+    from speechface_training.evaluate import ModelPredictor
+
+    def claim_paper(sidecar):
+        sidecar["preset"] = "paper"
+
+    path = _sidecar_copy(tmp_path, claim_paper)
+    with pytest.raises(EvaluationError, match="MODEL_PRESET_MISMATCH") as raised:
+        ModelPredictor(path)
+    message = str(raised.value)
+    assert "preset 'paper'" in message and "features preset 'default'" in message
+    assert "decode.kind is 'direct'; preset 'paper' decodes 'binary_pattern'" in message
+    assert "Fix: re-export the model" in message
+
+    prepared = tmp_path / "prepared"
+    write_synthetic_prepared(prepared, with_audio=True)
+    assert main(["evaluate", "--prepared", str(prepared), "--out", str(tmp_path / "out"), "--model", str(path)]) == 2
+    assert "MODEL_PRESET_MISMATCH" in capsys.readouterr().out
+
+
+def test_evaluate_refuses_features_that_differ_from_the_named_preset(tmp_path):
+    from speechface_training.evaluate import ModelPredictor
+
+    def other_hop(sidecar):
+        sidecar["features"]["hopLengthSamples"] = 200
+
+    with pytest.raises(EvaluationError, match=r"its features differ from preset 'default' in \['hopLengthSamples'\]"):
+        ModelPredictor(_sidecar_copy(tmp_path, other_hop))
+    assert ModelPredictor(FIXTURE_MODELS / "random-default.json").fap_ids  # the unchanged model is accepted
