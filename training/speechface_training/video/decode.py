@@ -197,5 +197,43 @@ def extract_audio(path: Path, wav_path: Path) -> tuple[np.ndarray, int]:
     if samples.size == 0:
         partial.unlink(missing_ok=True)
         raise VideoFileError(path, "no_audio", "has an audio stream with no samples; give a video with sound")
+    try:
+        _check_audio_finite(ffmpeg, path, int(sample_rate_hz))
+    except VideoFileError:
+        partial.unlink(missing_ok=True)
+        raise
     replace_atomic(partial, wav_path)
     return samples, int(sample_rate_hz)
+
+
+def _check_audio_finite(ffmpeg: str, path: Path, sample_rate_hz: int, *, block_bytes: int = 1 << 20) -> None:
+    """Raise VideoFileError("corrupt") if the decoded float audio holds NaN/Inf, which 16-bit PCM cannot hold.
+
+    ffmpeg turns NaN and +Inf into -32768 when it writes 16-bit PCM: a full-scale click in the training audio,
+    not an error. The float decode is read in blocks (bounded memory for long videos).
+    """
+    command = [ffmpeg, "-v", "error", "-nostdin", "-i", str(path), "-map", "0:a:0", "-ac", "1", "-f", "f32le", "-"]
+    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
+    assert process.stdout is not None
+    seen = 0
+    first_bad: int | None = None
+    bad_count = 0
+    carry = b""
+    while block := process.stdout.read(block_bytes):
+        block = carry + block
+        whole = len(block) - len(block) % 4
+        carry = block[whole:]
+        values = np.frombuffer(block[:whole], dtype="<f4")  # (n,) float32
+        bad = np.flatnonzero(~np.isfinite(values))
+        if bad.size and first_bad is None:
+            first_bad = seen + int(bad[0])
+        bad_count += int(bad.size)
+        seen += values.size
+    process.wait()
+    if first_bad is not None:
+        raise VideoFileError(
+            path,
+            "corrupt",
+            f"its audio has {bad_count} NaN/Inf samples, the first at {first_bad / sample_rate_hz:.3f} s; "
+            "the audio track is damaged: re-encode it from a clean source",
+        )
