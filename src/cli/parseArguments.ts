@@ -18,7 +18,7 @@ export type CliArguments = AnalyzeArguments | { command: 'help' } | { command: '
 export const USAGE = `Usage: speechface analyze IN.wav [--model MODEL.json] [--format csv|json] [--out FILE]
 
   Speech in, MPEG-4 FAP frames out, with the same runtime as the browser library.
-  IN.wav    WAV: 8/16/24/32-bit PCM or 32-bit float, any sample rate, mono or stereo
+  IN.wav    WAV: 8/16/24/32-bit PCM or 32/64-bit float, 8 to 96 kHz, any channel count (averaged)
   --model   a model sidecar (NAME.json next to NAME.onnx); default: the shipped default model
   --format  csv (default): header "time,fap3,fap4,...", one row per model frame, time in seconds, FAP units;
             json: { model, frameRateHz, faps, frames: [{ time, values }] }

@@ -1,11 +1,12 @@
 // The `speechface` command: `analyze` a WAV with the shipped runtime (the same code the browser runs).
-// File access comes in through `CliIo` (bin/speechface.mjs passes node:fs), so this stays platform-free.
-import { decodeWav } from '../audio/wavFile.ts';
+// File access comes in through `CliIo` (bin/speechface.mjs passes node:fs), so this stays platform-free. The input
+// is read in blocks and analysed as it is read: an hour-long file takes bounded memory besides the output text.
+import { memoryByteReader, readWavBlocks, readWavLayout, type ByteReader } from '../audio/wavFile.ts';
 import { SpeechFaceError } from '../errors.ts';
-import { analyzeAudio, type AnalyzeOptions } from '../inference/analyzeAudio.ts';
+import { analyzeBlocks, type AnalyzeOptions } from '../inference/analyzeAudio.ts';
 import { loadModel } from '../inference/loadModel.ts';
 import { VERSION } from '../version.ts';
-import { framesToCsv, framesToJson } from './formatFrames.ts';
+import { csvText, jsonText } from './formatFrames.ts';
 import { parseArguments, USAGE, UsageError } from './parseArguments.ts';
 
 export interface CliIo {
@@ -14,6 +15,8 @@ export interface CliIo {
   /** Sidecar used when --model is not given. */
   defaultModel: string;
   readFile(path: string): Promise<Uint8Array>;
+  /** Opens the input for reading in blocks; without it the input is read whole with `readFile`. */
+  openFile?(path: string): Promise<ByteReader & { close(): Promise<void> }>;
   writeFile(path: string, text: string): Promise<void>;
   /** Feature code override (tests only). */
   analyzeOptions?: AnalyzeOptions;
@@ -52,20 +55,31 @@ export async function runCli(argv: readonly string[], io: CliIo): Promise<number
     const onnx = await readInput(io, nextTo(sidecarPath, modelFile), 'MODEL_LOAD_FAILED', 'the ONNX model');
     const model = await loadModel({ sidecar, onnx: new Uint8Array(onnx), label: sidecarPath });
     try {
-      const wav = decodeWav(await readInput(io, parsed.input, 'UNSUPPORTED_INPUT', 'the input'), parsed.input);
-      const frames = await analyzeAudio(model, wav.samples, wav.sampleRateHz, io.analyzeOptions);
-      const faps = model.sidecar.output.faps;
-      const text =
-        parsed.format === 'csv'
-          ? framesToCsv(frames, faps)
-          : framesToJson(frames, faps, {
-              model: model.sidecar.name,
-              frameRateHz: model.sidecar.output.frameRateHz,
-              inputSampleRateHz: wav.sampleRateHz,
-              inputSeconds: wav.samples.length / wav.sampleRateHz,
-            });
-      if (parsed.out) await io.writeFile(parsed.out, text);
-      else io.stdout(text);
+      const input = await openInput(io, parsed.input);
+      try {
+        const layout = await readWavLayout(input, parsed.input);
+        const faps = model.sidecar.output.faps;
+        const format =
+          parsed.format === 'csv'
+            ? csvText(faps)
+            : jsonText(faps, {
+                model: model.sidecar.name,
+                frameRateHz: model.sidecar.output.frameRateHz,
+                inputSampleRateHz: layout.sampleRateHz,
+                inputSeconds: layout.frames / layout.sampleRateHz,
+              });
+        const parts = [format.head];
+        const blocks = readWavBlocks(input, layout);
+        const options = { ...io.analyzeOptions, label: parsed.input };
+        for await (const frames of analyzeBlocks(model, blocks, layout.sampleRateHz, options))
+          parts.push(format.rows(frames));
+        parts.push(format.tail);
+        const text = parts.join('');
+        if (parsed.out) await io.writeFile(parsed.out, text);
+        else io.stdout(text);
+      } finally {
+        await input.close();
+      }
     } finally {
       await model.dispose();
     }
@@ -88,6 +102,16 @@ function nextTo(file: string, name: string): string {
   return slash < 0 ? name : `${file.slice(0, slash + 1)}${name}`;
 }
 
+async function openInput(io: CliIo, path: string): Promise<ByteReader & { close(): Promise<void> }> {
+  if (!io.openFile)
+    return { ...memoryByteReader(await readInput(io, path, 'UNSUPPORTED_INPUT', 'the input')), close: async () => {} };
+  try {
+    return await io.openFile(path);
+  } catch (error) {
+    throw inputError('UNSUPPORTED_INPUT', 'the input', path, error);
+  }
+}
+
 async function readInput(
   io: CliIo,
   path: string,
@@ -97,7 +121,11 @@ async function readInput(
   try {
     return await io.readFile(path);
   } catch (error) {
-    const reason = (error as { code?: string }).code === 'ENOENT' ? 'does not exist' : String(error);
-    throw new SpeechFaceError(code, `${what} ${path} ${reason}`);
+    throw inputError(code, what, path, error);
   }
+}
+
+function inputError(code: 'MODEL_LOAD_FAILED' | 'UNSUPPORTED_INPUT', what: string, path: string, error: unknown) {
+  const reason = (error as { code?: string }).code === 'ENOENT' ? 'does not exist' : String(error);
+  return new SpeechFaceError(code, `${what} ${path} ${reason}`);
 }
