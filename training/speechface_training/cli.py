@@ -23,7 +23,19 @@ class Command:
 
 # Add a command by writing commands/<name>.py with a `COMMAND` and naming it here; `help` is the first line
 # of that module's docstring, so listing the commands imports nothing heavy.
-COMMAND_NAMES: tuple[str, ...] = ("info", "prepare", "train", "export", "cluster", "evaluate", "golden", "features")
+COMMAND_NAMES: tuple[str, ...] = (
+    "info",
+    "prepare",
+    "train",
+    "export",
+    "cluster",
+    "evaluate",
+    "golden",
+    "features",
+    "synthesize",
+    "align",
+    "closure",
+)
 
 
 def _command_summary(name: str) -> str:

@@ -1,0 +1,104 @@
+"""Recorded speech aligned into phone timing TSVs, cached and resumable (one TSV per clip, written atomically;
+clips whose TSV exists are skipped).
+
+- GRID s1: the sentence is the words of `align/CLIP.align` (GRID's own word timings, silences left out); the
+  audio is the clip's mp4, decoded with ffmpeg (video/decode.py).
+- LibriSpeech: no transcripts, so pocketsphinx recognises the words, aligns them, and only the phones of
+  confident words are kept (sphinx.confident_phones).
+- Festival check: the Festival sentences aligned from their text, to measure the aligner against exact timings.
+"""
+
+from __future__ import annotations
+
+import tempfile
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+import numpy as np
+
+from speechface_training.phones.sphinx import align_words, confident_phones, normalize_words, recognize_words
+from speechface_training.phones.timing import PhoneSegment, merge_silences, write_phone_tsv
+
+GRID_SILENCE_WORDS = frozenset({"sil", "sp"})
+# Acoustic score per frame below which a recognised word's phones are dropped (LibriSpeech). Chosen on the
+# Festival voices: see training/README.md for the figures behind it.
+MIN_SCORE_PER_FRAME = -12.0
+
+
+def grid_words(align_path: Path) -> list[str]:
+    """The spoken words of a GRID .align file (lines 'START END WORD'), silences left out."""
+    words = []
+    for line in align_path.read_text(encoding="utf-8").splitlines():
+        parts = line.split()
+        if len(parts) == 3 and parts[2].lower() not in GRID_SILENCE_WORDS:
+            words.append(parts[2].lower())
+    return words
+
+
+def grid_clip_phones(clip_path: Path, align_path: Path) -> list[PhoneSegment]:
+    from speechface_training.video.decode import extract_audio
+
+    with tempfile.TemporaryDirectory() as folder:
+        samples, sample_rate_hz = extract_audio(clip_path, Path(folder) / "audio.wav")
+    phones = align_words(samples, sample_rate_hz, grid_words(align_path))
+    return merge_silences(phone.segment for phone in phones)
+
+
+def librispeech_phones(audio_path: Path, *, min_score_per_frame: float = MIN_SCORE_PER_FRAME) -> list[PhoneSegment]:
+    import soundfile
+
+    samples, sample_rate_hz = soundfile.read(str(audio_path), dtype="float64", always_2d=False)
+    words = recognize_words(samples, sample_rate_hz)
+    if not words:
+        return []
+    return confident_phones(align_words(samples, sample_rate_hz, words), min_score_per_frame=min_score_per_frame)
+
+
+def align_cached(
+    items: Sequence[tuple[str, Callable[[], list[PhoneSegment]]]], out_dir: Path, *, desc: str, progress: bool = True
+) -> tuple[int, int, list[str]]:
+    """Run each (name, aligner) whose out_dir/NAME.tsv is missing; returns (aligned now, cached, failures)."""
+    from tqdm import tqdm
+
+    from speechface_training.phones.sphinx import AlignmentError
+
+    aligned, cached, failures = 0, 0, []
+    for name, aligner in tqdm(items, desc=desc, unit="clip", disable=not progress):
+        path = out_dir / f"{name}.tsv"
+        if path.is_file():
+            cached += 1
+            continue
+        try:
+            segments = aligner()
+        except AlignmentError as error:
+            failures.append(f"{name}: {error}")
+            continue
+        if segments:
+            write_phone_tsv(path, segments)
+            aligned += 1
+        else:
+            failures.append(f"{name}: nothing confident to keep")
+    return aligned, cached, failures
+
+
+def festival_alignment_check(
+    corpus: Sequence[tuple[Path, list[PhoneSegment], str]],
+) -> tuple[list[list[PhoneSegment]], list[list[PhoneSegment]], np.ndarray, list[str]]:
+    """Align each Festival sentence (wav, exact phones, text) from its text: (exact phones, aligned phones,
+    (P,) per-phone acoustic scores per frame, the sentences pocketsphinx failed to align)."""
+    import soundfile
+
+    from speechface_training.phones.sphinx import AlignmentError
+
+    exact, aligned, scores, failed = [], [], [], []
+    for wav_path, segments, text in corpus:
+        samples, sample_rate_hz = soundfile.read(str(wav_path), dtype="float64", always_2d=False)
+        try:
+            phones = align_words(samples, sample_rate_hz, normalize_words(text))
+        except AlignmentError:
+            failed.append(wav_path.stem)
+            continue
+        exact.append(segments)
+        aligned.append(merge_silences(phone.segment for phone in phones))
+        scores.extend(phone.score_per_frame for phone in phones)
+    return exact, aligned, np.asarray(scores), failed
