@@ -200,8 +200,62 @@ function parseObject(where: string, data: unknown, fields: Record<string, FieldK
   return out;
 }
 
+/**
+ * The bounds of training/speechface_training/sidecar.schema.json (`$defs.features`), checked before any feature
+ * code allocates by them: a sidecar that claims a 2^30-point FFT or 100 000 mel bands is refused, not run.
+ * tests/unit/contract/sidecarSchema.test.ts proves this file accepts exactly what the schema accepts.
+ */
+export const FEATURE_CONFIG_LIMITS = {
+  sampleRateHz: [1000, 192_000],
+  windowLengthSamples: [2, 65_536],
+  hopLengthSamples: [1, 65_536],
+  fftSize: [2, 65_536],
+  lpcOrder: [1, 100],
+  cepstrumCount: [1, 100],
+  melBandCount: [1, 256],
+  rastaPlpBandCount: [3, 256],
+  rastaPlpOrder: [1, 100],
+} as const satisfies Record<string, readonly [number, number]>;
+
+function checkWithin(where: string, value: number, [min, max]: readonly [number, number]): void {
+  if (!(value >= min && value <= max)) fail(`${where} must be in [${min}, ${max}], got ${value}`);
+}
+
+/** The bounds and signs the schema states, field by field (before the checks across fields below). */
+function checkSchemaBounds(config: FeatureConfig): void {
+  const limits = FEATURE_CONFIG_LIMITS;
+  if (config.preset.length === 0 || config.preset.length > 1000) fail('features.preset must be a non-empty name');
+  if (!Number.isInteger(config.sampleRateHz))
+    fail(`features.sampleRateHz must be a whole number of Hz, got ${config.sampleRateHz}`);
+  checkWithin('features.sampleRateHz', config.sampleRateHz, limits.sampleRateHz);
+  checkWithin('features.windowLengthSamples', config.windowLengthSamples, limits.windowLengthSamples);
+  checkWithin('features.hopLengthSamples', config.hopLengthSamples, limits.hopLengthSamples);
+  checkWithin('features.fftSize', config.fftSize, limits.fftSize);
+  const { lpc, mel, rastaPlp: plp, pitch, normalization } = config;
+  if (lpc) {
+    checkWithin('features.lpc.order', lpc.order, limits.lpcOrder);
+    checkWithin('features.lpc.cepstrumCount', lpc.cepstrumCount, limits.cepstrumCount);
+    if (!(lpc.autocorrelationFloor >= 0)) fail('features.lpc.autocorrelationFloor must be >= 0');
+  }
+  if (mel) {
+    checkWithin('features.mel.bandCount', mel.bandCount, limits.melBandCount);
+    if (!(mel.powerFloor > 0)) fail('features.mel.powerFloor must be > 0');
+  }
+  if (plp) {
+    checkWithin('features.rastaPlp.bandCount', plp.bandCount, limits.rastaPlpBandCount);
+    checkWithin('features.rastaPlp.order', plp.order, limits.rastaPlpOrder);
+    checkWithin('features.rastaPlp.cepstrumCount', plp.cepstrumCount, limits.cepstrumCount);
+    if (!(plp.logFloor > 0 && plp.autocorrelationFloor >= 0))
+      fail('features.rastaPlp.logFloor must be > 0 and autocorrelationFloor >= 0');
+  }
+  if (!(pitch.minHz > 0 && pitch.maxHz > 0)) fail('features.pitch.minHz and maxHz must be > 0 Hz');
+  if (!(normalization.priorWeightSeconds >= 0))
+    fail(`features.normalization.priorWeightSeconds must be >= 0 s, got ${normalization.priorWeightSeconds}`);
+}
+
 /** The checks of config.py `validate_config`, same order, same wording where possible. */
 function validateFeatureConfig(config: FeatureConfig): void {
+  checkSchemaBounds(config);
   if (!(config.sampleRateHz > 0))
     fail(`features.sampleRateHz must be a positive number of Hz, got ${config.sampleRateHz}`);
   if (config.windowLengthSamples < 2 || config.hopLengthSamples < 1) {

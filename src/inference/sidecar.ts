@@ -1,5 +1,8 @@
 // The JSON sidecar of a model (docs/contract.md, formatVersion 1): parsed and checked before any inference, so
 // a wrong or foreign file fails at load time with a message naming the field, never later as NaN on a face.
+// The contract is written once, as training/speechface_training/sidecar.schema.json; this hand validation (no
+// schema library in the bundle) is proved to accept exactly what the schema accepts by
+// tests/unit/contract/sidecarSchema.test.ts. Every size is checked against its limit before anything is allocated.
 import { SpeechFaceError } from '../errors.ts';
 
 export const SIDECAR_FORMAT = 'speechface-model';
@@ -11,6 +14,48 @@ export type DecodeKind = (typeof DECODE_KINDS)[number];
 export const NORMALIZATION_KINDS = ['global', 'causal'] as const;
 export type NormalizationKind = (typeof NORMALIZATION_KINDS)[number];
 
+/** The maxima of sidecar.schema.json: what a sidecar may make the runtime allocate. */
+export const SIDECAR_LIMITS = {
+  /** Features per frame (featureNames, normalization.mean/std, input.shape[2]). */
+  featureDimension: 512,
+  /** context.pastFrames and context.futureFrames, each. */
+  contextFrames: 1000,
+  /** output.faps and each centroid row: the 66 low-level FAPs 3-68. */
+  faps: 66,
+  /** decode.bits, hence at most 2^12 = 4096 patterns. */
+  bits: 12,
+  patterns: 4096,
+  /** output.frameRateHz. */
+  frameRateHz: 1000,
+  lookaheadSeconds: 60,
+  /** smoothing.movingAverageFrames. */
+  movingAverageFrames: 99,
+  /** name, preset, modelFile, featureNames[i], input/output names: characters. */
+  nameLength: 1000,
+} as const;
+
+const TOP_LEVEL_FIELDS = [
+  'format',
+  'formatVersion',
+  'name',
+  'preset',
+  'modelFile',
+  'features',
+  'featureNames',
+  'featureDimension',
+  'normalization',
+  'context',
+  'lookaheadSeconds',
+  'input',
+  'output',
+  'decode',
+  'patterns',
+  'smoothing',
+  'training',
+  'metrics',
+  'createdBy',
+] as const;
+
 export type DecodeConfig = { kind: 'direct' } | { kind: 'binary_pattern'; bits: number };
 
 export interface NormalizationConfig {
@@ -19,8 +64,6 @@ export interface NormalizationConfig {
   mean: Float32Array;
   /** Per feature dimension, length featureDimension, all > 0. */
   std: Float32Array;
-  /** Any further fields (the causal normaliser's constants), passed to the feature code untouched. */
-  extra: Record<string, unknown>;
 }
 
 export interface PatternBook {
@@ -33,7 +76,7 @@ export interface PatternBook {
 export interface SmoothingConfig {
   /** 'linear_interpolation' (the paper's interpolation smoothing) or 'none'. */
   kind: string;
-  /** The remaining fields, e.g. a time constant; see training/speechface_training/decode.py. */
+  /** `movingAverageFrames` (odd, 1-99) for 'linear_interpolation'; see training/speechface_training/decode.py. */
   parameters: Record<string, unknown>;
 }
 
@@ -70,81 +113,115 @@ export function parseSidecar(json: unknown, source = 'the sidecar'): ModelSideca
     fail(
       `"formatVersion" is ${JSON.stringify(root.formatVersion)}; this runtime reads version ${SIDECAR_FORMAT_VERSION}`,
     );
+  onlyFields(root, TOP_LEVEL_FIELDS, 'the top level', fail);
+  const name = string(root.name, 'name', fail);
+  const preset = string(root.preset, 'preset', fail);
+  const modelFile = string(root.modelFile, 'modelFile', fail);
+  const features = record(root.features, 'features', fail);
 
-  const featureDimension = positiveInteger(root.featureDimension, 'featureDimension', fail);
-  const featureNames = stringArray(root.featureNames, 'featureNames', fail);
+  const featureDimension = boundedInteger(
+    root.featureDimension,
+    'featureDimension',
+    1,
+    SIDECAR_LIMITS.featureDimension,
+    fail,
+  );
+  const featureNames = stringArray(root.featureNames, 'featureNames', SIDECAR_LIMITS.featureDimension, fail);
   if (featureNames.length !== featureDimension)
     fail(`"featureNames" has ${featureNames.length} names but featureDimension is ${featureDimension}`);
 
   const contextJson = record(root.context, 'context', fail);
+  onlyFields(contextJson, ['pastFrames', 'futureFrames'], 'context', fail);
   const context = {
-    pastFrames: nonNegativeInteger(contextJson.pastFrames, 'context.pastFrames', fail),
-    futureFrames: nonNegativeInteger(contextJson.futureFrames, 'context.futureFrames', fail),
+    pastFrames: boundedInteger(contextJson.pastFrames, 'context.pastFrames', 0, SIDECAR_LIMITS.contextFrames, fail),
+    futureFrames: boundedInteger(
+      contextJson.futureFrames,
+      'context.futureFrames',
+      0,
+      SIDECAR_LIMITS.contextFrames,
+      fail,
+    ),
   };
   const windowFrames = context.pastFrames + 1 + context.futureFrames;
 
   const normalizationJson = record(root.normalization, 'normalization', fail);
-  const { kind: normalizationKind, mean: meanJson, std: stdJson, ...normalizationExtra } = normalizationJson;
+  onlyFields(normalizationJson, ['kind', 'mean', 'std'], 'normalization', fail);
   const normalization: NormalizationConfig = {
-    kind: oneOf(normalizationKind, NORMALIZATION_KINDS, 'normalization.kind', fail),
-    mean: finiteVector(meanJson, featureDimension, 'normalization.mean', fail),
-    std: finiteVector(stdJson, featureDimension, 'normalization.std', fail),
-    extra: normalizationExtra,
+    kind: oneOf(normalizationJson.kind, NORMALIZATION_KINDS, 'normalization.kind', fail),
+    mean: finiteVector(normalizationJson.mean, featureDimension, 'normalization.mean', fail),
+    std: finiteVector(normalizationJson.std, featureDimension, 'normalization.std', fail),
   };
   if (normalization.std.some((value) => !(value > 0))) fail('"normalization.std" has a value that is not > 0');
+  const featureNormalization = features.normalization;
+  const featureNormalizationKind =
+    typeof featureNormalization === 'object' && featureNormalization !== null
+      ? (featureNormalization as Record<string, unknown>).kind
+      : undefined;
+  if (typeof featureNormalizationKind === 'string' && featureNormalizationKind !== normalization.kind)
+    fail(
+      `"normalization.kind" is "${normalization.kind}" but "features.normalization.kind" is "${featureNormalizationKind}"`,
+    );
+
+  const lookaheadSeconds = nonNegativeNumber(root.lookaheadSeconds, 'lookaheadSeconds', fail);
+  if (lookaheadSeconds > SIDECAR_LIMITS.lookaheadSeconds)
+    fail(`"lookaheadSeconds" is ${lookaheadSeconds}; at most ${SIDECAR_LIMITS.lookaheadSeconds} s is supported`);
 
   const inputJson = record(root.input, 'input', fail);
+  onlyFields(inputJson, ['name', 'shape'], 'input', fail);
+  const inputName = string(inputJson.name, 'input.name', fail);
   const inputShape = array(inputJson.shape, 'input.shape', fail) as (string | number)[];
-  if (inputShape.length !== 3 || inputShape[1] !== windowFrames || inputShape[2] !== featureDimension)
+  if (
+    inputShape.length !== 3 ||
+    inputShape[0] !== 'batch' ||
+    inputShape[1] !== windowFrames ||
+    inputShape[2] !== featureDimension
+  )
     fail(`"input.shape" is ${JSON.stringify(inputShape)}; expected ["batch", ${windowFrames}, ${featureDimension}]`);
 
   const outputJson = record(root.output, 'output', fail);
+  onlyFields(outputJson, ['name', 'frameRateHz', 'faps', 'units'], 'output', fail);
   const output = {
     name: string(outputJson.name, 'output.name', fail),
     frameRateHz: positiveNumber(outputJson.frameRateHz, 'output.frameRateHz', fail),
     faps: fapNumbers(outputJson.faps, 'output.faps', fail),
     units: string(outputJson.units, 'output.units', fail),
   };
+  if (output.frameRateHz > SIDECAR_LIMITS.frameRateHz)
+    fail(`"output.frameRateHz" is ${output.frameRateHz}; at most ${SIDECAR_LIMITS.frameRateHz} Hz is supported`);
   if (output.units !== 'FAP') fail(`"output.units" is "${output.units}"; this runtime reads "FAP"`);
 
   const decodeJson = record(root.decode, 'decode', fail);
   const decodeKind = oneOf(decodeJson.kind, DECODE_KINDS, 'decode.kind', fail);
   let decode: DecodeConfig = { kind: 'direct' };
-  let patterns: PatternBook | undefined;
   if (decodeKind === 'binary_pattern') {
-    const bits = positiveInteger(decodeJson.bits, 'decode.bits', fail);
-    if (bits > 16) fail(`"decode.bits" is ${bits}; at most 16 are supported`);
-    decode = { kind: 'binary_pattern', bits };
-    const patternsJson = record(root.patterns, 'patterns (required by decode.kind "binary_pattern")', fail);
-    const faps = fapNumbers(patternsJson.faps, 'patterns.faps', fail);
-    const centroidRows = array(patternsJson.centroids, 'patterns.centroids', fail);
-    if (centroidRows.length === 0) fail('"patterns.centroids" is empty');
-    const centroids = centroidRows.map((row, index) =>
-      finiteVector(row, faps.length, `patterns.centroids[${index}]`, fail),
+    onlyFields(decodeJson, ['kind', 'bits'], 'decode', fail);
+    decode = {
+      kind: 'binary_pattern',
+      bits: boundedInteger(decodeJson.bits, 'decode.bits', 1, SIDECAR_LIMITS.bits, fail),
+    };
+  } else onlyFields(decodeJson, ['kind'], 'decode (kind "direct")', fail);
+  if (decodeKind === 'binary_pattern' && root.patterns === undefined)
+    fail('"patterns" is required by decode.kind "binary_pattern"');
+  const patterns = root.patterns === undefined ? undefined : patternBook(root.patterns, output.faps, fail);
+  if (patterns && decode.kind === 'binary_pattern' && patterns.centroids.length > 2 ** decode.bits)
+    fail(
+      `"patterns.centroids" has ${patterns.centroids.length} patterns; decode.bits = ${decode.bits} indexes ${2 ** decode.bits}`,
     );
-    patterns = { faps, centroids };
-    if (faps.join() !== output.faps.join())
-      fail(`"patterns.faps" ${JSON.stringify(faps)} differ from "output.faps" ${JSON.stringify(output.faps)}`);
-  }
 
-  const smoothingJson = record(root.smoothing ?? { kind: 'none' }, 'smoothing', fail);
-  const { kind: smoothingKind, ...smoothingParameters } = smoothingJson;
-  const smoothing: SmoothingConfig = {
-    kind: string(smoothingKind, 'smoothing.kind', fail),
-    parameters: smoothingParameters,
-  };
+  const smoothing = smoothingConfig(root.smoothing, fail);
+  if (root.createdBy !== undefined && typeof root.createdBy !== 'string') fail('"createdBy" must be a string');
 
   return {
-    name: string(root.name, 'name', fail),
-    preset: string(root.preset, 'preset', fail),
-    modelFile: string(root.modelFile, 'modelFile', fail),
-    features: record(root.features, 'features', fail),
+    name,
+    preset,
+    modelFile,
+    features,
     featureNames,
     featureDimension,
     normalization,
     context,
-    lookaheadSeconds: nonNegativeNumber(root.lookaheadSeconds, 'lookaheadSeconds', fail),
-    input: { name: string(inputJson.name, 'input.name', fail), shape: inputShape },
+    lookaheadSeconds,
+    input: { name: inputName, shape: inputShape },
     output,
     decode,
     ...(patterns ? { patterns } : {}),
@@ -152,6 +229,44 @@ export function parseSidecar(json: unknown, source = 'the sidecar'): ModelSideca
     training: root.training === undefined ? {} : record(root.training, 'training', fail),
     metrics: root.metrics === undefined ? {} : record(root.metrics, 'metrics', fail),
   };
+}
+
+function patternBook(value: unknown, outputFaps: readonly number[], fail: Fail): PatternBook {
+  const patternsJson = record(value, 'patterns', fail);
+  onlyFields(patternsJson, ['faps', 'centroids'], 'patterns', fail);
+  const faps = fapNumbers(patternsJson.faps, 'patterns.faps', fail);
+  const centroidRows = array(patternsJson.centroids, 'patterns.centroids', fail);
+  if (centroidRows.length === 0) fail('"patterns.centroids" is empty');
+  if (centroidRows.length > SIDECAR_LIMITS.patterns)
+    fail(`"patterns.centroids" has ${centroidRows.length} patterns; at most ${SIDECAR_LIMITS.patterns} are supported`);
+  for (const [index, row] of centroidRows.entries())
+    if (Array.isArray(row) && row.length > SIDECAR_LIMITS.faps)
+      fail(`"patterns.centroids[${index}]" has ${row.length} values; at most ${SIDECAR_LIMITS.faps} (one per FAP)`);
+  if (faps.join() !== outputFaps.join())
+    fail(`"patterns.faps" ${JSON.stringify(faps)} differ from "output.faps" ${JSON.stringify(outputFaps)}`);
+  const centroids = centroidRows.map((row, index) =>
+    finiteVector(row, faps.length, `patterns.centroids[${index}]`, fail),
+  );
+  return { faps, centroids };
+}
+
+function smoothingConfig(value: unknown, fail: Fail): SmoothingConfig {
+  const smoothingJson = record(value, 'smoothing', fail);
+  const kind = oneOf(smoothingJson.kind, ['none', 'linear_interpolation'] as const, 'smoothing.kind', fail);
+  if (kind === 'none') {
+    onlyFields(smoothingJson, ['kind'], 'smoothing (kind "none")', fail);
+    return { kind, parameters: {} };
+  }
+  onlyFields(smoothingJson, ['kind', 'movingAverageFrames'], 'smoothing', fail);
+  const frames = boundedInteger(
+    smoothingJson.movingAverageFrames,
+    'smoothing.movingAverageFrames',
+    1,
+    SIDECAR_LIMITS.movingAverageFrames,
+    fail,
+  );
+  if (frames % 2 === 0) fail(`"smoothing.movingAverageFrames" must be odd, not ${frames}`);
+  return { kind, parameters: { movingAverageFrames: frames } };
 }
 
 type Fail = (problem: string) => never;
@@ -168,11 +283,28 @@ function array(value: unknown, field: string, fail: Fail): unknown[] {
 
 function string(value: unknown, field: string, fail: Fail): string {
   if (typeof value !== 'string' || value.length === 0) fail(`"${field}" must be a non-empty string`);
+  if ([...(value as string)].length > SIDECAR_LIMITS.nameLength)
+    fail(`"${field}" is longer than ${SIDECAR_LIMITS.nameLength} characters`);
   return value as string;
 }
 
-function stringArray(value: unknown, field: string, fail: Fail): string[] {
-  return array(value, field, fail).map((item, index) => string(item, `${field}[${index}]`, fail));
+function stringArray(value: unknown, field: string, maxLength: number, fail: Fail): string[] {
+  const items = array(value, field, fail);
+  if (items.length === 0 || items.length > maxLength)
+    fail(`"${field}" has ${items.length} entries; 1 to ${maxLength} are supported`);
+  return items.map((item, index) => string(item, `${field}[${index}]`, fail));
+}
+
+/** Refuses fields the contract does not define: a newer exporter's sidecar fails loudly, not half-read. */
+function onlyFields(value: Record<string, unknown>, known: readonly string[], field: string, fail: Fail): void {
+  const unknown = Object.keys(value).filter((key) => !known.includes(key));
+  if (unknown.length > 0)
+    fail(
+      `${field} has fields this runtime does not know: ${unknown
+        .slice(0, 5)
+        .map((key) => `"${key}"`)
+        .join(', ')}`,
+    );
 }
 
 function finiteNumber(value: unknown, field: string, fail: Fail): number {
@@ -198,9 +330,9 @@ function nonNegativeInteger(value: unknown, field: string, fail: Fail): number {
   return number;
 }
 
-function positiveInteger(value: unknown, field: string, fail: Fail): number {
+function boundedInteger(value: unknown, field: string, min: number, max: number, fail: Fail): number {
   const number = nonNegativeInteger(value, field, fail);
-  if (number === 0) fail(`"${field}" must be > 0`);
+  if (number < min || number > max) fail(`"${field}" is ${number}; this runtime supports ${min} to ${max}`);
   return number;
 }
 
@@ -217,8 +349,10 @@ function finiteVector(value: unknown, length: number, field: string, fail: Fail)
 }
 
 function fapNumbers(value: unknown, field: string, fail: Fail): number[] {
-  const faps = array(value, field, fail).map((item, index) => positiveInteger(item, `${field}[${index}]`, fail));
-  if (faps.length === 0) fail(`"${field}" is empty`);
+  const items = array(value, field, fail);
+  if (items.length === 0) fail(`"${field}" is empty`);
+  if (items.length > SIDECAR_LIMITS.faps) fail(`"${field}" has ${items.length} FAPs; there are ${SIDECAR_LIMITS.faps}`);
+  const faps = items.map((item, index) => nonNegativeInteger(item, `${field}[${index}]`, fail));
   for (const fap of faps) if (fap < 3 || fap > 68) fail(`"${field}" has FAP ${fap}; low-level FAPs are 3-68`);
   if (new Set(faps).size !== faps.length) fail(`"${field}" repeats a FAP number`);
   return faps;
