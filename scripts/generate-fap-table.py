@@ -1,7 +1,16 @@
-"""Writes src/fap/fapTable.ts from training/speechface_training/reference/faps.tsv (run from the repo root)."""
+"""Writes src/fap/fapTable.ts from training/speechface_training/reference/faps.tsv, formatted as Prettier leaves it.
+
+Run: python3 scripts/generate-fap-table.py (from anywhere). training/tests/test_generated_tables.py regenerates
+the text with `fap_table_source()` and compares it with the committed file, so the two cannot drift apart.
+"""
 
 import csv
 from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+SOURCE = ROOT / "training" / "speechface_training" / "reference" / "faps.tsv"
+OUT = ROOT / "src" / "fap" / "fapTable.ts"
+PRINT_WIDTH = 120  # .prettierrc.json
 
 HEADER = """// The 68 MPEG-4 facial animation parameters (ISO/IEC 14496-2), from
 // training/speechface_training/reference/faps.tsv (regenerate with scripts/generate-fap-table.py).
@@ -26,13 +35,34 @@ export interface FapDefinition {
 }
 """
 
-rows = list(csv.DictReader(Path("training/speechface_training/reference/faps.tsv").open(), delimiter="\t"))
-lines = [HEADER, "export const FAP_TABLE: readonly FapDefinition[] = ["]
-for r in rows:
-    lines.append(
-        f"  {{ fap: {r['fap']}, name: '{r['name']}', fapu: '{r['fapu']}', direction: '{r['direction']}', "
-        f"positiveMotion: '{r['positive_motion']}', group: {r['group']}, fdp: '{r['fdp']}' }},"
-    )
-lines += ["];", "", "/** The number of FAPs; a FAP frame is indexed by FAP number (index 0 unused). */",
-          "export const FAP_COUNT = 68;", ""]
-Path("src/fap/fapTable.ts").write_text("\n".join(lines))
+
+def _entry(row: dict[str, str]) -> str:
+    """One FAP as an object literal: on one line when it fits the print width, else one property per line."""
+    fields = [
+        f"fap: {row['fap']}",
+        f"name: '{row['name']}'",
+        f"fapu: '{row['fapu']}'",
+        f"direction: '{row['direction']}'",
+        f"positiveMotion: '{row['positive_motion']}'",
+        f"group: {row['group']}",
+        f"fdp: '{row['fdp']}'",
+    ]
+    line = "  { " + ", ".join(fields) + " },"
+    if len(line) <= PRINT_WIDTH:
+        return line
+    return "\n".join(["  {", *(f"    {field}," for field in fields), "  },"])
+
+
+def fap_table_source(source: Path = SOURCE) -> str:
+    with source.open(encoding="utf-8", newline="") as handle:
+        rows = list(csv.DictReader(handle, delimiter="\t"))
+    lines = [HEADER, "export const FAP_TABLE: readonly FapDefinition[] = ["]
+    lines += [_entry(row) for row in rows]
+    lines += ["];", "", "/** The number of FAPs; a FAP frame is indexed by FAP number (index 0 unused). */"]
+    lines += [f"export const FAP_COUNT = {len(rows)};", ""]
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":
+    OUT.write_text(fap_table_source(), encoding="utf-8")
+    print(f"wrote {OUT.relative_to(ROOT)}")
