@@ -1,10 +1,11 @@
 // The FAP stream: samples at the model's rate in, smoothed FAP frames at the model's rate out, stamped with their
 // time. Streaming and batch are the same code: `analyze` is push(all) + flush, so a live stream and the CLI agree.
+import { SpeechFaceError } from '../errors.ts';
 import type { FapFrame, FapValues } from '../fap/fapFrame.ts';
 import { createFapValues } from '../fap/fapFrame.ts';
 import { StreamingContextWindows, windowFrameCount } from './contextWindows.ts';
 import type { FeatureNormalizer, StreamingFeatures } from './featureSource.ts';
-import { outputFrameCount } from './frameTiming.ts';
+import { outputFrameCount } from './windowTiming.ts';
 import type { LoadedModel } from './loadModel.ts';
 import { StreamingSmoother } from './smoothing.ts';
 
@@ -94,10 +95,19 @@ export class FapStream {
     const generation = this.generation;
     const run = this.pending.then(async (): Promise<ModelFrame[]> => {
       if (generation !== this.generation) return [];
+      const { decoder } = this.model;
       const outputs = await this.model.run(ready.windows, ready.count);
       if (generation !== this.generation) return [];
+      // Inputs are finite (checked samples, checked features): a NaN/∞ output is a broken model, never a face.
+      const bad = outputs.findIndex((value) => !Number.isFinite(value));
+      if (bad >= 0)
+        throw new SpeechFaceError(
+          'INFERENCE_FAILED',
+          `the model gave ${outputs[bad]} for output ${bad % decoder.outputDimension} of frame ` +
+            `${ready.firstOutputFrame + Math.floor(bad / decoder.outputDimension)}; its weights are not finite or ` +
+            'it overflows',
+        );
       const smoothed: FapValues[] = [];
-      const { decoder } = this.model;
       for (let k = 0; k < ready.count; k += 1) {
         const values = createFapValues();
         decoder.decode(outputs.subarray(k * decoder.outputDimension, (k + 1) * decoder.outputDimension), values);

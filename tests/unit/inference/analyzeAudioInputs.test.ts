@@ -143,6 +143,20 @@ describe('analyzeAudio refuses bad input with a typed error', () => {
     });
   }
 
+  it('refuses a model that answers NaN with INFERENCE_FAILED naming the frame, instead of showing it', async () => {
+    const broken: LoadedModel = {
+      ...model,
+      run: async (windows, batch) => {
+        const outputs = await model.run(windows, batch);
+        if (batch > 3) outputs[3 * model.decoder.outputDimension + 1] = NaN;
+        return outputs;
+      },
+    };
+    const error = await rejection(() => analyzeAudio(broken, good, 16000));
+    expect(isSpeechFaceError(error, 'INFERENCE_FAILED')).toBe(true);
+    expect((error as Error).message).toMatch(/the model gave NaN for output 1 of frame 3/);
+  });
+
   it('names the index in the whole signal of a bad sample in a later block', async () => {
     const blocks = [good, withValue(100, NaN)];
     const error = await rejection(async () => {
