@@ -82,7 +82,7 @@ export default defineConfig({
     minify: false,
     target: 'es2022',
     lib: {
-      entry: { index: 'src/index.ts', cli: 'src/cli/index.ts' },
+      entry: { index: 'src/index.ts', features: 'src/featuresEntry.ts', cli: 'src/cli/index.ts' },
       formats: ['es'],
     },
     rollupOptions: {

@@ -12,7 +12,9 @@ const dist = join(root, 'dist');
 await build({ configFile: join(root, 'vite.lib.config.ts'), logLevel: 'warn' });
 execFileSync('npx', ['tsc', '-p', 'tsconfig.build.json'], { cwd: root, stdio: 'inherit' });
 
-const missing = ['index.js', 'index.d.ts'].filter((file) => !existsSync(join(dist, file)));
+const missing = ['index.js', 'index.d.ts', 'features.js', 'featuresEntry.d.ts'].filter(
+  (file) => !existsSync(join(dist, file)),
+);
 const code = readFileSync(join(dist, 'index.js'), 'utf8');
 const assets = [...code.matchAll(/new URL\(\s*['"]\.\/([^'"?]+)(?:\?[^'"]*)?['"]\s*,\s*import\.meta\.url\s*\)/g)].map(
   (match) => match[1],

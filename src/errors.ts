@@ -20,6 +20,7 @@ export const SPEECHFACE_ERROR_FIXES = {
   // Options and lifecycle.
   INVALID_OPTIONS: 'correct the option named in this message (see docs/api-runtime.md)',
   INVALID_STATE: 'create a new SpeechFace, or wait for `create()` to finish before using it',
+  LISTENER_FAILED: "fix the exception in your event listener (it is this error's `cause`); the others still ran",
   // Audio features and resampling (codes shared with the Python reference).
   INVALID_FEATURE_CONFIG: 'use a sidecar exported by speechface_training, with the field this message names corrected',
   INVALID_SAMPLE_TYPE: 'pass a Float32Array of mono audio in [-1, 1] (16-bit PCM: divide each value by 32768)',

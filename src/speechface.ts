@@ -1,24 +1,23 @@
 // The public runtime: `SpeechFace.create(options)` loads a model, `connect(source)` feeds it speech, and the
 // caller's render loop calls `update(deltaTime)` for the FAP frame to show now. See docs/api-runtime.md.
 import captureWorkletUrl from './audio/captureWorklet.ts?worker&url';
-import { BufferPlayback } from './audio/bufferPlayback.ts';
-import type { FrameSink } from './audio/frameSink.ts';
-import { LiveCapture, liveAlgorithmicSeconds } from './audio/liveCapture.ts';
-import { openMicrophone } from './audio/microphone.ts';
-import { PushPlayback } from './audio/pushPlayback.ts';
-import type { SpeechSource } from './audio/sources.ts';
+import { DEFAULT_SPEECH_ACTIVITY, type SpeechActivityOptions, type SpeechEvent } from './audio/speechActivity.ts';
 import { SpeechFaceError, isSpeechFaceError } from './errors.ts';
-import { createFapValues, type FapFrame } from './fap/fapFrame.ts';
+import type { DrivenFapFrame } from './fap/fapFrame.ts';
+import { SpeechOutputFrame } from './fap/speechOutputFrame.ts';
 import type { ModelFrame } from './inference/fapStream.ts';
 import { FapTimeline } from './inference/fapTimeline.ts';
 import { loadModel, type LoadedModel, type ModelSource } from './inference/loadModel.ts';
-import { DEFAULT_SPEECH_ACTIVITY, type SpeechActivityOptions, type SpeechEvent } from './inference/speechActivity.ts';
-import { DEFAULT_LOAD_TIMEOUT_SECONDS } from './inference/withTimeout.ts';
+import { DEFAULT_LOAD_TIMEOUT_SECONDS, withTimeout } from './inference/withTimeout.ts';
+import type { Connection, SourceWiring } from './sources/connection.ts';
+import type { FrameSink } from './sources/frameSink.ts';
+import { liveAlgorithmicSeconds } from './sources/liveCapture.ts';
+import { openSource, type SpeechSource } from './sources/speechSource.ts';
 
-export const SPEECH_FACE_STATES = ['loading', 'idle', 'running', 'suspended', 'disposed'] as const;
+export const SPEECH_FACE_STATES = ['idle', 'running', 'suspended', 'disposed'] as const;
 /**
- * `loading` (inside `create`) → `idle` (no source) ⇄ `running` (a source connected) → `disposed`; `suspended` while
- * the AudioContext is suspended (autoplay policy) with a source connected.
+ * `idle` (no source; a SpeechFace starts here once `create` resolves) ⇄ `running` (a source connected) →
+ * `disposed`; `suspended` while the AudioContext is suspended (autoplay policy) with a source connected.
  */
 export type SpeechFaceState = (typeof SPEECH_FACE_STATES)[number];
 
@@ -42,7 +41,20 @@ export interface SpeechFaceOptions {
    * before `create()` fails with MODEL_LOAD_FAILED naming the URL; > 0, or Infinity. Default 30.
    */
   loadTimeoutSeconds?: number;
+  /**
+   * Seconds `connect()` waits for a suspended AudioContext to report 'running' (its 'statechange' event) after
+   * `context.resume()`, before it fails with AUDIO_CONTEXT_SUSPENDED; > 0, or Infinity. Default 3.
+   */
+  resumeTimeoutSeconds?: number;
+  /**
+   * Abandons `create()` while it loads: it rejects with INVALID_STATE and releases whatever it opened (the model's
+   * session, the AudioContext it made). There is no SpeechFace to `dispose()` until `create()` resolves.
+   */
+  signal?: AbortSignal;
 }
+
+/** Default of `resumeTimeoutSeconds`: a slow device takes hundreds of ms to start its audio output. */
+export const DEFAULT_RESUME_TIMEOUT_SECONDS = 3;
 
 /** Seconds; see docs/api-runtime.md. */
 export interface RuntimeLatency {
@@ -69,10 +81,6 @@ export interface SpeechFaceEvents {
 
 type Listener<K extends keyof SpeechFaceEvents> = (event: SpeechFaceEvents[K]) => void;
 
-type Connection =
-  | { mode: 'live'; capture: LiveCapture; release: () => void; displayDelaySeconds: number | undefined }
-  | { mode: 'playback'; release: () => void };
-
 /** Weight of a new processing-time measurement in its moving average. */
 const MOVING_AVERAGE_WEIGHT = 0.1;
 /** Per live chunk (~10 ms), how much of the gap to a lower frame delay the display delay gives back. */
@@ -81,13 +89,15 @@ const DELAY_DECAY_WEIGHT = 0.01;
 export class SpeechFace {
   readonly context: AudioContext;
   readonly model: LoadedModel;
-  private currentState: SpeechFaceState = 'loading';
+  private currentState: SpeechFaceState = 'idle';
   private connection: Connection | undefined;
   private readonly timeline: FapTimeline;
-  private readonly output: FapFrame = { time: 0, values: createFapValues() };
-  private readonly restSeconds: number;
+  private readonly output: SpeechOutputFrame;
   private readonly speechOptions: SpeechActivityOptions;
   private readonly workletUrl: string;
+  private readonly loadTimeoutSeconds: number;
+  private readonly resumeTimeoutSeconds: number;
+  private disposal: Promise<void> | undefined;
   private readonly ownsContext: boolean;
   private readonly listeners = new Map<keyof SpeechFaceEvents, Set<Listener<never>>>();
   private pendingSpeechEvents: SpeechEvent[] = [];
@@ -101,33 +111,42 @@ export class SpeechFace {
     this.model = model;
     this.context = context;
     this.ownsContext = ownsContext;
-    this.restSeconds = options.restSeconds;
+    this.output = new SpeechOutputFrame(model.sidecar.output.faps, options.restSeconds);
     this.speechOptions = options.speech;
     this.workletUrl = options.workletUrl;
+    this.loadTimeoutSeconds = options.loadTimeoutSeconds;
+    this.resumeTimeoutSeconds = options.resumeTimeoutSeconds;
     this.timeline = new FapTimeline(model.sidecar.output.faps, 1 / model.sidecar.output.frameRateHz);
     context.addEventListener('statechange', this.onContextStateChange);
   }
 
-  /** Loads the model and prepares audio. Throws INVALID_OPTIONS, MODEL_LOAD_FAILED or MODEL_INCOMPATIBLE. */
+  /**
+   * Loads the model and prepares audio; resolves in state 'idle'. Throws INVALID_OPTIONS, MODEL_LOAD_FAILED,
+   * MODEL_INCOMPATIBLE, or INVALID_STATE when `options.signal` aborts it (then nothing it opened stays open).
+   */
   static async create(options: SpeechFaceOptions = {}): Promise<SpeechFace> {
     const valid = validateOptions(options);
+    const signal = options.signal;
+    const checkAborted = (): void => {
+      if (signal?.aborted)
+        throw new SpeechFaceError('INVALID_STATE', 'SpeechFace.create() was aborted by its options.signal');
+    };
+    checkAborted();
     const model = await loadModel(valid.model, {
       ...(options.wasmPaths !== undefined ? { wasmPaths: options.wasmPaths } : {}),
       ...(options.numThreads !== undefined ? { numThreads: options.numThreads } : {}),
       timeoutSeconds: valid.loadTimeoutSeconds,
     });
-    let context = options.audioContext;
-    const ownsContext = !context;
-    if (!context) {
-      if (typeof AudioContext === 'undefined') {
-        await model.dispose();
+    try {
+      checkAborted();
+      if (!options.audioContext && typeof AudioContext === 'undefined')
         throw new SpeechFaceError('UNSUPPORTED_INPUT', 'this environment has no Web Audio API (AudioContext)');
-      }
-      context = new AudioContext({ latencyHint: 'interactive' });
+    } catch (error) {
+      await model.dispose();
+      throw error;
     }
-    const speechFace = new SpeechFace(model, context, ownsContext, valid);
-    speechFace.setState('idle');
-    return speechFace;
+    const context = options.audioContext ?? new AudioContext({ latencyHint: 'interactive' });
+    return new SpeechFace(model, context, !options.audioContext, valid);
   }
 
   get state(): SpeechFaceState {
@@ -161,7 +180,8 @@ export class SpeechFace {
     await this.disconnect();
     const generation = ++this.connectGeneration;
     await this.ensureRunning();
-    const connection = await this.open(source);
+    if (generation !== this.connectGeneration) return; // a later connect/disconnect/dispose won
+    const connection = await openSource(source, this.wiring(generation));
     if (generation !== this.connectGeneration || this.currentState === 'disposed') {
       connection.release(); // a later connect/disconnect/dispose won
       return;
@@ -170,7 +190,7 @@ export class SpeechFace {
     this.setState('running');
   }
 
-  /** Stops the current source; the face eases to rest. */
+  /** Stops the current source (one still opening is released when it opens); the face is back at rest. */
   async disconnect(): Promise<void> {
     this.connectGeneration += 1;
     const connection = this.connection;
@@ -179,26 +199,28 @@ export class SpeechFace {
     this.timeline.clear();
     this.pendingSpeechEvents = [];
     this.measuredFrameDelay = undefined;
+    this.lastEmittedFrameTime = -Infinity;
+    this.output.reset(); // the reused output frame: at rest and undriven now, so a viseme shows through
     if (this.currentState === 'running' || this.currentState === 'suspended') this.setState('idle');
   }
 
   /**
    * Advances by `deltaTime` seconds (your frame's duration) and returns the frame to show now: FAP values at the
-   * instant being heard, interpolated between model frames, or easing to rest where none covers it. The returned
-   * object and its `values` are reused by the next call.
+   * instant being heard, interpolated between model frames, or easing to rest where none covers it; `driven` marks
+   * the FAPs the speech drives (none once at rest). Pass it whole to `face.applyFaps(frame)`. The returned object
+   * and its arrays are reused by the next call.
    */
-  update(deltaTime: number): FapFrame {
+  update(deltaTime: number): DrivenFapFrame {
     if (!Number.isFinite(deltaTime) || deltaTime < 0)
       throw new SpeechFaceError('INVALID_OPTIONS', `update(deltaTime) takes seconds >= 0, got ${deltaTime}`);
     const time = this.displayTime();
-    this.output.time = time;
-    const values = this.output.values;
-    if (this.currentState === 'disposed' || !this.timeline.sample(time, values)) {
-      const keep = Math.exp(-deltaTime / this.restSeconds);
-      for (const fap of this.model.sidecar.output.faps) values[fap] = values[fap]! * keep;
-    }
+    const frame = this.output.frame;
+    frame.time = time;
+    if (this.currentState === 'disposed' || !this.timeline.sample(time, frame.values))
+      this.output.easeToRest(deltaTime);
+    else this.output.markModelDriven();
     this.emitDue(time);
-    return this.output;
+    return frame;
   }
 
   /** Context-clock seconds of the instant the face shows now. */
@@ -224,101 +246,79 @@ export class SpeechFace {
     this.listeners.get(event)?.delete(listener as Listener<never>);
   }
 
-  /** Releases the source, the audio nodes, the model's session and (if it created it) the AudioContext. */
-  async dispose(): Promise<void> {
-    if (this.currentState === 'disposed') return;
-    this.currentState = 'loading'; // quietly: the next state reported is 'disposed', not 'idle'
-    await this.disconnect();
+  /**
+   * Releases the source (and one still opening), the audio nodes, the model's session and (if it created it) the
+   * AudioContext. The state goes straight to 'disposed' (one 'statechange'); calling it again returns the same
+   * promise.
+   */
+  dispose(): Promise<void> {
+    this.disposal ??= this.release();
+    return this.disposal;
+  }
+
+  private async release(): Promise<void> {
     this.context.removeEventListener('statechange', this.onContextStateChange);
     this.setState('disposed');
+    await this.disconnect();
     await this.model.dispose();
     if (this.ownsContext) await this.context.close().catch(() => undefined);
     this.listeners.clear();
   }
 
+  /**
+   * Resolves once the context runs: `resume()`, then its 'statechange' to 'running', waited for up to
+   * `resumeTimeoutSeconds` (the browser holds a context suspended until a user gesture; a slow device takes time).
+   */
   private async ensureRunning(): Promise<void> {
-    if (this.context.state === 'running') return;
-    await Promise.race([
-      this.context.resume().catch(() => undefined),
-      new Promise((resolve) => setTimeout(resolve, 300)),
-    ]);
-    if ((this.context.state as AudioContextState) !== 'running')
-      throw new SpeechFaceError(
-        'AUDIO_CONTEXT_SUSPENDED',
-        `the AudioContext is "${this.context.state}" (the browser's autoplay policy holds audio until the user interacts)`,
+    const context = this.context;
+    if (context.state === 'running') return;
+    if (context.state === 'closed')
+      throw new SpeechFaceError('INVALID_STATE', 'the AudioContext is closed: pass a live one in options.audioContext');
+    let stopWaiting = (): void => undefined;
+    const running = new Promise<void>((resolve) => {
+      const check = (): void => {
+        if (context.state === 'running') resolve();
+      };
+      context.addEventListener('statechange', check);
+      stopWaiting = () => context.removeEventListener('statechange', check);
+      context.resume().then(check, () => undefined);
+    });
+    try {
+      await withTimeout(
+        running,
+        this.resumeTimeoutSeconds,
+        () =>
+          new SpeechFaceError(
+            'AUDIO_CONTEXT_SUSPENDED',
+            `the AudioContext stayed "${context.state}" for ${this.resumeTimeoutSeconds} s after resume() ` +
+              "(the browser's autoplay policy holds audio until the user interacts)",
+          ),
       );
+    } finally {
+      stopWaiting();
+    }
   }
 
-  private async open(source: SpeechSource): Promise<Connection> {
-    const context = this.context;
+  /** What the source opened by connect number `generation` needs; its frames are dropped once another won. */
+  private wiring(generation: number): SourceWiring {
+    const current = (): boolean => generation === this.connectGeneration && this.currentState !== 'disposed';
     const sink = this.sink;
-    const workletUrl = this.workletUrl;
-    switch (source.kind) {
-      case 'microphone': {
-        const stream = await openMicrophone(source.options);
-        try {
-          const input = context.createMediaStreamSource(stream);
-          const capture = await LiveCapture.start(context, input, this.model, workletUrl, sink, this.speechOptions);
-          return {
-            mode: 'live',
-            capture,
-            displayDelaySeconds: undefined,
-            release: () => {
-              capture.stop();
-              for (const track of stream.getTracks()) track.stop();
-            },
-          };
-        } catch (error) {
-          for (const track of stream.getTracks()) track.stop();
-          throw error;
-        }
-      }
-      case 'media-stream': {
-        const input = context.createMediaStreamSource(source.stream);
-        const capture = await LiveCapture.start(context, input, this.model, workletUrl, sink, this.speechOptions);
-        return { mode: 'live', capture, displayDelaySeconds: undefined, release: () => capture.stop() };
-      }
-      case 'media-element': {
-        const input = mediaElementNode(context, source.element);
-        const capture = await LiveCapture.start(context, input, this.model, workletUrl, sink, this.speechOptions);
-        // Delay what is heard by the live path's latency (plus a processing budget) so the face keeps up with it.
-        const delaySeconds = source.syncDelay ? this.liveAlgorithmicSeconds() + 0.05 : undefined;
-        const delay = context.createDelay(Math.max(1, (delaySeconds ?? 0) + 0.1));
-        delay.delayTime.value = delaySeconds ?? 0;
-        input.connect(delay).connect(context.destination);
-        return {
-          mode: 'live',
-          capture,
-          displayDelaySeconds: delaySeconds,
-          release: () => {
-            capture.stop();
-            input.disconnect(delay);
-            delay.disconnect();
-            input.connect(context.destination); // the element stays audible after disconnect
-          },
-        };
-      }
-      case 'buffer': {
-        const playback = await BufferPlayback.start(context, source, this.model, sink, this.speechOptions);
-        return { mode: 'playback', release: () => playback.stop() };
-      }
-      case 'push': {
-        const playback = new PushPlayback(context, this.model, sink, this.speechOptions);
-        source.bind(playback);
-        return {
-          mode: 'playback',
-          release: () => {
-            playback.interrupt();
-            source.bind(undefined);
-          },
-        };
-      }
-      default:
-        throw new SpeechFaceError(
-          'UNSUPPORTED_INPUT',
-          `unknown source ${JSON.stringify((source as { kind?: unknown }).kind)}`,
-        );
-    }
+    return {
+      context: this.context,
+      model: this.model,
+      workletUrl: this.workletUrl,
+      loadTimeoutSeconds: this.loadTimeoutSeconds,
+      speech: this.speechOptions,
+      liveAlgorithmicSeconds: () => this.liveAlgorithmicSeconds(),
+      sink: {
+        addFrames: (frames) => current() && sink.addFrames(frames),
+        addSpeechEvents: (events) => current() && sink.addSpeechEvents(events),
+        truncateFrom: (time) => current() && sink.truncateFrom(time),
+        reportTiming: (processing, delay) => current() && sink.reportTiming(processing, delay),
+        reportError: (error) => current() && sink.reportError(error),
+        sourceEnded: () => current() && sink.sourceEnded(),
+      },
+    };
   }
 
   private readonly sink: FrameSink = {
@@ -369,8 +369,25 @@ export class SpeechFace {
     this.lastEmittedFrameTime = Math.max(this.lastEmittedFrameTime, time);
   }
 
+  /**
+   * Calls each listener of `event`. One that throws does not stop the others or the caller (`update`, `connect`):
+   * its exception becomes a LISTENER_FAILED 'error' event, or goes to console.error when it came from an 'error'
+   * listener or nobody listens for errors.
+   */
   private emit<K extends keyof SpeechFaceEvents>(event: K, payload: SpeechFaceEvents[K]): void {
-    for (const listener of this.listeners.get(event) ?? []) (listener as Listener<K>)(payload);
+    const listeners = this.listeners.get(event);
+    if (!listeners?.size) return;
+    for (const listener of [...listeners]) {
+      try {
+        (listener as Listener<K>)(payload);
+      } catch (error) {
+        const failure = new SpeechFaceError('LISTENER_FAILED', `a '${event}' listener threw ${String(error)}`, {
+          cause: error,
+        });
+        if (event === 'error' || !this.listeners.get('error')?.size) console.error(failure);
+        else this.emit('error', failure);
+      }
+    }
   }
 
   private setState(state: SpeechFaceState): void {
@@ -380,7 +397,7 @@ export class SpeechFace {
   }
 
   private readonly onContextStateChange = (): void => {
-    if (this.currentState === 'disposed' || this.currentState === 'loading') return;
+    if (this.currentState === 'disposed') return;
     if (this.context.state !== 'running' && this.connection) this.setState('suspended');
     else if (this.context.state === 'running') this.setState(this.connection ? 'running' : 'idle');
   };
@@ -405,22 +422,6 @@ export function outputClock(context: AudioContext): number {
   return context.currentTime - (context.outputLatency ?? context.baseLatency ?? 0);
 }
 
-const elementNodes = new WeakMap<HTMLMediaElement, { context: AudioContext; node: MediaElementAudioSourceNode }>();
-
-/** A media element can feed one MediaElementAudioSourceNode ever: reuse it across connects. */
-function mediaElementNode(context: AudioContext, element: HTMLMediaElement): MediaElementAudioSourceNode {
-  const known = elementNodes.get(element);
-  if (known && known.context === context) {
-    known.node.disconnect();
-    return known.node;
-  }
-  if (known)
-    throw new SpeechFaceError('UNSUPPORTED_INPUT', 'this media element is already bound to another AudioContext');
-  const node = context.createMediaElementSource(element);
-  elementNodes.set(element, { context, node });
-  return node;
-}
-
 interface ValidOptions {
   model: ModelSource;
   workletUrl: string;
@@ -428,6 +429,7 @@ interface ValidOptions {
   speech: SpeechActivityOptions;
   /** Seconds per loading step (loadModel's timeoutSeconds). */
   loadTimeoutSeconds: number;
+  resumeTimeoutSeconds: number;
 }
 
 function validateOptions(options: SpeechFaceOptions): ValidOptions {
@@ -444,6 +446,8 @@ function validateOptions(options: SpeechFaceOptions): ValidOptions {
     'speech',
     'restSeconds',
     'loadTimeoutSeconds',
+    'resumeTimeoutSeconds',
+    'signal',
   ]);
   for (const key of Object.keys(options)) if (!known.has(key)) fail(`unknown option "${key}"`);
   let model = options.model;
@@ -475,6 +479,11 @@ function validateOptions(options: SpeechFaceOptions): ValidOptions {
   const loadTimeoutSeconds = options.loadTimeoutSeconds ?? DEFAULT_LOAD_TIMEOUT_SECONDS;
   if (typeof loadTimeoutSeconds !== 'number' || !(loadTimeoutSeconds > 0))
     fail(`options.loadTimeoutSeconds must be seconds > 0 (or Infinity), got ${String(loadTimeoutSeconds)}`);
+  const resumeTimeoutSeconds = options.resumeTimeoutSeconds ?? DEFAULT_RESUME_TIMEOUT_SECONDS;
+  if (typeof resumeTimeoutSeconds !== 'number' || !(resumeTimeoutSeconds > 0))
+    fail(`options.resumeTimeoutSeconds must be seconds > 0 (or Infinity), got ${String(resumeTimeoutSeconds)}`);
+  if (options.signal !== undefined && typeof options.signal?.aborted !== 'boolean')
+    fail('options.signal must be an AbortSignal');
   const workletUrl = String(options.workletUrl ?? captureWorkletUrl);
-  return { model: model as ModelSource, workletUrl, restSeconds, speech, loadTimeoutSeconds };
+  return { model: model as ModelSource, workletUrl, restSeconds, speech, loadTimeoutSeconds, resumeTimeoutSeconds };
 }

@@ -1,6 +1,6 @@
 // Context windows: the model input for output frame n is the normalised feature frames c_n − past … c_n + future,
 // indices clamped to the frames that exist (edge frames repeat). Batch and streaming give identical windows.
-import { centreFeatureFrame, readyOutputFrameCount, type WindowTiming } from './frameTiming.ts';
+import { centreFeatureFrame, readyOutputFrameCount, type WindowTiming } from './windowTiming.ts';
 
 export function windowFrameCount(timing: WindowTiming): number {
   return timing.pastFrames + 1 + timing.futureFrames;

@@ -2,8 +2,8 @@
 // `modelFile` next to it, or an ArrayBuffer), checked against each other before any audio is analysed.
 import { SpeechFaceError } from '../errors.ts';
 import { createDecoder, type Decoder } from './decode.ts';
-import { featureTimingFromConfig } from './featureTiming.ts';
-import { type WindowTiming } from './frameTiming.ts';
+import { readFeatureTiming } from './readFeatureTiming.ts';
+import { type WindowTiming } from './windowTiming.ts';
 import { configureOnnxRuntime, ort, type OnnxRuntimeOptions } from './onnxRuntime.ts';
 import {
   describeOrtRuntimeLocation,
@@ -75,7 +75,7 @@ export async function loadModel(source: ModelSource, options: LoadModelOptions =
   const fetchFunction = options.fetch ?? globalThis.fetch;
   const { sidecarJson, onnxBytes, label } = await readModelSource(source, fetchFunction, timeoutSeconds);
   const sidecar = parseSidecar(sidecarJson, label);
-  const timing = { ...featureTimingFromConfig(sidecar.features, label), ...windowContext(sidecar) };
+  const timing = { ...readFeatureTiming(sidecar.features, label), ...windowContext(sidecar) };
   const smoothing = parseSmoothing(sidecar.smoothing);
   const decoder = createDecoder(sidecar.decode, sidecar.output.faps, sidecar.patterns);
   if (!options.skipFeatureCheck) modelFeatureConfig(sidecar, label);

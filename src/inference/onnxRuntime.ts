@@ -1,6 +1,6 @@
-// onnxruntime-web configuration: wasm only, single-threaded unless the page is cross-origin isolated (threads
-// need SharedArrayBuffer), wasm files from where the caller says or, by default, next to onnxruntime-web's own
-// module as the page's bundler serves it (the page's origin, never a CDN).
+// onnxruntime-web configuration: wasm only; wasm files from where the caller says or, by default, next to
+// onnxruntime-web's own module as the page's bundler serves it (the page's origin, never a CDN). Its `env` is
+// page-wide: only what the caller asks for is set.
 import * as ort from 'onnxruntime-web/wasm';
 
 export interface OnnxRuntimeOptions {
@@ -10,11 +10,14 @@ export interface OnnxRuntimeOptions {
    * to its module (your bundler copies them to your origin).
    */
   wasmPaths?: string | { wasm?: string; mjs?: string };
-  /** Worker threads for inference; default 1, or up to 4 where `crossOriginIsolated` allows threads. */
+  /**
+   * Worker threads for inference. Default: `env.wasm.numThreads` as the host app set it, else 1, or up to 4 where
+   * `crossOriginIsolated` allows threads.
+   */
   numThreads?: number;
 }
 
-/** The thread count used when none is given: threads only where SharedArrayBuffer is available. */
+/** The thread count used when none is chosen: threads only where SharedArrayBuffer is available. */
 export function defaultThreadCount(): number {
   const isolated = (globalThis as { crossOriginIsolated?: boolean }).crossOriginIsolated === true;
   if (!isolated) return 1;
@@ -22,11 +25,11 @@ export function defaultThreadCount(): number {
   return Math.max(1, Math.min(4, cores));
 }
 
-let configured = false;
-
 /**
- * Applies the options to onnxruntime-web's global `env` (it has one per page); call before the first session.
- * Later calls with other options take effect for sessions created after them.
+ * Applies the options the caller gave to onnxruntime-web's page-wide `env` (one per page, shared with the host
+ * app): `wasmPaths` only when given; `numThreads` when given, or `defaultThreadCount()` while it is still at
+ * onnxruntime-web's "auto" default (0); nothing else (log level, proxy, SIMD) is touched, so a host app's own
+ * settings stand. Later calls take effect for sessions created after them.
  */
 export function configureOnnxRuntime(options: OnnxRuntimeOptions = {}): typeof ort {
   if (options.wasmPaths !== undefined) {
@@ -38,10 +41,10 @@ export function configureOnnxRuntime(options: OnnxRuntimeOptions = {}): typeof o
             ...(options.wasmPaths.mjs ? { mjs: options.wasmPaths.mjs } : {}),
           };
   }
-  if (options.numThreads !== undefined || !configured)
-    ort.env.wasm.numThreads = options.numThreads ?? defaultThreadCount();
-  ort.env.logLevel = 'error';
-  configured = true;
+  if (options.numThreads !== undefined) ort.env.wasm.numThreads = options.numThreads;
+  // onnxruntime-web's "auto" (0, its default) tries worker threads where it cannot have them (Node, a page without
+  // SharedArrayBuffer): pick the count here, but only while nobody (the caller, the host app) has chosen one.
+  else if (!ort.env.wasm.numThreads) ort.env.wasm.numThreads = defaultThreadCount();
   return ort;
 }
 

@@ -2,9 +2,9 @@
 // (`FeatureConfig.to_dict()`) names them sampleRateHz, windowLengthSamples, hopLengthSamples; the shorter
 // windowSamples / hopSamples of docs/contract.md are accepted too.
 import { SpeechFaceError } from '../errors.ts';
-import type { FeatureTiming } from './frameTiming.ts';
+import type { FeatureTiming } from './windowTiming.ts';
 
-export function featureTimingFromConfig(features: Record<string, unknown>, label = 'the sidecar'): FeatureTiming {
+export function readFeatureTiming(features: Record<string, unknown>, label = 'the sidecar'): FeatureTiming {
   const integer = (...fields: string[]): number => {
     const field = fields.find((name) => features[name] !== undefined) ?? fields[0]!;
     const value = features[field];

@@ -1,7 +1,7 @@
 // Where sources deliver what they compute: model frames and speech transitions on the AudioContext clock,
 // and measurements for `SpeechFace.latency`. Implemented by SpeechFace.
 import type { ModelFrame } from '../inference/fapStream.ts';
-import type { SpeechEvent } from '../inference/speechActivity.ts';
+import type { SpeechEvent } from '../audio/speechActivity.ts';
 
 export interface FrameSink {
   addFrames(frames: readonly ModelFrame[]): void;

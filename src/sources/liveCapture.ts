@@ -1,19 +1,19 @@
 // A live input (microphone, MediaStream, media element) through the capture AudioWorklet into the FAP stream.
 // The audio thread captures, resamples and frames; the main thread extracts features and runs the model on
 // chunks of about 10 ms, and measures how late each frame is.
-import { SpeechFaceError } from '../errors.ts';
-import { createFapStream } from '../inference/analyzeAudio.ts';
-import type { LoadedModel } from '../inference/loadModel.ts';
-import { SpeechActivityDetector, type SpeechActivityOptions } from '../inference/speechActivity.ts';
-import { DEFAULT_LOAD_TIMEOUT_SECONDS, withTimeout } from '../inference/withTimeout.ts';
 import {
   CAPTURE_PROCESSOR_NAME,
   type CaptureCommand,
   type CaptureMessage,
   type CaptureProcessorOptions,
-} from './captureProtocol.ts';
-import type { FrameSink } from './frameSink.ts';
-import { StreamingResampler } from './resample/StreamingResampler.ts';
+} from '../audio/captureProtocol.ts';
+import { StreamingResampler } from '../audio/resample/StreamingResampler.ts';
+import { SpeechActivityDetector } from '../audio/speechActivity.ts';
+import { SpeechFaceError } from '../errors.ts';
+import { createFapStream } from '../inference/analyzeAudio.ts';
+import type { LoadedModel } from '../inference/loadModel.ts';
+import { DEFAULT_LOAD_TIMEOUT_SECONDS, withTimeout } from '../inference/withTimeout.ts';
+import type { SourceWiring } from './connection.ts';
 
 const loadedWorklets = new WeakMap<BaseAudioContext, Map<string, Promise<void>>>();
 
@@ -66,15 +66,10 @@ export class LiveCapture {
     private readonly input: AudioNode,
   ) {}
 
-  static async start(
-    context: AudioContext,
-    input: AudioNode,
-    model: LoadedModel,
-    workletUrl: string,
-    sink: FrameSink,
-    speech: SpeechActivityOptions,
-  ): Promise<LiveCapture> {
-    await loadCaptureWorklet(context, workletUrl);
+  /** Captures `input` (a node of `wiring.context`) through the worklet into the model's FAP stream. */
+  static async start(input: AudioNode, wiring: SourceWiring): Promise<LiveCapture> {
+    const { context, model, sink, speech } = wiring;
+    await loadCaptureWorklet(context, wiring.workletUrl, wiring.loadTimeoutSeconds);
     const processorOptions: CaptureProcessorOptions = {
       targetRateHz: model.timing.sampleRateHz,
       chunkSamples: captureChunkSamples(model),

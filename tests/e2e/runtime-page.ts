@@ -4,9 +4,10 @@
 import * as audio from '../../src/audio/index.ts';
 import * as errors from '../../src/errors.ts';
 import * as inference from '../../src/inference/index.ts';
+import * as sources from '../../src/sources/index.ts';
 import * as runtime from '../../src/speechface.ts';
 
-const speechface = { ...audio, ...errors, ...inference, ...runtime };
+const speechface = { ...audio, ...errors, ...inference, ...sources, ...runtime };
 
 declare global {
   interface Window {

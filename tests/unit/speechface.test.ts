@@ -1,7 +1,7 @@
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import { SpeechFace } from '../../src/speechface.ts';
-import { bufferSource, mediaStreamSource, pushSource } from '../../src/audio/sources.ts';
+import { bufferSource, mediaStreamSource, pushSource } from '../../src/index.ts';
 import { isSpeechFaceError } from '../../src/errors.ts';
 import { startStubServer } from './inference/helpers/stubServer.ts';
 

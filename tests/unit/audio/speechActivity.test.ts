@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { SpeechActivityDetector } from '../../../src/inference/speechActivity.ts';
+import { SpeechActivityDetector } from '../../../src/audio/speechActivity.ts';
 
 /** 16 kHz: `silence` s of −80 dBFS noise-free zeros, `tone` s of a −12 dBFS tone, then silence again. */
 function burst(silence: number, tone: number): Float32Array {

@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { assembleContextWindows, StreamingContextWindows } from '../../../src/inference/contextWindows.ts';
-import { featureFrameCount, outputFrameCount } from '../../../src/inference/frameTiming.ts';
+import { featureFrameCount, outputFrameCount } from '../../../src/inference/windowTiming.ts';
 
 const timing = {
   sampleRateHz: 8040,

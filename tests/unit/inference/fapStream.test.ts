@@ -1,7 +1,7 @@
 import { describe, expect, it, vi } from 'vitest';
 import { analyzeAudio, createFapStream } from '../../../src/inference/analyzeAudio.ts';
 import { loadModel } from '../../../src/inference/loadModel.ts';
-import { outputFrameCount } from '../../../src/inference/frameTiming.ts';
+import { outputFrameCount } from '../../../src/inference/windowTiming.ts';
 import { frameStatistics, identityNormalizer } from './helpers/testFeatures.ts';
 import { tinyModel } from './helpers/tinyModels.ts';
 

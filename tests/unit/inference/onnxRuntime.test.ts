@@ -1,39 +1,44 @@
-import { afterEach, describe, expect, it } from 'vitest';
-import { configureOnnxRuntime, defaultThreadCount, ort } from '../../../src/inference/onnxRuntime.ts';
+import { describe, expect, it } from 'vitest';
+import { configureOnnxRuntime, ort } from '../../../src/inference/onnxRuntime.ts';
 
-const scope = globalThis as { crossOriginIsolated?: boolean };
-
-describe('onnxruntime-web configuration', () => {
-  afterEach(() => {
-    delete scope.crossOriginIsolated;
-  });
-
-  it('uses one thread where the page is not cross-origin isolated (no SharedArrayBuffer)', () => {
-    scope.crossOriginIsolated = false;
-    expect(defaultThreadCount()).toBe(1);
-  });
-
-  it('uses threads, one per core up to 4, where the page is cross-origin isolated', () => {
-    scope.crossOriginIsolated = true;
-    const withCores = (cores: number): number => {
-      Object.defineProperty(globalThis, 'navigator', { value: { hardwareConcurrency: cores }, configurable: true });
-      return defaultThreadCount();
-    };
-    const original = Object.getOwnPropertyDescriptor(globalThis, 'navigator');
+describe("onnxruntime-web's page-wide env", () => {
+  it('passes wasm paths and a thread count through to onnxruntime-web when given', () => {
+    const before = { wasmPaths: ort.env.wasm.wasmPaths, numThreads: ort.env.wasm.numThreads };
     try {
-      expect(withCores(2)).toBe(2);
-      expect(withCores(16)).toBe(4);
+      configureOnnxRuntime({ wasmPaths: '/assets/ort/', numThreads: 1 });
+      expect(ort.env.wasm.wasmPaths).toBe('/assets/ort/');
+      expect(ort.env.wasm.numThreads).toBe(1);
     } finally {
-      if (original) Object.defineProperty(globalThis, 'navigator', original);
-      else delete (globalThis as { navigator?: unknown }).navigator;
+      ort.env.wasm.wasmPaths = before.wasmPaths;
+      ort.env.wasm.numThreads = before.numThreads;
     }
   });
 
-  it('passes wasm paths through to onnxruntime-web', () => {
-    const before = ort.env.wasm.wasmPaths;
-    configureOnnxRuntime({ wasmPaths: '/assets/ort/', numThreads: 1 });
-    expect(ort.env.wasm.wasmPaths).toBe('/assets/ort/');
-    expect(ort.env.wasm.numThreads).toBe(1);
-    ort.env.wasm.wasmPaths = before;
+  it("picks one thread while onnxruntime-web's numThreads is still at its auto default (0), outside isolation", () => {
+    const before = ort.env.wasm.numThreads;
+    try {
+      ort.env.wasm.numThreads = 0;
+      configureOnnxRuntime({});
+      expect(ort.env.wasm.numThreads).toBe(1);
+    } finally {
+      ort.env.wasm.numThreads = before;
+    }
+  });
+
+  it("leaves a host app's own settings alone when no option asks to change them", () => {
+    const before = { wasmPaths: ort.env.wasm.wasmPaths, numThreads: ort.env.wasm.numThreads, log: ort.env.logLevel };
+    try {
+      ort.env.wasm.wasmPaths = '/host/ort/';
+      ort.env.wasm.numThreads = 3;
+      ort.env.logLevel = 'verbose';
+      configureOnnxRuntime({});
+      expect(ort.env.wasm.wasmPaths).toBe('/host/ort/');
+      expect(ort.env.wasm.numThreads).toBe(3);
+      expect(ort.env.logLevel).toBe('verbose');
+    } finally {
+      ort.env.wasm.wasmPaths = before.wasmPaths;
+      ort.env.wasm.numThreads = before.numThreads;
+      ort.env.logLevel = before.log;
+    }
   });
 });

@@ -6,7 +6,7 @@ import {
   readyOutputFrameCount,
   roundHalfEven,
   windowLookaheadSeconds,
-} from '../../../src/inference/frameTiming.ts';
+} from '../../../src/inference/windowTiming.ts';
 
 // The paper preset: 8040 Hz, window 156, hop 90, 15 fps, 3 past + 2 future frames.
 const paper = {

@@ -1,0 +1,31 @@
+// What opening a source needs from its SpeechFace, and what it gives back: the one interface every source kind's
+// module implements (`open…Source(source, wiring)`), so SpeechFace wires no source itself.
+import type { SpeechActivityOptions } from '../audio/speechActivity.ts';
+import type { LoadedModel } from '../inference/loadModel.ts';
+import type { FrameSink } from './frameSink.ts';
+import type { LiveCapture } from './liveCapture.ts';
+
+export interface SourceWiring {
+  readonly context: AudioContext;
+  readonly model: LoadedModel;
+  /** URL of the capture AudioWorklet module (live sources). */
+  readonly workletUrl: string;
+  /** Seconds the capture worklet module may take to load. */
+  readonly loadTimeoutSeconds: number;
+  /** Where frames, speech events, timings and errors go. */
+  readonly sink: FrameSink;
+  readonly speech: SpeechActivityOptions;
+  /** The live path's algorithmic latency at this context's rate, seconds. */
+  liveAlgorithmicSeconds(): number;
+}
+
+/** An opened source. `release()` stops it and frees what it opened (nodes, tracks); it may be called once. */
+export type Connection =
+  | {
+      readonly mode: 'live';
+      readonly capture: LiveCapture;
+      readonly release: () => void;
+      /** Seconds the sound is delayed by so the face keeps up (media elements), or undefined (measured lag). */
+      readonly displayDelaySeconds: number | undefined;
+    }
+  | { readonly mode: 'playback'; readonly release: () => void };

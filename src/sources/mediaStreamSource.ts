@@ -1,0 +1,26 @@
+// A MediaStream with an audio track (WebRTC, a screen capture, another page's audio): captured live.
+import { SpeechFaceError } from '../errors.ts';
+import type { Connection, SourceWiring } from './connection.ts';
+import { LiveCapture } from './liveCapture.ts';
+
+export interface MediaStreamSource {
+  readonly kind: 'media-stream';
+  readonly stream: MediaStream;
+}
+
+/** Throws UNSUPPORTED_INPUT unless `stream` is a MediaStream with an audio track. */
+export function mediaStreamSource(stream: MediaStream): MediaStreamSource {
+  if (typeof stream?.getAudioTracks !== 'function')
+    throw new SpeechFaceError('UNSUPPORTED_INPUT', 'mediaStreamSource needs a MediaStream');
+  if (stream.getAudioTracks().length === 0)
+    throw new SpeechFaceError(
+      'UNSUPPORTED_INPUT',
+      'the MediaStream has no audio track (add one, or pass another stream)',
+    );
+  return { kind: 'media-stream', stream };
+}
+
+export async function openMediaStreamSource(source: MediaStreamSource, wiring: SourceWiring): Promise<Connection> {
+  const capture = await LiveCapture.start(wiring.context.createMediaStreamSource(source.stream), wiring);
+  return { mode: 'live', capture, displayDelaySeconds: undefined, release: () => capture.stop() };
+}

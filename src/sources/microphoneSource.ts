@@ -1,0 +1,36 @@
+// The microphone: getUserMedia (audio/microphone.ts turns its failures into typed errors), then the live capture.
+import { openMicrophone, type MicrophoneOptions } from '../audio/microphone.ts';
+import type { Connection, SourceWiring } from './connection.ts';
+import { LiveCapture } from './liveCapture.ts';
+
+export interface MicrophoneSource {
+  readonly kind: 'microphone';
+  readonly options: MicrophoneOptions;
+}
+
+/** The user's microphone (asked for at `connect`); live, not played back. */
+export function microphoneSource(options: MicrophoneOptions = {}): MicrophoneSource {
+  return { kind: 'microphone', options };
+}
+
+export async function openMicrophoneSource(source: MicrophoneSource, wiring: SourceWiring): Promise<Connection> {
+  const stream = await openMicrophone(source.options);
+  const stopTracks = (): void => {
+    for (const track of stream.getTracks()) track.stop();
+  };
+  try {
+    const capture = await LiveCapture.start(wiring.context.createMediaStreamSource(stream), wiring);
+    return {
+      mode: 'live',
+      capture,
+      displayDelaySeconds: undefined,
+      release: () => {
+        capture.stop();
+        stopTracks();
+      },
+    };
+  } catch (error) {
+    stopTracks();
+    throw error;
+  }
+}
