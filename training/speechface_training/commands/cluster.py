@@ -8,7 +8,6 @@ clip's video frame rate), table1.md / table1.json / table1.png (the sweep) and g
 from __future__ import annotations
 
 import argparse
-import json
 import time
 from pathlib import Path
 
@@ -35,6 +34,7 @@ def _add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _run(args: argparse.Namespace) -> int:
+    from speechface_training.atomic import write_json_atomic
     from speechface_training.cluster import (
         ClusterError,
         SweepConfig,
@@ -123,7 +123,7 @@ def _run(args: argparse.Namespace) -> int:
     }
 
     args.out.mkdir(parents=True, exist_ok=True)
-    (args.out / "patterns.json").write_text(json.dumps(book, indent=1) + "\n", encoding="utf-8")
+    write_json_atomic(args.out / "patterns.json", book)  # train reads it: never half a pattern book
     labels = {
         "format": "speechface-pattern-labels",
         "formatVersion": 1,
@@ -137,7 +137,7 @@ def _run(args: argparse.Namespace) -> int:
             for clip in clips
         },
     }
-    (args.out / "labels.json").write_text(json.dumps(labels) + "\n", encoding="utf-8")
+    write_json_atomic(args.out / "labels.json", labels, indent=None)
     write_sweep_report(args.out, runs=runs, rows=rows, chosen=chosen, config=config, data=data)
     draw_gallery(
         args.out / "gallery.png",
