@@ -82,7 +82,12 @@ class CaptureProcessor extends AudioWorkletProcessor {
       for (let i = 0; i < length; i += 1) mono[i]! += channel[i]!;
     }
     const scale = 1 / channels.length;
-    for (let i = 0; i < length; i += 1) mono[i] = Math.max(-1, Math.min(1, mono[i]! * scale));
+    for (let i = 0; i < length; i += 1) {
+      // Clipped to full scale; NaN (a broken node upstream) becomes silence: a live stream cannot be refused
+      // sample by sample, and one NaN would spread through the resampler into every feature after it.
+      const value = mono[i]! * scale;
+      mono[i] = value >= -1 ? (value <= 1 ? value : 1) : value < -1 ? -1 : 0;
+    }
     this.append(this.resampler.process(mono, this.resampled));
     return true;
   }

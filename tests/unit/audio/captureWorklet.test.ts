@@ -103,4 +103,19 @@ describe('the capture worklet', () => {
     posted.forEach((value, i) => (worst = Math.max(worst, Math.abs(value - offline[i]!))));
     expect(worst).toBeLessThan(1e-6);
   });
+
+  it('turns NaN into silence and clips ±Infinity and overshoot to full scale, so every posted sample is finite', () => {
+    const broken = signal.slice();
+    broken.fill(NaN, 1000, 1300);
+    broken[5000] = Infinity;
+    broken[5001] = -Infinity;
+    broken.fill(3, 9000, 9100);
+    const sanitized = broken.map((value) => (Number.isNaN(value) ? 0 : Math.max(-1, Math.min(1, value))));
+    const posted = capture(broken, { recycle: true }).flatMap((m) => Array.from(m.samples));
+    expect(posted.every(Number.isFinite)).toBe(true);
+    const offline = resample(sanitized, 48000, 16000);
+    let worst = 0;
+    posted.forEach((value, i) => (worst = Math.max(worst, Math.abs(value - offline[i]!))));
+    expect(worst).toBeLessThan(1e-6);
+  });
 });
