@@ -16,14 +16,24 @@ describe('the demo playing a file', () => {
     await waitForDemoReady(page);
     const started = await pageSeconds(page);
     await page.setInputFiles('#file-input', file.path);
-    await page.waitForFunction(() => window.__speechfaceDemo?.source === 'file', undefined, { timeout: 10_000 });
-    await page.waitForTimeout((file.totalSeconds + 1.5) * 1000);
+    // Conditions, not sleeps (generous timeouts for a loaded machine): the file plays, then ends ('sourceend' sets
+    // the source back to 'none'), then the face renders on for half a second more.
+    await page.waitForFunction(() => window.__speechfaceDemo?.source === 'file', undefined, { timeout: 60_000 });
+    await page.waitForFunction(() => window.__speechfaceDemo?.source !== 'file', undefined, {
+      timeout: (file.totalSeconds + 60) * 1000,
+    });
+    const ended = await pageSeconds(page);
+    await page.waitForFunction((after) => (window.__speechfaceDemo?.history.at(-1)?.time ?? 0) > after, ended + 0.5, {
+      timeout: 60_000,
+    });
     const history = await historySince(page, started);
     const opening = history.map((sample) => sample.main.mouthOpening);
     expect(Math.max(...opening), 'the widest mouth opening while the file played, MNS/1024').toBeGreaterThan(40);
-    const after = history.filter((sample) => sample.time > history.at(-1)!.time - 0.5).map((s) => s.main.mouthOpening);
-    // At rest: within 20 MNS/1024 (about 2 % of the mouth-nose distance) of the neutral face.
-    expect(Math.max(...after.map(Math.abs)), 'mouth opening 1 s after the file ended').toBeLessThan(20);
+    const after = history.filter((sample) => sample.time > ended).map((s) => s.main.mouthOpening);
+    expect(after.length, 'render frames after the file ended').toBeGreaterThan(0);
+    // At rest: within 20 MNS/1024 (about 2 % of the mouth-nose distance) of the neutral face. The file's last second
+    // is silence, so by its end the mouth has had a second to close.
+    expect(Math.max(...after.map(Math.abs)), 'mouth opening after the file ended').toBeLessThan(20);
     expect(problems.errors).toEqual([]);
     expect(problems.foreignRequests).toEqual([]);
     await page.close();
@@ -33,11 +43,13 @@ describe('the demo playing a file', () => {
     const page = await session.browser.newPage();
     await page.goto(session.url);
     await waitForDemoReady(page);
-    await page.waitForFunction(() => window.__speechfaceDemo?.mouthBox !== null, undefined, { timeout: 10_000 });
+    await page.waitForFunction(() => window.__speechfaceDemo?.mouthBox !== null, undefined, { timeout: 60_000 });
     const neutral = await mouthPixels(page);
-    const stillNeutral = await mouthPixels(page, 1000);
+    const stillNeutral = await mouthPixels(page, { durationMs: 1000 });
     await page.click('#samples button[data-sample="espeak-en-us"]');
-    const speaking = await mouthPixels(page, 4000, true);
+    // The widest-open frame from the click until the sample has played to its end (analysed first, then played).
+    await page.waitForFunction(() => window.__speechfaceDemo?.source === 'sample', undefined, { timeout: 60_000 });
+    const speaking = await mouthPixels(page, { widest: true, whileSource: 'sample' });
     expect(speaking.mouthOpening, 'the widest mouth opening rendered, MNS/1024').toBeGreaterThan(100);
     const box = { x: 0, y: 0, width: neutral.width, height: neutral.height };
     const idleChange = meanAbsoluteDifference(neutral, stillNeutral, box);

@@ -2,7 +2,7 @@
 import { afterAll, beforeAll } from 'vitest';
 import type { BrowserContext, Page } from 'playwright-core';
 import type { ViteDevServer } from 'vite';
-import type { DemoHistorySample, SpeechfaceDemoHook } from '../../demo/testHook.ts';
+import type { DemoHistorySample, DemoSource, SpeechfaceDemoHook } from '../../demo/testHook.ts';
 import { launchChromium, startDemoServer, type LaunchOptions } from './browser.ts';
 
 export interface DemoSession {
@@ -83,14 +83,23 @@ export interface Pixels {
   mouthOpening: number;
 }
 
+export interface MouthWatch {
+  /** Watch at least this long, ms of page time (default 0: one frame). */
+  durationMs?: number;
+  /** Keep watching while the demo's source is this one (e.g. until a sample has played to its end). */
+  whileSource?: DemoSource;
+  /** Keep the frame whose mouth opening was the widest (default: the first frame). */
+  widest?: boolean;
+}
+
 /**
- * Watches the rendered face for `durationMs` and returns the pixels of the mouth box (the test hook's `mouthBox`,
- * fixed at the start) in the frame whose mouth opening was the widest, or the first frame if `widest` is false.
+ * Watches the rendered face and returns the pixels of the mouth box (the test hook's `mouthBox`, fixed at the start)
+ * in the frame whose mouth opening was the widest, or the first frame if `widest` is false.
  * Runs in the page right after the demo's own render of each frame, so the pixels and the opening match.
  */
-export async function mouthPixels(page: Page, durationMs = 0, widest = false): Promise<Pixels> {
+export async function mouthPixels(page: Page, watch: MouthWatch = {}): Promise<Pixels> {
   const pixels = await page.evaluate(
-    async ({ durationMs, widest }) => {
+    async ({ durationMs, widest, whileSource }) => {
       const hook = window.__speechfaceDemo;
       const box = hook?.mouthBox;
       const canvas = document.querySelector<HTMLCanvasElement>('#face-canvas');
@@ -109,10 +118,10 @@ export async function mouthPixels(page: Page, durationMs = 0, widest = false): P
         if (best.data.length > 0 && !(widest && opening > best.opening)) continue;
         context.drawImage(canvas, box.x * scale, box.y * scale, copy.width, copy.height, 0, 0, copy.width, copy.height);
         best = { opening, data: Array.from(context.getImageData(0, 0, copy.width, copy.height).data) };
-      } while (performance.now() < end);
+      } while (performance.now() < end || (whileSource !== null && hook.source === whileSource));
       return { data: best.data, width: copy.width, height: copy.height, mouthOpening: best.opening };
     },
-    { durationMs, widest },
+    { durationMs: watch.durationMs ?? 0, widest: watch.widest ?? false, whileSource: watch.whileSource ?? null },
   );
   return { ...pixels, data: Uint8Array.from(pixels.data) };
 }

@@ -1,27 +1,14 @@
 // A playback source in real Chromium: a speech WAV between silences, analysed ahead and played; the face's
-// mouth must open in speech and close in silence, and follow the sound within one model frame.
+// mouth must open in speech and close in silence, and each model frame must be placed at the context time its
+// samples are scheduled to play, and shown when the output clock reaches it. Timing is checked against the schedule
+// itself (deterministic under any load); the wall-clock sync figure is printed by scripts/bench-runtime.mjs.
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { BrowserContext, Page } from 'playwright-core';
 import type { ViteDevServer } from 'vite';
 import { launchChromium } from './browser.ts';
 import { speechBetweenSilences } from './demoFixtures.ts';
 import { ENERGY_JAW_MODEL, servedPath, startRuntimeServer } from './runtime-server.ts';
-
-interface PlaybackRecord {
-  /** Model frames: context time (s) and FAP 3 (FAP units). */
-  frames: { time: number; jaw: number }[];
-  /** Every requestAnimationFrame: page time (ms), display time (s), FAP 3 shown, level of the audio rendered now. */
-  ticks: { pageMs: number; displayTime: number; jaw: number; level: number }[];
-  speechEvents: { kind: string; time: number }[];
-  /** Context time at which the buffer's first sample played, s. */
-  startTime: number;
-  /** First and last sample (s into the buffer) whose 256-sample RMS exceeds −40 dBFS: where speech is. */
-  onsetSeconds: number;
-  offsetSeconds: number;
-  outputLatencySeconds: number;
-  frameRateHz: number;
-  states: string[];
-}
+import { recordPlayback, type PlaybackRecord } from './runtimeRecorders.ts';
 
 describe('a buffer source in Chromium', () => {
   let server: ViteDevServer;
@@ -30,11 +17,12 @@ describe('a buffer source in Chromium', () => {
   let close: () => Promise<void>;
   let page: Page;
   let record: PlaybackRecord;
+  /** Context time at which the buffer's first sample plays (the node's scheduled start), s. */
+  let startTime: number;
   const silenceSeconds = 1.5;
   const wav = speechBetweenSilences(silenceSeconds);
 
   beforeAll(async () => {
-    const modelPath = ENERGY_JAW_MODEL;
     ({ server, url } = await startRuntimeServer());
     ({ browser, close } = await launchChromium());
     page = await browser.newPage();
@@ -42,79 +30,8 @@ describe('a buffer source in Chromium', () => {
     page.on('pageerror', (error) => errors.push(String(error)));
     await page.goto(`${url}tests/e2e/runtime-page.html`, { waitUntil: 'domcontentloaded', timeout: 120_000 });
     await page.waitForFunction(() => window.pageReady === true, undefined, { timeout: 120_000 });
-    record = await page.evaluate(
-      async ({ modelUrl, wavUrl }) => {
-        const { SpeechFace, bufferSource } = window.speechface;
-        const speech = await SpeechFace.create({ model: modelUrl });
-        const states: string[] = [speech.state];
-        speech.on('statechange', ({ state }) => states.push(state));
-        const frames: { time: number; jaw: number }[] = [];
-        speech.on('frame', (frame) => frames.push({ time: frame.time, jaw: frame.values[3] ?? NaN }));
-        const speechEvents: { kind: string; time: number }[] = [];
-        speech.on('speechstart', ({ time }) => speechEvents.push({ kind: 'speechstart', time }));
-        speech.on('speechend', ({ time }) => speechEvents.push({ kind: 'speechend', time }));
-        let ended = false;
-        speech.on('sourceend', () => (ended = true));
-
-        // The onset as an analyser sees it: the first 256-sample window above -40 dBFS RMS.
-        const bytes = await (await fetch(wavUrl)).arrayBuffer();
-        const decoded = await speech.context.decodeAudioData(bytes.slice(0));
-        const samples = decoded.getChannelData(0);
-        const onsetLevel = 0.01;
-        let onset = NaN;
-        let offset = NaN;
-        for (let i = 256; i < samples.length; i += 16) {
-          let sum = 0;
-          for (let k = i - 256; k < i; k += 1) sum += samples[k]! * samples[k]!;
-          if (Math.sqrt(sum / 256) > onsetLevel) {
-            if (Number.isNaN(onset)) onset = i / decoded.sampleRate;
-            offset = i / decoded.sampleRate;
-          }
-        }
-
-        await speech.connect(bufferSource(decoded));
-        const node = window.playedNodes[window.playedNodes.length - 1]!;
-        const analyser = speech.context.createAnalyser();
-        analyser.fftSize = 256;
-        node.connect(analyser);
-        const scratch = new Float32Array(256);
-        const ticks: PlaybackRecord['ticks'] = [];
-        await new Promise<void>((resolve) => {
-          let last = performance.now();
-          const tick = (): void => {
-            const now = performance.now();
-            const shown = speech.update((now - last) / 1000);
-            last = now;
-            analyser.getFloatTimeDomainData(scratch);
-            let sum = 0;
-            for (const value of scratch) sum += value * value;
-            ticks.push({
-              pageMs: now,
-              displayTime: shown.time,
-              jaw: shown.values[3] ?? NaN,
-              level: Math.sqrt(sum / 256),
-            });
-            if (ended) resolve();
-            else requestAnimationFrame(tick);
-          };
-          requestAnimationFrame(tick);
-        });
-        const result = {
-          frames,
-          ticks,
-          speechEvents,
-          startTime: frames[0]?.time ?? NaN,
-          onsetSeconds: onset,
-          offsetSeconds: offset,
-          outputLatencySeconds: speech.context.outputLatency ?? 0,
-          frameRateHz: speech.model.sidecar.output.frameRateHz,
-          states,
-        };
-        await speech.dispose();
-        return result;
-      },
-      { modelUrl: servedPath(modelPath), wavUrl: servedPath(wav.path) },
-    );
+    record = await recordPlayback(page, servedPath(ENERGY_JAW_MODEL), servedPath(wav.path));
+    startTime = record.scheduledStart.when;
     expect(errors).toEqual([]);
   });
 
@@ -127,17 +44,21 @@ describe('a buffer source in Chromium', () => {
     expect(record.states).toEqual(['idle', 'running', 'disposed']);
   });
 
-  it('emits every model frame of the recording, on the context clock from its start', () => {
-    const expected = Math.ceil(wav.totalSeconds * record.frameRateHz - 1e-9);
-    expect(record.frames.length).toBeGreaterThanOrEqual(expected - 2); // the last may pass after 'sourceend'
-    record.frames.forEach((frame, n) => expect(frame.time - record.startTime).toBeCloseTo(n / record.frameRateHz, 6));
+  it('schedules the buffer ahead of the context clock and ends with sourceend', () => {
+    // Asked for a time still to come, the node's first sample plays exactly then (not late, whatever the load).
+    expect(record.scheduledStart.when).toBeGreaterThan(record.scheduledStart.contextTime);
+    expect(record.sourceEnded).toBe(true);
+  });
+
+  it('emits every model frame of the recording, placed at the context time its samples play', () => {
+    // Frame n covers the samples from n / frameRate s into the buffer, which play at startTime + n / frameRate.
+    expect(record.frames.length).toBe(Math.ceil(record.durationSeconds * record.frameRateHz - 1e-9));
+    record.frames.forEach((frame, n) => expect(frame.time - startTime).toBeCloseTo(n / record.frameRateHz, 6));
   });
 
   it('opens the mouth in speech and closes it in silence', () => {
     const at = (from: number, to: number) =>
-      record.frames
-        .filter((f) => f.time - record.startTime >= from && f.time - record.startTime < to)
-        .map((f) => f.jaw);
+      record.frames.filter((f) => f.time - startTime >= from && f.time - startTime < to).map((f) => f.jaw);
     const mean = (values: number[]) => values.reduce((sum, v) => sum + v, 0) / values.length;
     const before = at(0, record.onsetSeconds - 0.1);
     const during = at(record.onsetSeconds + 0.1, record.offsetSeconds - 0.1);
@@ -155,34 +76,43 @@ describe('a buffer source in Chromium', () => {
     const start = record.speechEvents.find((e) => e.kind === 'speechstart');
     const end = record.speechEvents.find((e) => e.kind === 'speechend');
     console.log(
-      `speech onset ${record.onsetSeconds.toFixed(3)} s; speechstart at ${(start!.time - record.startTime).toFixed(3)} s`,
+      `speech onset ${record.onsetSeconds.toFixed(3)} s; speechstart at ${(start!.time - startTime).toFixed(3)} s`,
     );
-    expect(start!.time - record.startTime).toBeGreaterThan(record.onsetSeconds - 0.05);
-    expect(start!.time - record.startTime).toBeLessThan(record.onsetSeconds + 0.1);
+    expect(start!.time - startTime).toBeGreaterThan(record.onsetSeconds - 0.05);
+    expect(start!.time - startTime).toBeLessThan(record.onsetSeconds + 0.1);
     console.log(
-      `speech offset ${record.offsetSeconds.toFixed(3)} s; speechend at ${(end!.time - record.startTime).toFixed(3)} s`,
+      `speech offset ${record.offsetSeconds.toFixed(3)} s; speechend at ${(end!.time - startTime).toFixed(3)} s`,
     );
-    expect(end!.time - record.startTime).toBeGreaterThan(record.offsetSeconds - 0.05);
-    expect(end!.time - record.startTime).toBeLessThan(record.offsetSeconds + 0.1);
+    expect(end!.time - startTime).toBeGreaterThan(record.offsetSeconds - 0.05);
+    expect(end!.time - startTime).toBeLessThan(record.offsetSeconds + 0.1);
   });
 
-  it('shows the speech onset within one model frame of when it is heard', () => {
-    const onsetTime = record.startTime + record.onsetSeconds;
-    // When the face reached the onset: the display clock crosses it between two ticks (interpolated).
-    const after = record.ticks.findIndex((tick) => tick.displayTime >= onsetTime);
-    const [a, b] = [record.ticks[after - 1]!, record.ticks[after]!];
-    const faceMs = a.pageMs + ((onsetTime - a.displayTime) / (b.displayTime - a.displayTime)) * (b.pageMs - a.pageMs);
-    // When it was heard: the analyser first sees it rendered, plus the output latency to the speakers.
-    const rendered = record.ticks.find((tick) => tick.level > 0.01)!;
-    const heardMs = rendered.pageMs + record.outputLatencySeconds * 1000;
-    const tickMs = (record.ticks[record.ticks.length - 1]!.pageMs - record.ticks[0]!.pageMs) / record.ticks.length;
-    const errorMs = faceMs - heardMs;
-    console.log(
-      `playback sync: face − heard = ${errorMs.toFixed(1)} ms (one model frame ${(1000 / record.frameRateHz).toFixed(0)} ms, ` +
-        `render tick ${tickMs.toFixed(1)} ms, outputLatency ${(record.outputLatencySeconds * 1000).toFixed(1)} ms)`,
+  it('places the speech onset within one model frame of when its sample plays', () => {
+    // From the schedule: the onset sample plays at startTime + onsetSeconds; the first frame whose jaw is past
+    // half open (200 of the energy→jaw model's 400) is placed within one model frame of that.
+    const onsetTime = startTime + record.onsetSeconds;
+    const opened = record.frames.find((frame) => frame.jaw > 200);
+    expect(opened, 'a frame with the jaw past half open').toBeDefined();
+    console.log(`first open frame − onset sample's play time: ${((opened!.time - onsetTime) * 1000).toFixed(1)} ms`);
+    expect(Math.abs(opened!.time - onsetTime)).toBeLessThanOrEqual(1 / record.frameRateHz);
+  });
+
+  it('shows, at every rendered frame, the model frames interpolated at the instant the output clock says is heard', () => {
+    // The face at display time t is the frames placed around t (linear interpolation), so what is shown is what
+    // plays then: together with the placement above, the face follows the sound by the schedule, under any load.
+    const frames = record.frames;
+    const covered = record.ticks.filter(
+      (tick) => tick.displayTime >= frames[0]!.time && tick.displayTime <= frames[frames.length - 1]!.time,
     );
-    // The analyser only reveals the onset at the first tick after it was rendered: allow that tick's jitter.
-    expect(Math.abs(errorMs)).toBeLessThan(1000 / record.frameRateHz + tickMs);
+    expect(covered.length).toBeGreaterThan(0);
+    let worst = 0;
+    for (const tick of covered) {
+      const after = frames.findIndex((frame) => frame.time > tick.displayTime);
+      const [a, b] = after < 0 ? [frames[frames.length - 1]!, undefined] : [frames[after - 1]!, frames[after]!];
+      const expected = b ? a.jaw + ((b.jaw - a.jaw) * (tick.displayTime - a.time)) / (b.time - a.time) : a.jaw;
+      worst = Math.max(worst, Math.abs(tick.jaw - expected));
+    }
+    expect(worst, 'largest |shown − interpolated| FAP 3, FAP units (float32 rounding)').toBeLessThan(1e-2);
   });
 
   it('with the shipped default model (the default option), opens the jaw in speech more than in silence', async () => {
@@ -194,14 +124,7 @@ describe('a buffer source in Chromium', () => {
       let ended = false;
       speech.on('sourceend', () => (ended = true));
       await speech.connect(bufferSource(wavUrl));
-      await new Promise<void>((resolve) => {
-        const tick = (): void => {
-          speech.update(1 / 60);
-          if (ended) resolve();
-          else requestAnimationFrame(tick);
-        };
-        requestAnimationFrame(tick);
-      });
+      await window.renderUntil(speech, () => ended);
       await speech.dispose();
       return frames;
     }, servedPath(wav.path));

@@ -1,0 +1,85 @@
+// Benchmark of the runtime in headless Chromium: the wall-clock figures that depend on the machine's load, which the
+// browser tests (tests/e2e/runtime-playback.test.ts, runtime-microphone.test.ts) do not assert. Same recorders, same
+// energy→jaw fixture model, same speech WAV between silences. Prints, never fails on a figure.
+// Run: `node scripts/bench-runtime.mjs [runs]` (default 3 runs of each; about a minute).
+//
+// - playback sync: when the face reaches the speech onset (the display clock crossing the onset's scheduled play time,
+//   interpolated between two render ticks) minus when it is heard (the first tick whose analyser sees the onset
+//   rendered, plus the context's outputLatency), ms; one model frame is 40 ms, one render tick ~17 ms.
+// - live microphone: `latency.totalSeconds` median and 95th percentile over the run, the algorithmic floor and the
+//   processing time per chunk, and the frames delivered per second of page time against the model rate.
+import os from 'node:os';
+import { launchChromium } from '../tests/e2e/browser.ts';
+import { speechBetweenSilences } from '../tests/e2e/demoFixtures.ts';
+import { ENERGY_JAW_MODEL, servedPath, startRuntimeServer } from '../tests/e2e/runtime-server.ts';
+import { recordMicrophone, recordPlayback, type PlaybackRecord } from '../tests/e2e/runtimeRecorders.ts';
+
+/** Face onset − heard onset, ms, and the mean render tick, ms. */
+function playbackSync(record: PlaybackRecord): { errorMs: number; tickMs: number } {
+  const onsetTime = record.scheduledStart.when + record.onsetSeconds;
+  const ticks = record.ticks;
+  const after = ticks.findIndex((tick) => tick.displayTime >= onsetTime);
+  const [a, b] = [ticks[after - 1]!, ticks[after]!];
+  const faceMs = a.pageMs + ((onsetTime - a.displayTime) / (b.displayTime - a.displayTime)) * (b.pageMs - a.pageMs);
+  const rendered = ticks.find((tick) => tick.level > 0.01)!;
+  const heardMs = rendered.pageMs + record.outputLatencySeconds * 1000;
+  return { errorMs: faceMs - heardMs, tickMs: (ticks[ticks.length - 1]!.pageMs - ticks[0]!.pageMs) / ticks.length };
+}
+
+function percentile(sorted: readonly number[], fraction: number): number {
+  return sorted[Math.min(sorted.length - 1, Math.floor(sorted.length * fraction))] ?? Number.NaN;
+}
+
+export async function main(runs = 3): Promise<void> {
+  const wav = speechBetweenSilences(1.5);
+  const modelUrl = servedPath(ENERGY_JAW_MODEL);
+  const { server, url } = await startRuntimeServer();
+  const load = os.loadavg()[0]!.toFixed(2);
+  console.log(`runtime benchmark: ${os.cpus().length} cores, load average ${load}, ${runs} runs each`);
+  try {
+    const openPage = async (browser: Awaited<ReturnType<typeof launchChromium>>['browser']) => {
+      const page = await browser.newPage();
+      await page.goto(`${url}tests/e2e/runtime-page.html`, { waitUntil: 'domcontentloaded', timeout: 120_000 });
+      await page.waitForFunction(() => window.pageReady === true, undefined, { timeout: 120_000 });
+      return page;
+    };
+
+    const playback = await launchChromium();
+    try {
+      const page = await openPage(playback.browser);
+      for (let run = 1; run <= runs; run += 1) {
+        const record = await recordPlayback(page, modelUrl, servedPath(wav.path));
+        const { errorMs, tickMs } = playbackSync(record);
+        console.log(
+          `playback sync, run ${run}: face onset − heard onset ${errorMs.toFixed(1)} ms ` +
+            `(one model frame ${(1000 / record.frameRateHz).toFixed(0)} ms, render tick ${tickMs.toFixed(1)} ms, ` +
+            `outputLatency ${(record.outputLatencySeconds * 1000).toFixed(1)} ms)`,
+        );
+      }
+    } finally {
+      await playback.close();
+    }
+
+    const live = await launchChromium({ fakeMicrophoneWav: wav.path });
+    try {
+      const page = await openPage(live.browser);
+      for (let run = 1; run <= runs; run += 1) {
+        const record = await recordMicrophone(page, modelUrl, wav.totalSeconds * 1.5);
+        const sorted = [...record.latencies].sort((x, y) => x - y);
+        const { algorithmicSeconds, processingSeconds } = record.latency;
+        const throughput = record.frames.length / (record.recordedSeconds * record.frameRateHz);
+        console.log(
+          `live microphone, run ${run} (${record.contextRateHz} Hz context): total latency median ` +
+            `${percentile(sorted, 0.5)} ms, 95th percentile ${percentile(sorted, 0.95)} ms; algorithmic ` +
+            `${(algorithmicSeconds * 1000).toFixed(1)} ms; processing ${(processingSeconds * 1000).toFixed(2)} ms per ` +
+            `chunk; ${record.frames.length} frames in ${record.recordedSeconds.toFixed(2)} s of page time ` +
+            `(${(throughput * 100).toFixed(0)} % of the model rate)`,
+        );
+      }
+    } finally {
+      await live.close();
+    }
+  } finally {
+    await server.close();
+  }
+}
