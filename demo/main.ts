@@ -222,7 +222,7 @@ function frame(): void {
   const started = performance.now();
   if (speech) {
     const speechFrame = speech.update(deltaTime);
-    stage.applyFaps(speechFrame.values);
+    stage.applyFaps(speechFrame); // values and the mask of the FAPs the speech drives
     hook.lastFrame = { time: speechFrame.time, values: Array.from(speechFrame.values) };
     const latency = speech.latency;
     // totalSeconds: how far the face lags the sound (0 for playback, which is analysed ahead and scheduled);

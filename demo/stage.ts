@@ -2,7 +2,7 @@
 // driven through AvatarBinding). One face at a time; switching disposes the previous one.
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
-import { AvatarBinding, Mpeg4Face, createFaceLights, type FapValues } from '../src/index.ts';
+import { AvatarBinding, Mpeg4Face, createFaceLights, type DrivenFaps, type FapValues } from '../src/index.ts';
 
 export type FaceKind = 'mpeg4' | 'arkit' | 'vrm';
 
@@ -12,25 +12,14 @@ const AVATAR_URLS: Record<Exclude<FaceKind, 'mpeg4'>, string> = {
   vrm: '/avatars/vrm-face.glb',
 };
 
-type Expression = Parameters<Mpeg4Face['setExpression']>[0];
-
-interface ShownFace {
-  kind: FaceKind;
-  object: THREE.Object3D;
-  applyFaps(values: FapValues): void;
-  setExpression(expression: Expression, intensity: number): void;
-  update(deltaTime: number): void;
-  /** The composed FAPs applied at the last update (the default face), else the speech FAPs given. */
-  composedFaps(): FapValues;
-  dispose(): void;
-}
+/** What is shown: both drive FAPs through the same core (FaceDriver), so the stage treats them alike. */
+type ShownFace = Mpeg4Face | AvatarBinding;
 
 export class Stage {
   readonly renderer: THREE.WebGLRenderer;
   readonly scene = new THREE.Scene();
   readonly camera = new THREE.PerspectiveCamera(24, 1, 0.01, 20);
   private face: ShownFace | null = null;
-  private readonly lastSpeechFaps = new Float32Array(69);
 
   constructor(private readonly canvas: HTMLCanvasElement) {
     this.renderer = new THREE.WebGLRenderer({ canvas, antialias: true, alpha: true, preserveDrawingBuffer: true });
@@ -45,36 +34,39 @@ export class Stage {
     return response?.ok === true && !(response.headers.get('content-type') ?? '').startsWith('text/html');
   }
 
+  private shownKind: FaceKind | null = null;
+
   get kind(): FaceKind | null {
-    return this.face?.kind ?? null;
+    return this.shownKind;
   }
 
   /** The default MPEG-4 face when it is the one shown (its feature points can be drawn), else null. */
   get mpeg4Face(): Mpeg4Face | null {
-    return this.face?.object instanceof Mpeg4Face ? this.face.object : null;
+    return this.face instanceof Mpeg4Face ? this.face : null;
   }
 
   /** Shows `kind`, disposing the face shown before. */
   async show(kind: FaceKind): Promise<void> {
     const next = kind === 'mpeg4' ? await this.createDefaultFace() : await this.createAvatar(kind);
+    if (this.face) this.scene.remove(sceneObject(this.face));
     this.face?.dispose();
-    if (this.face) this.scene.remove(this.face.object);
     this.face = next;
-    this.scene.add(next.object);
+    this.shownKind = kind;
+    this.scene.add(sceneObject(next));
   }
 
-  applyFaps(values: FapValues): void {
-    this.lastSpeechFaps.set(values);
-    this.face?.applyFaps(values);
+  /** The speech layer: a SpeechFace frame (its mask says which FAPs the speech drives). */
+  applyFaps(faps: FapValues | DrivenFaps): void {
+    this.face?.applyFaps(faps);
   }
 
-  setExpression(expression: Expression, intensity: number): void {
-    this.face?.setExpression(expression, intensity);
+  setExpression(...args: Parameters<Mpeg4Face['setExpression']>): void {
+    this.face?.setExpression(...args);
   }
 
-  /** The FAPs the face shows now (see ShownFace.composedFaps). */
-  composedFaps(): FapValues {
-    return this.face?.composedFaps() ?? this.lastSpeechFaps;
+  /** The composed FAPs the face shows now (`[69]`, FAP units), or a neutral frame before the first face. */
+  composedFaps(): Readonly<FapValues> {
+    return this.face?.faps ?? NEUTRAL_FAPS;
   }
 
   /** Advances the face by `deltaTime` seconds and renders. */
@@ -111,31 +103,21 @@ export class Stage {
   private async createDefaultFace(): Promise<ShownFace> {
     const face = await Mpeg4Face.create();
     face.frameCamera(this.camera);
-    return {
-      kind: 'mpeg4',
-      object: face,
-      applyFaps: (values) => face.applyFaps(values),
-      setExpression: (expression, intensity) => face.setExpression(expression, intensity),
-      update: (deltaTime) => face.update(deltaTime),
-      composedFaps: () => face.faps,
-      dispose: () => face.dispose(),
-    };
+    return face;
   }
 
   private async createAvatar(kind: Exclude<FaceKind, 'mpeg4'>): Promise<ShownFace> {
     const gltf = await new GLTFLoader().loadAsync(AVATAR_URLS[kind]);
-    const binding = AvatarBinding.fromObject(gltf.scene);
     frameObject(this.camera, gltf.scene);
-    return {
-      kind,
-      object: gltf.scene,
-      applyFaps: (values) => binding.applyFaps(values),
-      setExpression: (expression, intensity) => binding.setExpression(expression, intensity),
-      update: (deltaTime) => binding.update(deltaTime),
-      composedFaps: () => this.lastSpeechFaps,
-      dispose: () => binding.dispose(),
-    };
+    return AvatarBinding.fromObject(gltf.scene);
   }
+}
+
+const NEUTRAL_FAPS: Readonly<FapValues> = new Float32Array(69);
+
+/** The Object3D a face puts in the scene: the default face is one; an avatar binding drives its glTF scene. */
+function sceneObject(face: ShownFace): THREE.Object3D {
+  return face instanceof Mpeg4Face ? face : face.root;
 }
 
 /** Points the camera at an object's bounding box, from the front (+z). */

@@ -6,12 +6,21 @@ its feature point's displacement in cm (FAP × FAPU0 / 1024, FAPU0 of that clip)
 dimensionless: how far each landmark moves per cm of the FAP's feature point. The face multiplies them by its own
 FAPU0. Fields are made left/right symmetric and written to src/face/dataFapFields.ts with the fit's figures.
 
-Development data only: the generated module is what ships; nothing reads the data at run time.
-Run: nice -n 10 training/.venv/bin/python scripts/face/derive-fap-fields.py
+Development data only: the generated module is what ships; nothing reads the data at run time. The face loads it
+only for `Mpeg4Face.create({ fields: 'data' })` (a dynamic import).
+
+Inputs (outside the repository, so the shipped module cannot be rebuilt from a checkout alone):
+- training/work/grid-s1/: GRID s1 prepared by `training/.venv/bin/python -m speechface_training prepare` (the GRID
+  corpus' speaker-1 videos, CC BY 4.0, downloaded by that command; see docs/face.md);
+- training/speechface_training/reference/canonical_face_model.obj (in the repository).
+Run: nice -n 10 training/.venv/bin/python scripts/face/derive-fap-fields.py && npx prettier --write src/face/dataFapFields.ts
+It also writes scripts/face/data-fap-fields.manifest.json (landmarks per FAP, a digest of the coefficients, the
+fit's figures); tests/unit/face/dataFapFields.test.ts checks the shipped module against that manifest.
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
 import sys
 from pathlib import Path
@@ -24,6 +33,7 @@ from speechface_training.video.prepared_dataset import iter_prepared  # noqa: E4
 
 DATA = ROOT / "training" / "work" / "grid-s1"
 OUT = ROOT / "src" / "face" / "dataFapFields.ts"
+MANIFEST = ROOT / "scripts" / "face" / "data-fap-fields.manifest.json"
 CANONICAL = ROOT / "training" / "speechface_training" / "reference" / "canonical_face_model.obj"
 
 # Regressors: every mouth FAP the prepared data has (jaw included, so that the lip fields do not absorb it).
@@ -137,6 +147,19 @@ def load(split: str) -> tuple[np.ndarray, np.ndarray, int]:
     return np.concatenate(features), np.concatenate(targets), clips
 
 
+def fields_digest(fields: dict[int, list[float]]) -> str:
+    """sha256 of the fields as `fap:landmark,dx,dy,dz,...;...` with d in integer thousandths (formatting-proof).
+
+    tests/unit/face/dataFapFields.test.ts computes the same digest from the TypeScript module.
+    """
+    parts = []
+    for fap in sorted(fields):
+        values = fields[fap]
+        numbers = [str(int(v)) if i % 4 == 0 else str(round(v * 1000)) for i, v in enumerate(values)]
+        parts.append(f"{fap}:{','.join(numbers)}")
+    return hashlib.sha256(";".join(parts).encode()).hexdigest()
+
+
 def mirror_landmarks() -> np.ndarray:
     """Index of each canonical landmark's mirror image (x -> -x)."""
     points = np.array(
@@ -221,12 +244,14 @@ def main() -> None:
     rms_mm = 10.0 * np.sqrt(residual / val_x[:, columns].size)
 
     entries = []
+    fields: dict[int, list[float]] = {}
     for fap in FIELD_FAPS:
         field = symmetric[row[fap]]
         significant = (np.abs(field).max(axis=1) > KEEP_ABOVE) & (canonical_y < BELOW_Y_CM)
         values = []
         for index in np.nonzero(significant)[0]:
             values += [int(index), *[round(float(v), 3) for v in field[index]]]
+        fields[fap] = values
         entries.append(f"  {fap}: [{', '.join(map(str, values))}],")
     provenance = {
         "data": f"GRID s1 (CC BY 4.0), speechface_training prepare, train split: {clips} clips, {len(features)} frames",
@@ -248,6 +273,15 @@ export const DATA_FAP_FIELDS: Readonly<Record<number, readonly number[]>> = {{
 }};
 """
     )
+    manifest = {
+        "module": "src/face/dataFapFields.ts",
+        "generatedBy": "scripts/face/derive-fap-fields.py",
+        "inputs": "training/work/grid-s1/ (GRID s1 via speechface_training prepare; not in the repository)",
+        "landmarksPerFap": {str(fap): len(values) // 4 for fap, values in fields.items()},
+        "coefficientDigest": fields_digest(fields),
+        "provenance": provenance,
+    }
+    MANIFEST.write_text(json.dumps(manifest, indent=2) + "\n")
     print(json.dumps(provenance, indent=2))
     fdp_of = {
         4: 13,

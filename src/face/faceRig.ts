@@ -14,19 +14,16 @@ import {
   type Mesh,
   Vector3,
 } from 'three';
-import type { FapValues } from '../fap/fapFrame.ts';
+import { FAP_ANGLE_UNIT_RAD, type FapValues } from '../fap/fapFrame.ts';
 import type { LipClearance } from '../fap/fapLimits.ts';
 import { buildEye, type EyeParts } from './eyeGeometry.ts';
-import { buildFapMorphTargets, type FapMorphTarget, type FieldSource } from './fapFields.ts';
+import { buildFapMorphTargets, type DataFapFields, type FapMorphTarget } from './fapFields.ts';
 import { measureFapu0, type Fapu0 } from './fapu.ts';
 import { buildHead, type HeadLayout } from './headGeometry.ts';
 import { ContourProfile, landmarkAt, smoothstep, type Vec3 } from './landmarkGeometry.ts';
 import { VERTEX_ROLES, type MeshBuilder } from './meshBuilder.ts';
 import { neutralLandmarkPositions } from './neutralFace.ts';
 import type { FaceMaterials } from './faceMaterials.ts';
-
-/** FAP value → radians for rotation FAPs (AU = 1e-5 rad). */
-export const ANGLE_UNIT_RAD = 1e-5;
 
 const BONE = { neck: 0, head: 1, jaw: 2 } as const;
 /** Share of the hinge's backward chin swing that the condyles' forward glide cancels. */
@@ -40,7 +37,7 @@ export interface FaceRig {
   readonly targets: readonly FapMorphTarget[];
   readonly layout: HeadLayout;
   /** FAPU0 measured on the neutral landmarks, cm. */
-  readonly fapu: Fapu0;
+  readonly fapuCm: Fapu0;
   readonly lipClearance: LipClearance;
   /** Neutral landmark positions, [478, 3] flattened, cm. */
   readonly landmarks: Float32Array;
@@ -67,11 +64,15 @@ export function posedVertexPositions(rig: FaceRig): Float32Array {
   return out;
 }
 
-export function buildFaceRig(materials: FaceMaterials, fieldSource: FieldSource = 'hand'): FaceRig {
+/**
+ * Builds the head. `dataFields`: the data-derived lip fields (`loadDataFapFields()`) for `fields: 'data'`, or
+ * null for the hand-tuned ones.
+ */
+export function buildFaceRig(materials: FaceMaterials, dataFields: DataFapFields | null = null): FaceRig {
   const landmarks = neutralLandmarkPositions();
   const fapu = measureFapu0(landmarks);
   const { builder, layout } = buildHead(landmarks);
-  const targets = buildFapMorphTargets(builder, landmarks, layout, fapu, fieldSource);
+  const targets = buildFapMorphTargets(builder, landmarks, layout, fapu, dataFields);
   const geometry = buildGeometry(builder, targets, landmarks, layout);
 
   const neck = new Bone();
@@ -130,13 +131,18 @@ export function buildFaceRig(materials: FaceMaterials, fieldSource: FieldSource 
       jawRest.z + (values[14]! * fapu.MNS0) / 1024 + CONDYLE_GLIDE * swingBack,
     );
     // Head about FDP 7.1: pitch + = down (about +x), yaw + = to the face's left (about +y), roll + = to its right.
-    head.rotation.set(values[48]! * ANGLE_UNIT_RAD, values[49]! * ANGLE_UNIT_RAD, values[50]! * ANGLE_UNIT_RAD, 'YXZ');
+    head.rotation.set(
+      values[48]! * FAP_ANGLE_UNIT_RAD,
+      values[49]! * FAP_ANGLE_UNIT_RAD,
+      values[50]! * FAP_ANGLE_UNIT_RAD,
+      'YXZ',
+    );
     // Eyes: yaw + = left for both (not mirrored), pitch + = down; thrust in ES; pupil dilation in IRISD.
     for (const [eye, yaw, pitch, thrust, dilate, rest] of [
       [eyes.left, 23, 25, 27, 29, eyeRest.left],
       [eyes.right, 24, 26, 28, 30, eyeRest.right],
     ] as const) {
-      eye.pivot.rotation.set(values[pitch]! * ANGLE_UNIT_RAD, values[yaw]! * ANGLE_UNIT_RAD, 0, 'YXZ');
+      eye.pivot.rotation.set(values[pitch]! * FAP_ANGLE_UNIT_RAD, values[yaw]! * FAP_ANGLE_UNIT_RAD, 0, 'YXZ');
       eye.pivot.position.set(rest.x, rest.y, rest.z + (values[thrust]! * fapu.ES0) / 1024);
       const diameter = eye.pupilDiameter + (values[dilate]! * fapu.IRISD0) / 1024;
       const scale = Math.min(2.4, Math.max(0.3, diameter / eye.pupilDiameter));
@@ -152,7 +158,7 @@ export function buildFaceRig(materials: FaceMaterials, fieldSource: FieldSource 
     eyes,
     targets,
     layout,
-    fapu,
+    fapuCm: fapu,
     lipClearance,
     landmarks,
     chinFromPivot,

@@ -13,7 +13,6 @@ import type { HeadLayout } from './headGeometry.ts';
 import { ContourProfile, distance3, landmarkAt, raisedCosine, smoothstep, type Vec3 } from './landmarkGeometry.ts';
 import { VERTEX_ROLES, type MeshBuilder, type VertexRole } from './meshBuilder.ts';
 import { FAP_TABLE } from '../fap/fapTable.ts';
-import { DATA_FAP_FIELDS } from './dataFapFields.ts';
 
 /**
  * Where the lip FAPs' fields come from: 'data' (experimental) regressed from tracked GRID s1 video
@@ -22,23 +21,32 @@ import { DATA_FAP_FIELDS } from './dataFapFields.ts';
  */
 export type FieldSource = 'data' | 'hand';
 
-/** Landmark → [dx, dy, dz] (cm per cm of feature-point motion) per data-derived FAP. */
-const DATA_FIELDS: ReadonlyMap<number, ReadonlyMap<number, Vec3>> = new Map(
-  Object.entries(DATA_FAP_FIELDS).map(([fap, flat]) => {
-    const byLandmark = new Map<number, Vec3>();
-    for (let i = 0; i < flat.length; i += 4) byLandmark.set(flat[i]!, [flat[i + 1]!, flat[i + 2]!, flat[i + 3]!]);
-    return [Number(fap), byLandmark];
-  }),
-);
+/** Per data-derived FAP: landmark → [dx, dy, dz] (cm per cm of the FAP's feature-point motion). */
+export type DataFapFields = ReadonlyMap<number, ReadonlyMap<number, Vec3>>;
+
+/**
+ * Loads the data-derived lip fields (`fields: 'data'`): a separate module of about 140 KB, fetched only when
+ * asked for, so the default face does not carry it.
+ */
+export async function loadDataFapFields(): Promise<DataFapFields> {
+  const { DATA_FAP_FIELDS } = await import('./dataFapFields.ts');
+  return new Map(
+    Object.entries(DATA_FAP_FIELDS).map(([fap, flat]) => {
+      const byLandmark = new Map<number, Vec3>();
+      for (let i = 0; i < flat.length; i += 4) byLandmark.set(flat[i]!, [flat[i + 1]!, flat[i + 2]!, flat[i + 3]!]);
+      return [Number(fap), byLandmark];
+    }),
+  );
+}
 
 /**
  * Replaces a hand-tuned lip field on the face's own landmarks by the data-derived one, inside the hand-tuned
  * field's region (so the upper-lip FAPs still never move the lower lip). On the FAP's own feature point the
  * field is exactly its MPEG-4 direction, as the standard defines it.
  */
-function withDataField(spec: Spec, fapu: Fapu0, featurePoints: ReadonlySet<number>): Spec {
-  const data = DATA_FIELDS.get(spec.fap);
-  if (!data) return spec;
+function withDataField(spec: Spec, fapu: Fapu0, data: DataFapFields, featurePoints: ReadonlySet<number>): Spec {
+  const field = data.get(spec.fap);
+  if (!field) return spec;
   const amount = fapuOf(spec.fap, fapu);
   const own = FDP_LANDMARK[FAP_TABLE[spec.fap - 1]!.fdp];
   return {
@@ -49,7 +57,7 @@ function withDataField(spec: Spec, fapu: Fapu0, featurePoints: ReadonlySet<numbe
       if (vertex === own) return scaled(fapDirection(spec.fap), amount);
       // Other FAPs' feature points are theirs: a field that moved them would change what those FAPs mean.
       if (featurePoints.has(vertex)) return null;
-      const coefficient = data.get(vertex);
+      const coefficient = field.get(vertex);
       return coefficient ? scaled(coefficient, amount) : null;
     },
   };
@@ -474,16 +482,16 @@ export function buildFapMorphTargets(
   landmarks: Float32Array,
   layout: HeadLayout,
   fapu: Fapu0,
-  fieldSource: FieldSource = 'hand',
+  dataFields: DataFapFields | null = null,
 ): FapMorphTarget[] {
   const frame = new FaceFrame(landmarks, builder);
   const lipFeaturePoints = new Set<number>();
-  for (const fap of DATA_FIELDS.keys()) {
+  for (const fap of dataFields?.keys() ?? []) {
     const landmark = FDP_LANDMARK[FAP_TABLE[fap - 1]!.fdp];
     if (landmark !== undefined) lipFeaturePoints.add(landmark);
   }
   const lips = lipSpecs(frame, fapu).map((spec) =>
-    fieldSource === 'data' ? withDataField(spec, fapu, lipFeaturePoints) : spec,
+    dataFields ? withDataField(spec, fapu, dataFields, lipFeaturePoints) : spec,
   );
   const faceSpecs = [...lips, ...lidSpecs(frame), ...browSpecs(frame, fapu), ...cheekAndNoseSpecs(frame, fapu)];
   const targets: FapMorphTarget[] = [];

@@ -50,6 +50,8 @@ export class IdleBehaviour {
   readonly values: FapValues = createFapValues();
   /** How closed a blink has the lids now: 0 open .. 1 shut. */
   blinkClosure = 0;
+  /** The FAPs this idle life moves with its options: lids (blinks, gaze), eyeballs (saccades), head. */
+  readonly drivenFaps: readonly number[];
 
   private readonly next: () => number;
   private readonly options: Required<IdleOptions>;
@@ -57,8 +59,9 @@ export class IdleBehaviour {
   private nextBlinkAt: number;
   private blinkStartedAt = -Infinity;
   private nextSaccadeAt: number;
-  private gazeTarget = [0, 0];
-  private gaze = [0, 0];
+  /** [yaw, pitch], 1e-5 rad: where the eyes are heading and where they are (updated in place, every frame). */
+  private readonly gazeTarget = [0, 0];
+  private readonly gaze = [0, 0];
   private readonly headPhases: number[];
   private readonly headFrequencies: number[];
 
@@ -69,6 +72,12 @@ export class IdleBehaviour {
     this.nextSaccadeAt = 0.5 + this.next();
     this.headPhases = Array.from({ length: 6 }, () => this.next() * Math.PI * 2);
     this.headFrequencies = Array.from({ length: 6 }, (_, i) => (i % 2 === 0 ? 0.07 : 0.19) + this.next() * 0.08);
+    const { blinks, saccades, headMotion } = this.options;
+    this.drivenFaps = [
+      ...(blinks || saccades ? [19, 20] : []),
+      ...(saccades ? [23, 24, 25, 26] : []),
+      ...(headMotion ? [48, 49, 50] : []),
+    ];
   }
 
   /** Advances by `deltaTime` seconds and refreshes `values` and `blinkClosure`. */
@@ -108,18 +117,20 @@ export class IdleBehaviour {
 
   private updateGaze(deltaTime: number): void {
     if (!this.options.saccades) {
-      this.gaze = [0, 0];
+      this.gaze[0] = this.gaze[1] = 0;
     } else {
       if (this.time >= this.nextSaccadeAt) {
         // Mostly small jumps around the centre, now and then back to it.
         const back = this.next() < 0.3;
-        this.gazeTarget = back ? [0, 0] : [(this.next() * 2 - 1) * SACCADE_YAW, (this.next() * 2 - 1) * SACCADE_PITCH];
+        this.gazeTarget[0] = back ? 0 : (this.next() * 2 - 1) * SACCADE_YAW;
+        this.gazeTarget[1] = back ? 0 : (this.next() * 2 - 1) * SACCADE_PITCH;
         this.nextSaccadeAt = this.time + 0.6 - Math.log(1 - this.next()) * 1.2;
       }
       const keep = Math.exp(-deltaTime / SACCADE_TIME_CONSTANT_S);
-      this.gaze = this.gaze.map((value, i) => this.gazeTarget[i]! + (value - this.gazeTarget[i]!) * keep);
+      for (let i = 0; i < 2; i++) this.gaze[i] = this.gazeTarget[i]! + (this.gaze[i]! - this.gazeTarget[i]!) * keep;
     }
-    const [yaw, pitch] = this.gaze as [number, number];
+    const yaw = this.gaze[0]!;
+    const pitch = this.gaze[1]!;
     this.values[23] = yaw;
     this.values[24] = yaw;
     this.values[25] = pitch;
@@ -133,14 +144,16 @@ export class IdleBehaviour {
       this.values[48] = this.values[49] = this.values[50] = 0;
       return;
     }
-    const wave = (axis: number): number => {
-      const a = this.headPhases[2 * axis]! + 2 * Math.PI * this.headFrequencies[2 * axis]! * this.time;
-      const b = this.headPhases[2 * axis + 1]! + 2 * Math.PI * this.headFrequencies[2 * axis + 1]! * this.time;
-      return 0.7 * Math.sin(a) + 0.3 * Math.sin(b);
-    };
-    this.values[48] = HEAD_AMPLITUDE.pitch * wave(0);
-    this.values[49] = HEAD_AMPLITUDE.yaw * wave(1);
-    this.values[50] = HEAD_AMPLITUDE.roll * wave(2);
+    this.values[48] = HEAD_AMPLITUDE.pitch * this.headWave(0);
+    this.values[49] = HEAD_AMPLITUDE.yaw * this.headWave(1);
+    this.values[50] = HEAD_AMPLITUDE.roll * this.headWave(2);
+  }
+
+  /** Head drift about `axis` (0 pitch, 1 yaw, 2 roll) now: two sines, -1..1. */
+  private headWave(axis: number): number {
+    const a = this.headPhases[2 * axis]! + 2 * Math.PI * this.headFrequencies[2 * axis]! * this.time;
+    const b = this.headPhases[2 * axis + 1]! + 2 * Math.PI * this.headFrequencies[2 * axis + 1]! * this.time;
+    return 0.7 * Math.sin(a) + 0.3 * Math.sin(b);
   }
 }
 

@@ -7,3 +7,6 @@ export * from './visemes.ts';
 export * from './expressions.ts';
 export * from './idleBehaviour.ts';
 export * from './fapLayers.ts';
+export * from './lipCoupling.ts';
+export * from './speechOutputFrame.ts';
+export * from './faceDriver.ts';

@@ -1,4 +1,5 @@
 export { AvatarBinding, type AvatarBindingOptions } from './AvatarBinding.ts';
+export { AvatarTarget, type AvatarTargetOptions } from './avatarTarget.ts';
 export { ARKIT_BLENDSHAPES, ARKIT_FAP_SIGNATURES, type ArkitBlendshape } from './arkitShapes.ts';
 export { FapToArkit, type ArkitWeights } from './fapToArkit.ts';
 export { FapToVisemes } from './fapToVisemes.ts';

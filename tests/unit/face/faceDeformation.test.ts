@@ -5,14 +5,7 @@ import { posedVertexPositions } from '../../../src/face/faceRig.ts';
 import { fapDirection } from '../../../src/face/fapFields.ts';
 import { EYE_OPENING_CM } from '../../../src/face/neutralFace.ts';
 import { MIRRORED_FAP_PAIRS } from '../../../src/fap/mirroredFapPairs.ts';
-import {
-  Mpeg4Face,
-  constrainFaps,
-  createFapValues,
-  FAP_LIMITS,
-  FAP_TABLE,
-  type FapValues,
-} from '../../../src/index.ts';
+import { Mpeg4Face, constrainFaps, createFapValues, FAP_LIMITS, FAP_TABLE, type FapValues } from '../fap/faceEntry.ts';
 
 // Lengths in cm (the rig's own unit). Positions are read through SkinnedMesh.getVertexPosition, which applies
 // the morph targets and the bones on the CPU exactly as the vertex shader does.
@@ -39,7 +32,7 @@ function at(positions: Float32Array, vertex: number): [number, number, number] {
 
 function fapuOf(fap: number): number {
   const unit = FAP_TABLE[fap - 1]!.fapu;
-  return face.rig.fapu[`${unit}0` as 'MNS0'];
+  return face.rig.fapuCm[`${unit}0` as 'MNS0'];
 }
 
 /** Vertex index of each vertex's mirror image (x → −x), or −1 where the mesh has none. */
@@ -63,14 +56,14 @@ beforeAll(async () => {
 
 describe('the default face', () => {
   it('measures its FAPU on the neutral mesh close to the canonical face figures in NOTES.md', () => {
-    const fapu = face.rig.fapu;
+    const fapu = face.rig.fapuCm;
     expect(fapu.ES0).toBeCloseTo(6.36, 2);
     expect(fapu.MW0).toBeCloseTo(4.91, 2);
     expect(fapu.IRISD0).toBeCloseTo(EYE_OPENING_CM, 2);
     // The lips were closed by moving each inner contour half the 0.55 cm gap: MNS0 grows by about 0.27 cm.
     expect(fapu.MNS0).toBeGreaterThan(1.91 + 0.2);
     expect(fapu.MNS0).toBeLessThan(1.91 + 0.35);
-    expect(face.fapu.MNS0).toBeCloseTo(fapu.MNS0 / 100, 6);
+    expect(face.fapuMetres.MNS0).toBeCloseTo(fapu.MNS0 / 100, 6);
   });
 
   it('gives exactly the neutral mesh for all-zero FAPs', () => {
@@ -84,16 +77,16 @@ describe('the default face', () => {
     for (const value of [100, 400, 900]) {
       const chin = at(pose({ 3: value }), FDP_LANDMARK['2.1']!);
       const rest = at(neutral, FDP_LANDMARK['2.1']!);
-      expect(rest[1] - chin[1]).toBeCloseTo((value * face.rig.fapu.MNS0) / 1024, 4);
+      expect(rest[1] - chin[1]).toBeCloseTo((value * face.rig.fapuCm.MNS0) / 1024, 4);
     }
   });
 
   it('slides the jaw forward by FAP14 and to the right by FAP15', () => {
     const chin = FDP_LANDMARK['2.1']!;
     const forward = at(pose({ 14: 300 }), chin);
-    expect(forward[2] - at(neutral, chin)[2]).toBeCloseTo((300 * face.rig.fapu.MNS0) / 1024, 4);
+    expect(forward[2] - at(neutral, chin)[2]).toBeCloseTo((300 * face.rig.fapuCm.MNS0) / 1024, 4);
     const right = at(pose({ 15: 200 }), chin);
-    expect(right[0] - at(neutral, chin)[0]).toBeCloseTo((-200 * face.rig.fapu.MW0) / 1024, 4);
+    expect(right[0] - at(neutral, chin)[0]).toBeCloseTo((-200 * face.rig.fapuCm.MW0) / 1024, 4);
   });
 
   it('moves each translation FAP feature point by value × FAPU0 / 1024 along its MPEG-4 direction', () => {
@@ -149,7 +142,7 @@ describe('the default face', () => {
   });
 
   it('moves the upper lids down by FAP19/20 × IRISD0 / 1024 at FDPs 3.1/3.2 and the lower lids up by FAP21/22', () => {
-    const irisd = face.rig.fapu.IRISD0;
+    const irisd = face.rig.fapuCm.IRISD0;
     for (const [fap, point, sign] of [
       [19, '3.1', -1],
       [20, '3.2', -1],
@@ -305,9 +298,9 @@ describe('data-derived lip fields', () => {
     data.rig.root.updateMatrixWorld(true);
     const moved = data.rig.mesh.getVertexPosition(landmark, new Vector3());
     const rest = at(neutral, landmark);
-    expect(moved.x - rest[0]).toBeCloseTo(coefficient[0]! * data.rig.fapu.MNS0, 3);
-    expect(moved.y - rest[1]).toBeCloseTo(coefficient[1]! * data.rig.fapu.MNS0, 3);
-    expect(moved.z - rest[2]).toBeCloseTo(coefficient[2]! * data.rig.fapu.MNS0, 3);
+    expect(moved.x - rest[0]).toBeCloseTo(coefficient[0]! * data.rig.fapuCm.MNS0, 3);
+    expect(moved.y - rest[1]).toBeCloseTo(coefficient[1]! * data.rig.fapuCm.MNS0, 3);
+    expect(moved.z - rest[2]).toBeCloseTo(coefficient[2]! * data.rig.fapuCm.MNS0, 3);
     const handTarget = face.rig.targets.find((target) => target.name === 'FAP51')!;
     const dataTarget = data.rig.targets.find((target) => target.name === 'FAP51')!;
     let difference = 0;

@@ -1,61 +1,53 @@
+// What only the default face does; the behaviour it shares with every face is in faceBehaviour.test.ts.
+import { readFileSync } from 'node:fs';
+import { Mesh } from 'three';
 import { describe, expect, it } from 'vitest';
-import { SpeechFaceError, Mpeg4Face, createFapValues } from '../../../src/index.ts';
+import { Mpeg4Face, isSpeechFaceError } from '../fap/faceEntry.ts';
 
 describe('Mpeg4Face', () => {
-  it('rejects bad options with a typed error that names the option', async () => {
-    await expect(Mpeg4Face.create({ lipCoupling: 'sometimes' as 'auto' })).rejects.toThrow(/lipCoupling/);
-    await expect(Mpeg4Face.create({ fields: 'learned' as 'data' })).rejects.toThrow(SpeechFaceError);
-    await expect(Mpeg4Face.create({ idle: { seed: 0.5 } })).rejects.toThrow(/idle.seed/);
+  it('rejects a bad fields option with a typed error that names it, before building anything', async () => {
+    const error = await Mpeg4Face.create({ fields: 'learned' as 'data' }).catch((caught: unknown) => caught);
+    expect(isSpeechFaceError(error, 'INVALID_FACE_OPTIONS')).toBe(true);
+    expect(String(error)).toMatch(/fields must be one of 'hand', 'data'/);
   });
 
-  it('copies inner-lip FAPs onto the outer lip when the outer ones are 0, unless lipCoupling is none', async () => {
-    const coupled = await Mpeg4Face.create({ idle: false });
-    const values = createFapValues();
-    values[4] = -200;
-    values[12] = 150;
-    coupled.applyFaps(values);
-    coupled.update(0);
-    expect(coupled.faps[51]).toBe(-200);
-    expect(coupled.faps[59]).toBe(150);
-    values[51] = -50;
-    coupled.applyFaps(values);
-    coupled.update(0);
-    expect(coupled.faps[51]).toBe(-50); // a value given for the outer lip is kept
-    coupled.dispose();
-    const plain = await Mpeg4Face.create({ idle: false, lipCoupling: 'none' });
-    values[51] = 0;
-    plain.applyFaps(values);
-    plain.update(0);
-    expect(plain.faps[51]).toBe(0);
-    plain.dispose();
-  });
-
-  it('clamps what it applies and refuses to be used after dispose', async () => {
+  it('gives FAPU0 in metres (the Object3D) beside the rig in cm', async () => {
     const face = await Mpeg4Face.create({ idle: false });
-    const values = createFapValues();
-    values[3] = 1e9;
-    values[19] = Number.NaN;
-    face.applyFaps(values);
-    face.update(1 / 60);
-    expect(face.faps[3]).toBe(1100);
-    expect(face.faps[19]).toBe(0);
-    expect(() => face.applyFaps(new Float32Array(3))).toThrow(/INVALID_FAP_VALUES/);
+    for (const unit of ['IRISD0', 'ES0', 'ENS0', 'MNS0', 'MW0'] as const) {
+      expect(face.fapuMetres[unit]).toBeCloseTo(face.rig.fapuCm[unit] / 100, 9);
+    }
+    expect(face.fapuMetres.MW0).toBeGreaterThan(0.03); // a mouth a few cm wide
+    expect(face.fapuMetres.MW0).toBeLessThan(0.08);
     face.dispose();
-    expect(() => face.update(0)).toThrow(/FACE_DISPOSED/);
   });
 
-  it('lives on its own with idle on: the head drifts and the eyes blink within a minute', async () => {
-    const face = await Mpeg4Face.create({ idle: { seed: 4 } });
-    let blinked = false;
-    let headMoved = false;
-    for (let t = 0; t < 60; t += 1 / 30) {
-      face.update(1 / 30);
-      if (face.faps[19]! > 900) blinked = true;
-      if (Math.abs(face.faps[49]!) > 500) headMoved = true;
-      for (const fap of [3, 4, 5, 51, 52]) expect(face.faps[fap]).toBe(0); // idle never touches the mouth
-    }
-    expect(blinked).toBe(true);
-    expect(headMoved).toBe(true);
+  it("fires three.js's 'dispose' event once, frees its geometries and leaves its parent", async () => {
+    const face = await Mpeg4Face.create({ idle: false });
+    const parent = new Mesh();
+    parent.add(face);
+    let events = 0;
+    face.addEventListener('dispose', () => events++);
+    let geometriesFreed = 0;
+    face.rig.mesh.geometry.addEventListener('dispose', () => geometriesFreed++);
     face.dispose();
+    face.dispose();
+    expect(events).toBe(1);
+    expect(geometriesFreed).toBe(1);
+    expect(face.parent).toBeNull();
+  });
+
+  it("loads the data-derived lip fields only for fields: 'data' (a module apart from the face's code)", () => {
+    const imports = (file: string): string[] =>
+      [
+        ...readFileSync(new URL(`../../../src/face/${file}`, import.meta.url), 'utf8').matchAll(
+          /^import .* from '(.*)';$/gm,
+        ),
+      ].map((match) => match[1]!);
+    // No static import of the generated module anywhere in the face: only loadDataFapFields' dynamic import.
+    for (const file of ['Mpeg4Face.ts', 'faceRig.ts', 'fapFields.ts', 'index.ts']) {
+      expect(imports(file), file).not.toContain('./dataFapFields.ts');
+    }
+    const source = readFileSync(new URL('../../../src/face/fapFields.ts', import.meta.url), 'utf8');
+    expect(source).toContain("await import('./dataFapFields.ts')");
   });
 });

@@ -8,8 +8,9 @@ import {
   addExpressionBlend,
   addVisemeBlend,
   constrainFaps,
+  createFapMask,
   createFapValues,
-} from '../../../src/index.ts';
+} from './faceEntry.ts';
 
 const CLOSED_LIPS = { innerGap: 0, upperCompression: 240, lowerCompression: 300 };
 
@@ -46,7 +47,7 @@ describe('visemes and expressions (FAP 1 and 2)', () => {
   });
 
   it('rejects a viseme or expression that does not exist with a typed error', () => {
-    const layers = new FapLayers(false);
+    const layers = new FapLayers({ idle: false });
     expect(() => layers.setViseme({ first: 15, second: 0, blend: 63 })).toThrow(SpeechFaceError);
     expect(() =>
       layers.setExpression({ first: 'smug' as 'joy', firstIntensity: 1, second: 'neutral', secondIntensity: 0 }, 0),
@@ -55,18 +56,39 @@ describe('visemes and expressions (FAP 1 and 2)', () => {
 });
 
 describe('FAP layers', () => {
-  it('lets a non-zero low-level speech FAP override the viseme preset', () => {
-    const layers = new FapLayers(false);
+  it('lets the speech FAPs its mask drives override the viseme preset, a driven 0 included', () => {
+    const layers = new FapLayers({ idle: false });
     layers.setViseme({ first: 10, second: 0, blend: 63 });
     expect(layers.compose(0)[3]).toBeCloseTo(VISEME_PRESETS[10]![3]!, 3);
-    layers.setSpeech(speech({ 3: 100 }));
+    const driven = createFapMask();
+    driven[3] = 1;
+    driven[4] = 1;
+    layers.setSpeech({ values: speech({ 3: 100, 5: 999 }), driven });
     const out = layers.compose(0);
     expect(out[3]).toBe(100);
-    expect(out[5]).toBeCloseTo(VISEME_PRESETS[10]![5]!, 3);
+    expect(out[4]).toBe(0); // driven, and 0: a pose, not "absent"
+    expect(out[5]).toBeCloseTo(VISEME_PRESETS[10]![5]!, 3); // not driven: the viseme shows, whatever the value
+    layers.setSpeech(speech({ 3: 100 })); // a bare frame drives every FAP
+    expect(layers.compose(0)[5]).toBe(0);
+  });
+
+  it('marks what each layer drives: speech by its mask, the viseme and expression by their presets, idle', () => {
+    const layers = new FapLayers({ idle: { blinks: false, saccades: false, headMotion: true, seed: 1 } });
+    const driven = createFapMask();
+    driven[3] = 1;
+    layers.setSpeech({ values: speech({ 3: 100 }), driven });
+    layers.setViseme({ first: 1, second: 0, blend: 63 });
+    layers.setExpression({ first: 'surprise', firstIntensity: 1, second: 'neutral', secondIntensity: 0 }, 0);
+    layers.compose(0.1);
+    const expected = new Set([3, 49, ...Object.keys(VISEME_PRESETS[1]!).map(Number)]);
+    for (const fap of Object.keys(EXPRESSION_PRESETS.surprise).map(Number)) expected.add(fap);
+    for (let fap = 1; fap <= 68; fap++)
+      expect(layers.driven[fap], `FAP ${fap}`).toBe(expected.has(fap) || (fap >= 48 && fap <= 50) ? 1 : 0);
+    expect(layers.driven[19]).toBe(expected.has(19) ? 1 : 0); // no blinks, no saccades: idle leaves the lids
   });
 
   it("keeps a smile's corners while speech drives the jaw, and drops the smile's own jaw opening", () => {
-    const layers = new FapLayers(false);
+    const layers = new FapLayers({ idle: false });
     layers.setExpression({ first: 'joy', firstIntensity: 1, second: 'neutral', secondIntensity: 0 }, 0);
     const silent = Float32Array.from(layers.compose(0));
     expect(silent[3]).toBeCloseTo(EXPRESSION_PRESETS.joy[3]!, 3);
@@ -79,7 +101,7 @@ describe('FAP layers', () => {
 
   it('fades an expression in over its fade time, frame-rate independently', () => {
     const run = (step: number): number => {
-      const layers = new FapLayers(false);
+      const layers = new FapLayers({ idle: false });
       layers.setExpression({ first: 'surprise', firstIntensity: 1, second: 'neutral', secondIntensity: 0 }, 0.4);
       let out = 0;
       for (let t = 0; t < 0.2 - 1e-9; t += step) out = layers.compose(step)[31]!;
@@ -90,7 +112,7 @@ describe('FAP layers', () => {
   });
 
   it('shuts the eyes fully at the peak of a blink, whatever the expression, and leaves the mouth to speech', () => {
-    const layers = new FapLayers({ saccades: false, headMotion: false, seed: 3 });
+    const layers = new FapLayers({ idle: { saccades: false, headMotion: false, seed: 3 } });
     layers.setExpression({ first: 'surprise', firstIntensity: 1, second: 'neutral', secondIntensity: 0 }, 0);
     layers.setSpeech(speech({ 3: 400, 5: -420 }));
     let peak: Float32Array | null = null;
@@ -106,7 +128,7 @@ describe('FAP layers', () => {
   });
 
   it('refuses frames that are not 69 FAP values', () => {
-    const layers = new FapLayers(false);
+    const layers = new FapLayers({ idle: false });
     expect(() => layers.setSpeech(new Float32Array(10))).toThrow(/INVALID_FAP_VALUES/);
     expect(() => layers.compose(Number.NaN)).toThrow(SpeechFaceError);
   });

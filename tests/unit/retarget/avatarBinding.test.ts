@@ -10,7 +10,7 @@ import {
   addPreset,
   createFapValues,
   detectConvention,
-} from '../../../src/index.ts';
+} from '../fap/faceEntry.ts';
 import { loadTestAvatar } from './avatarFixture.ts';
 
 function influence(root: Object3D, name: string): number {
@@ -192,5 +192,23 @@ describe('retargeting the same FAPs to an ARKit avatar and a VRM avatar', () => 
       const best = names.reduce((a, b) => (influence(root, a) >= influence(root, b) ? a : b));
       expect(best, `viseme ${viseme}`).toBe(name);
     }
+  });
+
+  it("keeps the lips from crossing with the avatar's own lip clearance (default: MPEG-4 lips that touch)", async () => {
+    const root = await loadTestAvatar(ARKIT_BLENDSHAPES);
+    const parted = AvatarBinding.fromObject(root, {
+      idle: false,
+      lipClearance: { innerGap: 200, upperCompression: 240, lowerCompression: 300 },
+    });
+    const touching = AvatarBinding.fromObject(root, { idle: false });
+    const pressed = createFapValues();
+    pressed[4] = 150; // upper lip down
+    pressed[5] = 150; // lower lip up
+    for (const binding of [parted, touching]) {
+      binding.applyFaps(pressed);
+      binding.update(0);
+    }
+    expect(parted.faps[4]! + parted.faps[5]!).toBeCloseTo(200, 3);
+    expect(touching.faps[4]! + touching.faps[5]!).toBeCloseTo(0, 3);
   });
 });

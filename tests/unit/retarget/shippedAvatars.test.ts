@@ -2,7 +2,7 @@ import { readFileSync } from 'node:fs';
 import { Box3, Vector3, type Mesh, type Object3D } from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { describe, expect, it } from 'vitest';
-import { AvatarBinding, VISEME_PRESETS, addPreset, createFapValues } from '../../../src/index.ts';
+import { AvatarBinding, VISEME_PRESETS, addPreset, createFapValues } from '../fap/faceEntry.ts';
 
 // The avatars in public/avatars/ (built by scripts/face/build-avatars.mjs), loaded as a user would load them.
 async function load(name: string): Promise<Object3D> {
