@@ -59,7 +59,7 @@ export class StreamingFeatureExtractor {
    * [frames, dimension] row-major. Throws `SpeechFaceError` on NaN/∞ samples (nothing is consumed).
    */
   push(chunk: Float32Array): FeatureFrames {
-    checkSamples(chunk, this.samplesReceived);
+    checkSamples(chunk, { firstIndex: this.samplesReceived });
     const { hopLengthSamples: hop, windowLengthSamples: windowLength } = this.config;
     const completeFrames = Math.max(0, Math.floor((this.samplesReceived + chunk.length - windowLength) / hop) + 1);
     const frames = Math.max(0, completeFrames - this.nextFrame);

@@ -2,35 +2,12 @@
 // (resample, then FapStream push + flush), so the CLI, playback sources and the Python reference agree. The signal
 // goes through in blocks of ANALYSIS_BLOCK_SAMPLES: memory stays bounded whatever its length (an hour of audio
 // would otherwise make gigabytes of context windows and one huge inference batch).
-import { SpeechFaceError } from '../errors.ts';
+import { checkSamples } from '../features/checkSamples.ts';
 import { StreamingResampler } from '../audio/resample/StreamingResampler.ts';
 import { FapStream, type ModelFrame } from './fapStream.ts';
 import type { FeatureNormalizer, StreamingFeatures } from './featureSource.ts';
 import { createModelFeatures } from './modelFeatures.ts';
 import type { LoadedModel } from './loadModel.ts';
-
-/** Rates the resampler converts from, Hz (integers). */
-export const MIN_INPUT_RATE_HZ = 8000;
-export const MAX_INPUT_RATE_HZ = 96000;
-
-/** Throws UNSUPPORTED_INPUT unless `samples` is finite mono audio in [−1, 1] at an integer rate the runtime takes. */
-export function checkAudio(samples: Float32Array, sampleRateHz: number, label = 'the audio', firstIndex = 0): void {
-  if (!(samples instanceof Float32Array))
-    throw new SpeechFaceError('UNSUPPORTED_INPUT', `${label} must be a Float32Array of mono samples`);
-  if (!Number.isInteger(sampleRateHz) || sampleRateHz < MIN_INPUT_RATE_HZ || sampleRateHz > MAX_INPUT_RATE_HZ)
-    throw new SpeechFaceError(
-      'UNSUPPORTED_INPUT',
-      `${label} has sample rate ${sampleRateHz} Hz; give an integer rate from ${MIN_INPUT_RATE_HZ} to ${MAX_INPUT_RATE_HZ} Hz`,
-    );
-  for (let i = 0; i < samples.length; i += 1) {
-    const sample = samples[i]!;
-    if (!Number.isFinite(sample) || Math.abs(sample) > 1.001)
-      throw new SpeechFaceError(
-        'UNSUPPORTED_INPUT',
-        `${label}: sample ${firstIndex + i} is ${sample}, outside [-1, 1] (scale integer PCM by its full scale, remove NaN)`,
-      );
-  }
-}
 
 export interface AnalyzeOptions {
   /** Feature code to use instead of the model's own (tests). */
@@ -58,7 +35,7 @@ export async function* analyzeBlocks(
   options: AnalyzeOptions & { label?: string; blockSamples?: number } = {},
 ): AsyncGenerator<ModelFrame[]> {
   const { label = 'the audio', blockSamples = ANALYSIS_BLOCK_SAMPLES } = options;
-  checkAudio(new Float32Array(0), sampleRateHz, label);
+  checkSamples(new Float32Array(0), { sampleRateHz, label });
   const modelRateHz = model.timing.sampleRateHz;
   const resampler = sampleRateHz === modelRateHz ? undefined : new StreamingResampler(sampleRateHz, modelRateHz);
   const scratch = new Float32Array(
@@ -67,7 +44,7 @@ export async function* analyzeBlocks(
   const stream = createFapStream(model, options);
   let received = 0;
   for await (const block of blocks) {
-    checkAudio(block, sampleRateHz, label, received);
+    checkSamples(block, { sampleRateHz, checkRange: true, firstIndex: received, label });
     received += block.length;
     for (let start = 0; start < block.length; start += blockSamples) {
       const piece = block.subarray(start, start + blockSamples);
@@ -85,7 +62,7 @@ export async function analyzeAudio(
   sampleRateHz: number,
   options: AnalyzeOptions & { blockSamples?: number } = {},
 ): Promise<ModelFrame[]> {
-  checkAudio(samples, sampleRateHz); // all of it first: a bad sample fails before any inference
+  checkSamples(samples, { sampleRateHz, checkRange: true, label: 'the audio' }); // all of it first: a bad sample fails before any inference
   const frames: ModelFrame[] = [];
   for await (const ready of analyzeBlocks(model, [samples], sampleRateHz, options)) frames.push(...ready);
   return frames;

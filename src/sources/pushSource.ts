@@ -5,7 +5,8 @@
 import { StreamingResampler } from '../audio/resample/StreamingResampler.ts';
 import { SpeechActivityDetector, type SpeechActivityOptions } from '../audio/speechActivity.ts';
 import { SpeechFaceError } from '../errors.ts';
-import { checkAudio, createFapStream } from '../inference/analyzeAudio.ts';
+import { checkSamples } from '../features/checkSamples.ts';
+import { createFapStream } from '../inference/analyzeAudio.ts';
 import type { FapStream, ModelFrame } from '../inference/fapStream.ts';
 import type { LoadedModel } from '../inference/loadModel.ts';
 import type { Connection, SourceWiring } from './connection.ts';
@@ -99,7 +100,7 @@ class PushPlayback {
   ) {}
 
   append(samples: Float32Array, sampleRateHz: number): Promise<void> {
-    checkAudio(samples, sampleRateHz, 'the pushed chunk');
+    checkSamples(samples, { sampleRateHz, checkRange: true, label: 'the pushed chunk' });
     const generation = this.generation;
     const now = this.context.currentTime;
     if (this.utterance && (this.utterance.rateHz !== sampleRateHz || this.nextPlayTime < now)) this.endUtterance();

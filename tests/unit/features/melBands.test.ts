@@ -80,11 +80,15 @@ describe('powerSpectrum', () => {
 
 describe('checkSamples', () => {
   it('names a non-finite sample, and an out-of-range one when asked to check the range', () => {
-    expect(() => checkSamples(Float32Array.of(0, Infinity), 10)).toThrow(/sample 11 is Infinity/);
+    expect(() => checkSamples(Float32Array.of(0, Infinity), { firstIndex: 10 })).toThrow(/sample 11 is Infinity/);
     expect(() => checkSamples(Float32Array.of(0, 1.5))).not.toThrow();
-    expect(() => checkSamples(Float32Array.of(0, 1.5), 0, true)).toThrow(SpeechFaceError);
+    expect(() => checkSamples(Float32Array.of(0, 1.5), { checkRange: true })).toThrow(SpeechFaceError);
     expect(() => checkSamples(Float32Array.of(0, NaN))).toThrow(/^NON_FINITE_SAMPLES: /);
-    expect(() => checkSamples(Float32Array.of(0, 1.5), 0, true)).toThrow(/^SAMPLES_OUT_OF_RANGE: /);
-    expect(() => checkSamples(Float32Array.of(0, 1.5), 0, true)).toThrow(/divide by 32768/);
+    expect(() => checkSamples(Float32Array.of(0), { sampleRateHz: 192000, label: 'x.wav' })).toThrow(
+      /^UNSUPPORTED_SAMPLE_RATE: x\.wav has sample rate 192000 Hz/,
+    );
+    expect(() => checkSamples([0, 1] as unknown as Float32Array)).toThrow(/^INVALID_SAMPLE_TYPE: .*got Array/);
+    expect(() => checkSamples(Float32Array.of(0, 1.5), { checkRange: true })).toThrow(/^SAMPLES_OUT_OF_RANGE: /);
+    expect(() => checkSamples(Float32Array.of(0, 1.5), { checkRange: true })).toThrow(/divide by 32768/);
   });
 });

@@ -57,12 +57,12 @@ describe('the FAP stream', () => {
     await model.dispose();
   });
 
-  it('refuses audio outside [-1, 1] with UNSUPPORTED_INPUT', async () => {
+  it('refuses audio outside [-1, 1] with SAMPLES_OUT_OF_RANGE', async () => {
     const { sidecar, onnx } = tinyModel('tiny-direct');
     const model = await loadModel({ sidecar, onnx }, { skipFeatureCheck: true });
     const loud = Float32Array.from([0, 0.5, 3]);
     await expect(analyzeAudio(model, loud, 8000, { features: testFeatures() })).rejects.toThrow(
-      /UNSUPPORTED_INPUT: the audio: sample 2 is 3/,
+      /SAMPLES_OUT_OF_RANGE: the audio: sample 2 is 3/,
     );
     await model.dispose();
   });
