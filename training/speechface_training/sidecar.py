@@ -139,8 +139,12 @@ def parse_sidecar_text(text: str, source: str = "the sidecar") -> dict[str, Any]
 
 def sidecar_json_text(value: dict[str, Any]) -> str:
     """The file text of a sidecar, checked first: a writer never leaves a sidecar the runtimes would refuse."""
-    check_sidecar(value, f"the sidecar of {value.get('name')!r}")
-    return json.dumps(value, indent=2, allow_nan=False) + "\n"
+    source = f"the sidecar of {value.get('name')!r}"
+    check_sidecar(value, source)
+    try:
+        return json.dumps(value, indent=2, allow_nan=False) + "\n"
+    except ValueError as error:  # NaN or Infinity somewhere (training or metrics figures): not JSON
+        raise _incompatible(source, f"holds a value JSON cannot carry ({error}); replace NaN/Infinity") from error
 
 
 @dataclass(frozen=True)

@@ -114,6 +114,8 @@ def test_the_exporter_never_writes_a_sidecar_the_schema_refuses():
         sidecar_json_text(json.loads((ROOT / "tests/fixtures/models/random-default.json").read_text()))
     )
     assert SCHEMA.is_valid(sidecar)
+    with pytest.raises(RuntimeInputError, match="replace NaN/Infinity"):
+        sidecar_json_text(dict(sidecar, metrics={"val_rmse_fap": float("nan")}))
     too_many = dict(sidecar, featureDimension=10**9)
     with pytest.raises(RuntimeInputError, match="featureDimension"):
         sidecar_json_text(too_many)
