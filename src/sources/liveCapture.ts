@@ -7,6 +7,7 @@ import {
   type CaptureMessage,
   type CaptureProcessorOptions,
 } from '../audio/captureProtocol.ts';
+import { checkResamplerRate } from '../audio/resample/resamplerDesign.ts';
 import { StreamingResampler } from '../audio/resample/StreamingResampler.ts';
 import { SpeechActivityDetector } from '../audio/speechActivity.ts';
 import { SpeechFaceError } from '../errors.ts';
@@ -69,6 +70,9 @@ export class LiveCapture {
   /** Captures `input` (a node of `wiring.context`) through the worklet into the model's FAP stream. */
   static async start(input: AudioNode, wiring: SourceWiring): Promise<LiveCapture> {
     const { context, model, sink, speech } = wiring;
+    // The worklet resamples from the context's rate (fixed for the context's life; the browser resamples every
+    // input to it): refuse a rate it cannot take here, where the error reaches the caller, not inside the worklet.
+    checkResamplerRate('the AudioContext sample rate', context.sampleRate);
     await loadCaptureWorklet(context, wiring.workletUrl, wiring.loadTimeoutSeconds);
     const processorOptions: CaptureProcessorOptions = {
       targetRateHz: model.timing.sampleRateHz,

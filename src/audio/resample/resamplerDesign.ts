@@ -89,7 +89,8 @@ function greatestCommonDivisor(a: number, b: number): number {
   return a;
 }
 
-function checkRate(name: string, rateHz: number): void {
+/** Throws UNSUPPORTED_SAMPLE_RATE unless `rateHz` is an integer rate the resampler takes; `name` says whose. */
+export function checkResamplerRate(name: string, rateHz: number): void {
   if (!Number.isInteger(rateHz) || rateHz < MIN_RESAMPLER_RATE_HZ || rateHz > MAX_RESAMPLER_RATE_HZ) {
     throw new SpeechFaceError(
       'UNSUPPORTED_SAMPLE_RATE',
@@ -152,8 +153,8 @@ export function designResamplerFilter(
   toHz: number,
   spec: ResamplerSpec = DEFAULT_RESAMPLER_SPEC,
 ): ResamplerFilter {
-  checkRate('input rate', fromHz);
-  checkRate('output rate', toHz);
+  checkResamplerRate('input rate', fromHz);
+  checkResamplerRate('output rate', toHz);
   checkSpec(spec);
   const divisor = greatestCommonDivisor(fromHz, toHz);
   const inputStep = fromHz / divisor;
