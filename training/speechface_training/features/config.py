@@ -1,8 +1,10 @@
 """Feature configuration: every number the TypeScript port needs to reproduce the features, and the two presets.
 
 `FeatureConfig.to_dict()` is exactly the sidecar's `features` object (docs/contract.md): field names in camelCase,
-sub-configurations as nested objects, an absent block as `null`. `FeatureConfig.from_dict()` reads it back and
-refuses unknown or missing keys, so a sidecar written by a newer package fails loudly instead of silently.
+sub-configurations as nested objects, an absent block as `null`. `FeatureConfig.from_dict()` reads it back after
+checking it against the sidecar schema's `$defs/features` (speechface_training/sidecar.schema.json, the one written
+form of these fields, types and limits), so unknown or missing keys, a sidecar written by a newer package, fail
+loudly instead of silently; `validate_config` then makes the checks across fields.
 
 Per-frame feature vector, in this order (each block only when its sub-configuration is present):
   lpcc1..N   LPC cepstra (`lpc`)
@@ -33,6 +35,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Any
 
 from speechface_training.features.errors import FeatureError
@@ -146,9 +149,30 @@ class FeatureConfig:
                 f"features.formatVersion is {data.get('formatVersion')!r}; this package reads "
                 f"{CONFIG_FORMAT_VERSION}. Re-export the model with a matching speechface-training.",
             )
+        problems = _features_schema_problems(data)
+        if problems:
+            raise FeatureError(
+                "INVALID_FEATURE_CONFIG",
+                "features: " + "; ".join(problems[:6]) + ". Write it with FeatureConfig.to_dict().",
+            )
         config = _from_json_value(cls, data, "features")
         validate_config(config)
         return config
+
+
+@lru_cache(maxsize=1)
+def _features_validator() -> Any:
+    from jsonschema import Draft202012Validator
+
+    from speechface_training.sidecar import sidecar_schema
+
+    return Draft202012Validator({"$ref": "#/$defs/features", "$defs": sidecar_schema()["$defs"]})
+
+
+def _features_schema_problems(data: dict[str, Any]) -> list[str]:
+    """Where `data` breaks the schema's `$defs/features`, as `path: message` (empty when it conforms)."""
+    errors = sorted(_features_validator().iter_errors(data), key=lambda error: list(map(str, error.absolute_path)))
+    return [f"{'/'.join(map(str, error.absolute_path)) or '(top level)'}: {error.message}"[:300] for error in errors]
 
 
 def _to_json_value(value: Any) -> Any:
@@ -170,43 +194,31 @@ _SUB_CONFIGS: dict[str, type] = {
 
 
 def _from_json_value(cls: type, data: dict[str, Any], where: str) -> Any:
-    if not isinstance(data, dict):
-        raise FeatureError("INVALID_FEATURE_CONFIG", f"{where} must be an object, got {type(data).__name__}")
-    names = [field.name for field in dataclasses.fields(cls)]
-    unknown = sorted(set(data) - set(names))
-    missing = sorted(set(names) - set(data))
-    if unknown or missing:
-        raise FeatureError(
-            "INVALID_FEATURE_CONFIG",
-            f"{where}: unknown fields {unknown}, missing fields {missing}. Write it with FeatureConfig.to_dict().",
-        )
+    """The dataclass of an object that already conforms to the schema (fields, types and bounds are checked)."""
     values: dict[str, Any] = {}
     for field in dataclasses.fields(cls):
         raw = data[field.name]
         if cls is FeatureConfig and field.name in _SUB_CONFIGS:
             values[field.name] = None if raw is None else _from_json_value(_SUB_CONFIGS[field.name], raw, field.name)
         else:
-            values[field.name] = _checked_value(raw, str(field.type), f"{where}.{field.name}")
+            values[field.name] = _converted_value(raw, str(field.type), f"{where}.{field.name}")
     return cls(**values)
 
 
-def _checked_value(raw: Any, type_name: str, where: str) -> Any:
-    """`raw` as the field's type ('int', 'float', 'str', 'bool', 'tuple[float, ...]'), or a typed error."""
-
-    def is_number(value: Any) -> bool:
-        return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
-
-    if type_name == "int" and isinstance(raw, int) and not isinstance(raw, bool):
-        return raw
-    if type_name == "float" and is_number(raw):
+def _converted_value(raw: Any, type_name: str, where: str) -> Any:
+    """`raw` (already of the schema's type) as the field's Python type; numbers must also be finite (JSON read
+    leniently, or a dict built in code, can carry NaN, which no schema bound catches)."""
+    numbers = raw if isinstance(raw, list) else [raw]
+    if type_name in ("int", "float") or type_name.startswith("tuple"):
+        if not all(isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) for x in numbers):
+            raise FeatureError("INVALID_FEATURE_CONFIG", f"{where} must be finite, got {raw!r}")
+    if type_name == "int":
+        return int(raw)
+    if type_name == "float":
         return float(raw)
-    if type_name == "str" and isinstance(raw, str):
-        return raw
-    if type_name == "bool" and isinstance(raw, bool):
-        return raw
-    if type_name.startswith("tuple") and isinstance(raw, list) and all(is_number(item) for item in raw):
+    if type_name.startswith("tuple"):
         return tuple(float(item) for item in raw)
-    raise FeatureError("INVALID_FEATURE_CONFIG", f"{where} must be of type {type_name}, got {raw!r}")
+    return raw
 
 
 def validate_config(config: FeatureConfig) -> None:
