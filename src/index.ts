@@ -25,9 +25,20 @@ export type { SpeechSource } from './sources/speechSource.ts';
 export type { SpeechActivityOptions } from './audio/speechActivity.ts';
 
 // Without a browser: a model, a whole signal, a WAV file.
-export { loadModel, type LoadModelOptions, type LoadedModel, type ModelSource } from './inference/loadModel.ts';
-export { analyzeAudio } from './inference/analyzeAudio.ts';
-export type { ModelFrame } from './inference/fapStream.ts';
+import { analyzeAudio as analyzeWithSeams } from './inference/analyzeAudio.ts';
+import type { ModelFrame } from './inference/fapStream.ts';
+import {
+  loadModel as loadWithSeams,
+  type LoadModelOptions,
+  type LoadedModel,
+  type ModelSource,
+} from './inference/loadModel.ts';
+export type { LoadModelOptions, LoadedModel, ModelFrame, ModelSource };
+/** Loads a model (sidecar + ONNX); typed without the modules' test seams. See docs/api-runtime.md. */
+export const loadModel: (source: ModelSource, options?: LoadModelOptions) => Promise<LoadedModel> = loadWithSeams;
+/** All model frames of a whole mono signal at 8-96 kHz, times in s from its first sample (what the CLI runs). */
+export const analyzeAudio: (model: LoadedModel, samples: Float32Array, sampleRateHz: number) => Promise<ModelFrame[]> =
+  analyzeWithSeams;
 export type { ModelSidecar } from './inference/sidecar.ts';
 export { decodeWav, type DecodedWav } from './audio/wavFile.ts';
 

@@ -9,8 +9,9 @@ import type { FeatureNormalizer, StreamingFeatures } from './featureSource.ts';
 import { createModelFeatures } from './modelFeatures.ts';
 import type { LoadedModel } from './loadModel.ts';
 
+/** Test seams, not part of the public `analyzeAudio` (src/index.ts types it without them). */
 export interface AnalyzeOptions {
-  /** Feature code to use instead of the model's own (tests). */
+  /** Feature code to use instead of the model's own (tests with tiny models). */
   features?: { features: StreamingFeatures; normalizer: FeatureNormalizer };
 }
 

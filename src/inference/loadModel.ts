@@ -55,8 +55,6 @@ export interface LoadedModel {
 export interface LoadModelOptions extends OnnxRuntimeOptions {
   /** The fetch to use (tests, custom headers); default the global fetch. */
   fetch?: typeof fetch;
-  /** Accept a feature configuration this runtime cannot compute (tests that bring their own feature code). */
-  skipFeatureCheck?: boolean;
   /**
    * Seconds (> 0, or Infinity) that each step may take: fetching the sidecar, fetching the ONNX file, probing and
    * initialising onnxruntime-web's wasm runtime, opening the session. A step that takes longer fails with
@@ -65,10 +63,18 @@ export interface LoadModelOptions extends OnnxRuntimeOptions {
   timeoutSeconds?: number;
 }
 
+/**
+ * A test seam, not part of the public `loadModel` (src/index.ts types it without): accept a feature configuration
+ * this runtime cannot compute, for tests that bring their own feature code (`AnalyzeOptions.features`).
+ */
+export interface ModelLoadingSeams extends LoadModelOptions {
+  skipFeatureCheck?: boolean;
+}
+
 /** Set once a session opened: onnxruntime-web's wasm runtime is initialised for this page and is not probed again. */
 let runtimeReady = false;
 
-export async function loadModel(source: ModelSource, options: LoadModelOptions = {}): Promise<LoadedModel> {
+export async function loadModel(source: ModelSource, options: ModelLoadingSeams = {}): Promise<LoadedModel> {
   const timeoutSeconds = options.timeoutSeconds ?? DEFAULT_LOAD_TIMEOUT_SECONDS;
   if (!(timeoutSeconds > 0))
     throw new SpeechFaceError('INVALID_OPTIONS', `timeoutSeconds must be > 0 s (or Infinity), got ${timeoutSeconds}`);

@@ -2,6 +2,7 @@ import { readFileSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import ts from 'typescript';
 import { describe, expect, it } from 'vitest';
+import type { analyzeAudio, loadModel } from '../../src/index.ts';
 
 const ROOT = resolve(dirname(new URL(import.meta.url).pathname), '../..');
 const ENTRIES = { speechface: 'src/index.ts', 'speechface/features': 'src/featuresEntry.ts' } as const;
@@ -59,5 +60,13 @@ describe('docs/exports.md', () => {
     const root = real.get(ENTRIES.speechface)!;
     for (const internal of ['besselI0', 'RealFft', 'roundHalfEven', 'PushTarget', 'BufferSource', 'openSource'])
       expect(root).not.toContain(internal);
+  });
+
+  it('types loadModel and analyzeAudio without the test seams of their modules (checked by tsc)', () => {
+    // @ts-expect-error skipFeatureCheck is a seam of src/inference/loadModel.ts, not a public option
+    const loadOptions: NonNullable<Parameters<typeof loadModel>[1]> = { skipFeatureCheck: true };
+    type AnalyzeParameters = Parameters<typeof analyzeAudio>;
+    const parameterCount: AnalyzeParameters['length'] = 3; // model, samples, sampleRateHz: no options (features)
+    expect([loadOptions, parameterCount]).toHaveLength(2);
   });
 });
