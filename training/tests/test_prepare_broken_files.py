@@ -140,8 +140,10 @@ def test_a_truncated_clip_and_a_leftover_temporary_file_are_prepared_again_not_t
     npz.write_bytes(npz.read_bytes()[: npz.stat().st_size // 3])  # as an older, non-atomic writer could leave it
     leftover = out / "clips" / ".good.npz.x1y2.partial"
     leftover.write_bytes(b"half an archive")
+    ffmpeg_leftover = out / "audio" / ".good.wav.ffmpeg.partial"  # a killed ffmpeg's half-written wav
+    ffmpeg_leftover.write_bytes(b"RIFF")
 
     run = prepare_folder(videos, out, progress=False)
     assert run.prepared_now == 1 and run.cached == 4  # the clip again; the 4 cached failures stay cached
-    assert not leftover.exists()
+    assert not leftover.exists() and not ffmpeg_leftover.exists()
     _assert_same_result(out, clean_out)

@@ -182,11 +182,11 @@ def extract_audio(path: Path, wav_path: Path) -> tuple[np.ndarray, int]:
     """Write the first audio stream as mono 16-bit PCM at its original rate; return float32 (N,) and the rate."""
     import soundfile
 
-    from speechface_training.atomic import replace_atomic
+    from speechface_training.atomic import PARTIAL_SUFFIX, replace_atomic
 
     ffmpeg = _require_tool("ffmpeg")
     wav_path.parent.mkdir(parents=True, exist_ok=True)
-    partial = wav_path.with_suffix(".partial.wav")
+    partial = wav_path.with_name(f".{wav_path.name}.ffmpeg{PARTIAL_SUFFIX}")  # cleared by remove_partials if left
     _run(
         [ffmpeg, "-v", "error", "-nostdin", "-y", "-i", str(path), "-map", "0:a:0", "-ac", "1"]
         + ["-c:a", "pcm_s16le", "-f", "wav", str(partial)],
