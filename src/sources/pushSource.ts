@@ -6,7 +6,7 @@ import { StreamingResampler } from '../audio/resample/StreamingResampler.ts';
 import { SpeechActivityDetector, type SpeechActivityOptions } from '../audio/speechActivity.ts';
 import { SpeechFaceError } from '../errors.ts';
 import { checkSamples } from '../features/checkSamples.ts';
-import { createFapStream } from '../inference/analyzeAudio.ts';
+import { ANALYSIS_BLOCK_SAMPLES, createFapStream } from '../inference/analyzeAudio.ts';
 import type { FapStream, ModelFrame } from '../inference/fapStream.ts';
 import type { LoadedModel } from '../inference/loadModel.ts';
 import type { Connection, SourceWiring } from './connection.ts';
@@ -86,6 +86,8 @@ class PushPlayback {
   private readonly nodes = new Set<AudioBufferSourceNode>();
   private generation = 0;
   private work: Promise<unknown> = Promise.resolve();
+  /** Resampling and feature extraction of what was appended, in order (see `analyse`). */
+  private analysis: Promise<void> = Promise.resolve();
 
   /**
    * @param leadSeconds how far ahead of "now" a new utterance starts playing: covers the model's look-ahead, so
@@ -116,7 +118,7 @@ class PushPlayback {
       };
     }
     const utterance = this.utterance;
-    if (samples.length === 0) return this.work.then(() => undefined);
+    if (samples.length === 0) return this.analysis.then(() => this.work).then(() => undefined);
     const buffer = this.context.createBuffer(1, samples.length, sampleRateHz);
     buffer.getChannelData(0).set(samples);
     const node = this.context.createBufferSource();
@@ -131,14 +133,12 @@ class PushPlayback {
     this.nextPlayTime += samples.length / sampleRateHz;
 
     this.sink.addSpeechEvents(utterance.activity.push(samples, utterance.stream.startTime));
-    const resampled = new Float32Array(utterance.resampler.maxOutputLength(samples.length));
-    const count = utterance.resampler.process(samples, resampled);
-    return this.deliver(utterance.stream.push(resampled.subarray(0, count)), generation);
+    return this.analyse(utterance, buffer.getChannelData(0), generation); // our copy: the caller may reuse theirs
   }
 
   flush(): Promise<void> {
     this.endUtterance();
-    return this.work.then(() => undefined);
+    return this.analysis.then(() => this.work).then(() => undefined);
   }
 
   interrupt(): void {
@@ -167,13 +167,38 @@ class PushPlayback {
     const utterance = this.utterance;
     if (!utterance) return;
     this.utterance = undefined;
-    const tail = new Float32Array(utterance.resampler.maxFlushLength());
-    const count = utterance.resampler.flush(tail);
     const generation = this.generation;
-    const pushed = utterance.stream.push(tail.subarray(0, count));
-    this.deliver(pushed, generation);
-    this.deliver(utterance.stream.flush(), generation);
+    this.queueAnalysis(async () => {
+      const tail = new Float32Array(utterance.resampler.maxFlushLength());
+      const count = utterance.resampler.flush(tail);
+      this.deliver(utterance.stream.push(tail.subarray(0, count)), generation);
+      await this.deliver(utterance.stream.flush(), generation);
+    }, generation);
     this.sink.addSpeechEvents(utterance.activity.flush(utterance.stream.startTime));
+  }
+
+  /**
+   * Resamples and analyses `samples` after everything appended before, ANALYSIS_BLOCK_SAMPLES at a time, each
+   * block's inference done before the next block's context windows are made: a chunk of any length (an hour of
+   * TTS at once) takes bounded memory besides its own samples, and frames stay in order.
+   */
+  private analyse(utterance: Utterance, samples: Float32Array, generation: number): Promise<void> {
+    return this.queueAnalysis(async () => {
+      for (let start = 0; start < samples.length && generation === this.generation; start += ANALYSIS_BLOCK_SAMPLES) {
+        const block = samples.subarray(start, start + ANALYSIS_BLOCK_SAMPLES);
+        const resampled = new Float32Array(utterance.resampler.maxOutputLength(block.length));
+        const count = utterance.resampler.process(block, resampled);
+        await this.deliver(utterance.stream.push(resampled.subarray(0, count)), generation);
+      }
+    }, generation);
+  }
+
+  /** Runs `step` after the analysis queued before it, unless interrupted since; its errors go to the sink. */
+  private queueAnalysis(step: () => Promise<void>, generation: number): Promise<void> {
+    this.analysis = this.analysis
+      .then(() => (generation === this.generation ? step() : undefined))
+      .catch((error: unknown) => this.sink.reportError(error));
+    return this.analysis;
   }
 
   private deliver(frames: Promise<ModelFrame[]>, generation: number): Promise<void> {
