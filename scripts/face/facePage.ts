@@ -2,7 +2,7 @@
 // driver set FAPs, visemes and expressions and render one frame (no animation loop of its own).
 
 import { ACESFilmicToneMapping, Color, PerspectiveCamera, SRGBColorSpace, Scene, Vector3, WebGLRenderer } from 'three';
-import { Mpeg4Face, createFaceLights, createFapValues, type ExpressionName } from '../../src/index.ts';
+import { Mpeg4Face, createFaceLights, createFapMask, createFapValues, type ExpressionName } from '../../src/index.ts';
 
 export interface FaceState {
   faps?: Record<number, number>;
@@ -58,9 +58,14 @@ async function main(): Promise<void> {
   const camera = new PerspectiveCamera(24, canvas.width / canvas.height, 0.05, 10);
   face.frameCamera(camera);
   const show = ({ faps = {}, viseme = null, expression = 'neutral', intensity = 1, yaw = 0 }: FaceState): void => {
+    // Only the FAPs given are driven: a viseme shows through the others.
     const values = createFapValues();
-    for (const [fap, value] of Object.entries(faps)) values[Number(fap)] = value;
-    face.applyFaps(values);
+    const driven = createFapMask();
+    for (const [fap, value] of Object.entries(faps)) {
+      values[Number(fap)] = value;
+      driven[Number(fap)] = 1;
+    }
+    face.applyFaps({ values, driven });
     face.setViseme(viseme);
     face.setExpression(expression, expression === 'neutral' ? 0 : intensity, 0);
     face.update(0);
