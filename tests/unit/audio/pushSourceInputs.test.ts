@@ -3,6 +3,7 @@
 // bad chunks throw a typed error, and every frame is finite.
 import { readFileSync } from 'node:fs';
 import { afterAll, beforeAll, describe, expect, it, vi } from 'vitest';
+import { DEFAULT_SPEECH_ACTIVITY } from '../../../src/audio/speechActivity.ts';
 import { isSpeechFaceError } from '../../../src/errors.ts';
 import { ANALYSIS_BLOCK_SAMPLES } from '../../../src/inference/analyzeAudio.ts';
 import type { ModelFrame } from '../../../src/inference/fapStream.ts';
@@ -66,7 +67,7 @@ async function connected(runModel: LoadedModel = model) {
     workletUrl: '',
     loadTimeoutSeconds: 1,
     sink,
-    speech: {},
+    speech: DEFAULT_SPEECH_ACTIVITY,
     liveAlgorithmicSeconds: () => 0,
   });
   return { source, frames, errors, starts };
