@@ -108,8 +108,15 @@ export function buildFaceRig(materials: FaceMaterials, dataFields: DataFapFields
   const eyeRest = { left: eyes.left.pivot.position.clone(), right: eyes.right.pivot.position.clone() };
   const influences = mesh.morphTargetInfluences!;
 
+  // [eye, yaw FAP, pitch FAP, thrust FAP, dilation FAP, rest position]: built once, read every frame.
+  const eyeFaps = [
+    [eyes.left, 23, 25, 27, 29, eyeRest.left],
+    [eyes.right, 24, 26, 28, 30, eyeRest.right],
+  ] as const;
+
   const apply = (values: FapValues): void => {
-    targets.forEach((target, i) => {
+    for (let i = 0; i < targets.length; i++) {
+      const target = targets[i]!;
       const value = values[target.fap]!;
       const part =
         target.polarity === 'positive'
@@ -118,7 +125,7 @@ export function buildFaceRig(materials: FaceMaterials, dataFields: DataFapFields
             ? Math.min(0, value)
             : value;
       influences[i] = part / target.referenceValue;
-    });
+    }
     // Jaw: FAP 3 lowers the chin by FAP3 × MNS0 / 1024 through a rotation about the jaw pivot; 14 and 15 slide it.
     // A pure hinge would swing the chin back by more than it drops; the condyles glide forward as the jaw opens,
     // which we model as a forward slide of CONDYLE_GLIDE × the hinge's backward swing (it leaves y unchanged).
@@ -138,10 +145,7 @@ export function buildFaceRig(materials: FaceMaterials, dataFields: DataFapFields
       'YXZ',
     );
     // Eyes: yaw + = left for both (not mirrored), pitch + = down; thrust in ES; pupil dilation in IRISD.
-    for (const [eye, yaw, pitch, thrust, dilate, rest] of [
-      [eyes.left, 23, 25, 27, 29, eyeRest.left],
-      [eyes.right, 24, 26, 28, 30, eyeRest.right],
-    ] as const) {
+    for (const [eye, yaw, pitch, thrust, dilate, rest] of eyeFaps) {
       eye.pivot.rotation.set(values[pitch]! * FAP_ANGLE_UNIT_RAD, values[yaw]! * FAP_ANGLE_UNIT_RAD, 0, 'YXZ');
       eye.pivot.position.set(rest.x, rest.y, rest.z + (values[thrust]! * fapu.ES0) / 1024);
       const diameter = eye.pupilDiameter + (values[dilate]! * fapu.IRISD0) / 1024;

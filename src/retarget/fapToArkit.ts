@@ -65,6 +65,14 @@ const EQUATION_SCALE = 1 / 1024;
 
 export type ArkitWeights = Record<ArkitBlendshape, number>;
 
+/** The gaze shapes that also move the lids, and the lid FAPs (19-22) they move. */
+const GAZE_SHAPES = ['eyeLookDownLeft', 'eyeLookUpLeft', 'eyeLookDownRight', 'eyeLookUpRight'] as const;
+const LID_FAPS = [19, 20, 21, 22];
+
+function clamp01(value: number): number {
+  return Math.min(1, Math.max(0, value));
+}
+
 export class FapToArkit {
   private readonly solvers = new Map<
     string,
@@ -72,6 +80,13 @@ export class FapToArkit {
   >();
   readonly weights: ArkitWeights = Object.fromEntries(ARKIT_BLENDSHAPES.map((name) => [name, 0])) as ArkitWeights;
   private readonly residual = new Float64Array(69);
+  /** `solvers`' values, as an array: iterating a Map allocates an iterator per frame. */
+  private readonly regionSolvers: {
+    region: Region;
+    solver: BoundedLeastSquares;
+    weights: Float64Array;
+    target: Float64Array;
+  }[] = [];
 
   constructor() {
     for (const [name, region] of Object.entries(ARKIT_REGIONS)) {
@@ -87,33 +102,34 @@ export class FapToArkit {
         target: new Float64Array(region.faps.length),
       });
     }
+    this.regionSolvers.push(...this.solvers.values());
   }
 
-  /** Solves the weights for one FAP frame (FAP units); returns `this.weights`. */
+  /** Solves the weights for one FAP frame (FAP units); returns `this.weights`. No allocation. */
   solve(values: FapValues): ArkitWeights {
     const w = this.weights;
-    const clamp = (value: number): number => Math.min(1, Math.max(0, value));
     // Gaze: FAP 23/24 yaw + = to the face's left for both eyes; 25/26 pitch + = down (1e-5 rad).
-    w.eyeLookOutLeft = clamp(values[23]! / 60000);
-    w.eyeLookInLeft = clamp(-values[23]! / 60000);
-    w.eyeLookInRight = clamp(values[24]! / 60000);
-    w.eyeLookOutRight = clamp(-values[24]! / 60000);
-    w.eyeLookDownLeft = clamp(values[25]! / 40000);
-    w.eyeLookUpLeft = clamp(-values[25]! / 40000);
-    w.eyeLookDownRight = clamp(values[26]! / 40000);
-    w.eyeLookUpRight = clamp(-values[26]! / 40000);
-    w.tongueOut = clamp(values[45]! / ARKIT_FAP_SIGNATURES.tongueOut[45]!);
+    w.eyeLookOutLeft = clamp01(values[23]! / 60000);
+    w.eyeLookInLeft = clamp01(-values[23]! / 60000);
+    w.eyeLookInRight = clamp01(values[24]! / 60000);
+    w.eyeLookOutRight = clamp01(-values[24]! / 60000);
+    w.eyeLookDownLeft = clamp01(values[25]! / 40000);
+    w.eyeLookUpLeft = clamp01(-values[25]! / 40000);
+    w.eyeLookDownRight = clamp01(values[26]! / 40000);
+    w.eyeLookUpRight = clamp01(-values[26]! / 40000);
+    w.tongueOut = clamp01(values[45]! / ARKIT_FAP_SIGNATURES.tongueOut[45]!);
     // What the gaze shapes already do to the lids is not asked of the lid shapes again.
     this.residual.set(values);
-    for (const shape of ['eyeLookDownLeft', 'eyeLookUpLeft', 'eyeLookDownRight', 'eyeLookUpRight'] as const) {
-      for (const fap of [19, 20, 21, 22]) this.residual[fap]! -= (ARKIT_FAP_SIGNATURES[shape][fap] ?? 0) * w[shape];
+    for (const shape of GAZE_SHAPES) {
+      for (const fap of LID_FAPS) this.residual[fap]! -= (ARKIT_FAP_SIGNATURES[shape][fap] ?? 0) * w[shape];
     }
-    for (const { region, solver, weights, target } of this.solvers.values()) {
-      region.faps.forEach(
-        (fap, i) => (target[i] = this.residual[fap]! * EQUATION_SCALE * (region.emphasis?.[fap] ?? 1)),
-      );
+    for (const { region, solver, weights, target } of this.regionSolvers) {
+      for (let i = 0; i < region.faps.length; i++) {
+        const fap = region.faps[i]!;
+        target[i] = this.residual[fap]! * EQUATION_SCALE * (region.emphasis?.[fap] ?? 1);
+      }
       solver.solve(target, weights);
-      region.shapes.forEach((shape, i) => (w[shape] = weights[i]!));
+      for (let i = 0; i < region.shapes.length; i++) w[region.shapes[i]!] = weights[i]!;
     }
     // ARKit's mouthClose only makes sense on top of jawOpen (it closes the lips of an open jaw).
     w.mouthClose = Math.min(w.mouthClose, w.jawOpen);
