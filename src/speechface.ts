@@ -75,7 +75,7 @@ export interface SpeechFaceEvents {
   speechend: { time: number };
   statechange: { state: SpeechFaceState };
   error: SpeechFaceError;
-  /** A playback source (buffer, push queue) played to its end. */
+  /** The source ended: a buffer or push queue played out, or a live stream's tracks ended (then state 'idle'). */
   sourceend: Record<string, never>;
 }
 
@@ -355,7 +355,12 @@ export class SpeechFace {
         : new SpeechFaceError('INFERENCE_FAILED', `the runtime failed: ${String(error)}`, { cause: error });
       this.emit('error', typed);
     },
-    sourceEnded: () => this.emit('sourceend', {}),
+    sourceEnded: () => {
+      // A live source that ended (its tracks) has nothing more to give: back to 'idle' before 'sourceend'.
+      // disconnect() is synchronous until its end, so the state has changed when the event fires.
+      if (this.connection?.mode === 'live') void this.disconnect();
+      this.emit('sourceend', {});
+    },
   };
 
   /** Emits speech events and 'frame' events whose time the display has reached. */

@@ -14,6 +14,6 @@ export interface FrameSink {
    */
   reportTiming(processingSeconds: number, frameDelaySeconds: number | undefined): void;
   reportError(error: unknown): void;
-  /** A playback source played to its end. */
+  /** The source ended: a playback source played out, or a live stream's tracks ended (SpeechFace disconnects it). */
   sourceEnded(): void;
 }

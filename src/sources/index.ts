@@ -9,3 +9,4 @@ export * from './mediaStreamSource.ts';
 export * from './microphoneSource.ts';
 export * from './pushSource.ts';
 export * from './speechSource.ts';
+export * from './trackEnd.ts';

@@ -2,6 +2,7 @@
 import { SpeechFaceError } from '../errors.ts';
 import type { Connection, SourceWiring } from './connection.ts';
 import { LiveCapture } from './liveCapture.ts';
+import { watchTrackEnd } from './trackEnd.ts';
 
 export interface MediaStreamSource {
   readonly kind: 'media-stream';
@@ -22,5 +23,15 @@ export function mediaStreamSource(stream: MediaStream): MediaStreamSource {
 
 export async function openMediaStreamSource(source: MediaStreamSource, wiring: SourceWiring): Promise<Connection> {
   const capture = await LiveCapture.start(wiring.context.createMediaStreamSource(source.stream), wiring);
-  return { mode: 'live', capture, displayDelaySeconds: undefined, release: () => capture.stop() };
+  // A stream's owner ending it is its normal end, not a fault.
+  const stopWatching = watchTrackEnd(source.stream, () => wiring.sink.sourceEnded());
+  return {
+    mode: 'live',
+    capture,
+    displayDelaySeconds: undefined,
+    release: () => {
+      stopWatching();
+      capture.stop();
+    },
+  };
 }

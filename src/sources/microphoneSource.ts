@@ -1,7 +1,9 @@
 // The microphone: getUserMedia (audio/microphone.ts turns its failures into typed errors), then the live capture.
 import { openMicrophone, type MicrophoneOptions } from '../audio/microphone.ts';
+import { SpeechFaceError } from '../errors.ts';
 import type { Connection, SourceWiring } from './connection.ts';
 import { LiveCapture } from './liveCapture.ts';
+import { watchTrackEnd } from './trackEnd.ts';
 
 export interface MicrophoneSource {
   readonly kind: 'microphone';
@@ -20,11 +22,19 @@ export async function openMicrophoneSource(source: MicrophoneSource, wiring: Sou
   };
   try {
     const capture = await LiveCapture.start(wiring.context.createMediaStreamSource(stream), wiring);
+    // The microphone going away is a fault (an 'error'), then the source's end.
+    const stopWatching = watchTrackEnd(stream, () => {
+      wiring.sink.reportError(
+        new SpeechFaceError('NO_INPUT_DEVICE', 'the microphone stopped (unplugged, or its permission was revoked)'),
+      );
+      wiring.sink.sourceEnded();
+    });
     return {
       mode: 'live',
       capture,
       displayDelaySeconds: undefined,
       release: () => {
+        stopWatching();
         capture.stop();
         stopTracks();
       },
