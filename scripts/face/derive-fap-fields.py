@@ -10,10 +10,12 @@ Development data only: the generated module is what ships; nothing reads the dat
 only for `Mpeg4Face.create({ fields: 'data' })` (a dynamic import).
 
 Inputs (outside the repository, so the shipped module cannot be rebuilt from a checkout alone):
-- training/work/grid-s1/: GRID s1 prepared by `training/.venv/bin/python -m speechface_training prepare` (the GRID
-  corpus' speaker-1 videos, CC BY 4.0, downloaded by that command; see docs/face.md);
+- training/work/grid-s1/: the GRID corpus' speaker-1 videos (CC BY 4.0, downloaded by hand from the corpus' site)
+  prepared by `training/.venv/bin/python -m speechface_training prepare --videos GRID_S1_VIDEOS --out
+  training/work/grid-s1` (train and val splits as the training package makes them);
 - training/speechface_training/reference/canonical_face_model.obj (in the repository).
-Run: nice -n 10 training/.venv/bin/python scripts/face/derive-fap-fields.py && npx prettier --write src/face/dataFapFields.ts
+Run: nice -n 10 training/.venv/bin/python scripts/face/derive-fap-fields.py \
+     && npx prettier --write src/face/dataFapFields.ts scripts/face/data-fap-fields.manifest.json
 It also writes scripts/face/data-fap-fields.manifest.json (landmarks per FAP, a digest of the coefficients, the
 fit's figures); tests/unit/face/dataFapFields.test.ts checks the shipped module against that manifest.
 """
