@@ -78,7 +78,7 @@ describe('speechface analyze', () => {
       );
     });
     await model.dispose();
-  });
+  }, 60_000); // generous: the file's first test also starts onnxruntime-web, seconds on a loaded machine
 
   // Tolerance: at the model's rate (no resampling) both runtimes agree to float32 rounding, and the CSV rounds to
   // 1e-4; resampled input goes through different (both anti-aliased) resamplers, scipy's resample_poly and ours,
