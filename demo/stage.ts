@@ -20,6 +20,7 @@ export class Stage {
   readonly scene = new THREE.Scene();
   readonly camera = new THREE.PerspectiveCamera(24, 1, 0.01, 20);
   private face: ShownFace | null = null;
+  private shownKind: FaceKind | null = null;
 
   constructor(private readonly canvas: HTMLCanvasElement) {
     this.renderer = new THREE.WebGLRenderer({ canvas, antialias: true, alpha: true, preserveDrawingBuffer: true });
@@ -33,8 +34,6 @@ export class Stage {
     const response = await fetch(AVATAR_URLS[kind], { method: 'HEAD' }).catch(() => null);
     return response?.ok === true && !(response.headers.get('content-type') ?? '').startsWith('text/html');
   }
-
-  private shownKind: FaceKind | null = null;
 
   get kind(): FaceKind | null {
     return this.shownKind;

@@ -13,6 +13,7 @@ import { FapToVisemes } from './fapToVisemes.ts';
 import {
   AVATAR_CONVENTIONS,
   OCULUS_VISEMES,
+  VRM1_PRESETS,
   conventionNames,
   detectConvention,
   normalizeMorphName,
@@ -85,8 +86,12 @@ function clamp01(value: number): number {
 
 export class AvatarTarget implements FaceTarget {
   readonly convention: AvatarConvention;
-  /** The last weights set, by standard name. */
-  readonly weights: Record<string, number> = {};
+  /** The last weight set per standard name (0..1), in `weightNames`' order: a typed array, so no boxing per frame. */
+  private readonly weightValues: Float64Array;
+  private readonly weightIndex = new Map<string, number>();
+  private readonly weightRecord: Record<string, number> = {};
+  /** 1 for the names a weight was ever set for (the record lists only those). */
+  private readonly touched: Uint8Array;
   readonly lipClearance: LipClearance | undefined;
   private readonly morphs = new Map<string, MorphBinding[]>();
   private readonly bones: Partial<Record<BoneName, BoneBinding>> = {};
@@ -163,17 +168,36 @@ export class AvatarTarget implements FaceTarget {
         parentRestInverse: parentRest.clone().invert(),
       };
     }
+    // Every name setWeight is called with, whichever convention: ARKit shapes, Oculus visemes, VRM presets.
+    const names = new Set<string>([
+      ...ARKIT_BLENDSHAPES,
+      ...OCULUS_VISEMES,
+      ...VRM1_PRESETS,
+      ...conventionNames(chosen).keys(),
+    ]);
+    for (const name of names) this.weightIndex.set(name, this.weightIndex.size);
+    this.weightValues = new Float64Array(this.weightIndex.size);
+    this.touched = new Uint8Array(this.weightIndex.size);
     this.eyeBones = Boolean(this.bones.leftEye || this.bones.rightEye);
     this.jawShape = this.morphs.has('jawOpen') || this.morphs.has('aa');
+  }
+
+  /** The last weights set, 0..1 by standard name (a record filled when read). */
+  get weights(): Readonly<Record<string, number>> {
+    for (const [name, index] of this.weightIndex) {
+      if (this.touched[index]) this.weightRecord[name] = this.weightValues[index]!;
+    }
+    return this.weightRecord;
   }
 
   /** Solves the morph weights for the frame and poses the bones. */
   apply(frame: ComposedFaps): void {
     switch (this.convention) {
       case 'arkit': {
-        const weights = this.arkit.solve(frame.values);
-        for (const name of ARKIT_BLENDSHAPES) {
-          this.setWeight(name, this.eyeBones && name.startsWith('eyeLook') ? 0 : weights[name]);
+        const weights = this.arkit.solveShapes(frame.values);
+        for (let i = 0; i < ARKIT_BLENDSHAPES.length; i++) {
+          const name = ARKIT_BLENDSHAPES[i]!;
+          this.setWeight(name, this.eyeBones && name.startsWith('eyeLook') ? 0 : weights[i]!);
         }
         break;
       }
@@ -224,7 +248,9 @@ export class AvatarTarget implements FaceTarget {
 
   private setWeight(name: string, weight: number): void {
     const safe = Number.isFinite(weight) ? clamp01(weight) : 0;
-    this.weights[name] = safe;
+    const index = this.weightIndex.get(name)!;
+    this.weightValues[index] = safe;
+    this.touched[index] = 1;
     const bindings = this.morphs.get(name);
     if (!bindings) return;
     for (const { mesh, index } of bindings) mesh.morphTargetInfluences![index] = safe;

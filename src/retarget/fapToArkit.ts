@@ -73,66 +73,82 @@ function clamp01(value: number): number {
   return Math.min(1, Math.max(0, value));
 }
 
+/** Each shape's index in ARKIT_BLENDSHAPES (and in `FapToArkit.shapeWeights`). */
+const SHAPE_INDEX = Object.fromEntries(ARKIT_BLENDSHAPES.map((name, i) => [name, i])) as Record<
+  ArkitBlendshape,
+  number
+>;
+
+interface RegionSolver {
+  region: Region;
+  /** SHAPE_INDEX of each of the region's shapes. */
+  shapes: Int32Array;
+  solver: BoundedLeastSquares;
+  weights: Float64Array;
+  target: Float64Array;
+}
+
 export class FapToArkit {
-  private readonly solvers = new Map<
-    string,
-    { region: Region; solver: BoundedLeastSquares; weights: Float64Array; target: Float64Array }
-  >();
-  readonly weights: ArkitWeights = Object.fromEntries(ARKIT_BLENDSHAPES.map((name) => [name, 0])) as ArkitWeights;
+  /** Weights 0..1 in ARKIT_BLENDSHAPES' order, from the last solve: a typed array, so no boxing per frame. */
+  readonly shapeWeights = new Float64Array(ARKIT_BLENDSHAPES.length);
+  /** The same weights by shape name, filled by `solve`. */
+  readonly weights = Object.fromEntries(ARKIT_BLENDSHAPES.map((name) => [name, 0])) as ArkitWeights;
   private readonly residual = new Float64Array(69);
-  /** `solvers`' values, as an array: iterating a Map allocates an iterator per frame. */
-  private readonly regionSolvers: {
-    region: Region;
-    solver: BoundedLeastSquares;
-    weights: Float64Array;
-    target: Float64Array;
-  }[] = [];
+  private readonly regionSolvers: RegionSolver[] = [];
 
   constructor() {
-    for (const [name, region] of Object.entries(ARKIT_REGIONS)) {
+    for (const region of Object.values(ARKIT_REGIONS)) {
       const columns = region.shapes.map((shape) =>
         region.faps.map(
           (fap) => (ARKIT_FAP_SIGNATURES[shape][fap] ?? 0) * EQUATION_SCALE * (region.emphasis?.[fap] ?? 1),
         ),
       );
-      this.solvers.set(name, {
+      this.regionSolvers.push({
         region,
+        shapes: Int32Array.from(region.shapes, (shape) => SHAPE_INDEX[shape]),
         solver: new BoundedLeastSquares(columns, 1e-3),
         weights: new Float64Array(region.shapes.length),
         target: new Float64Array(region.faps.length),
       });
     }
-    this.regionSolvers.push(...this.solvers.values());
   }
 
-  /** Solves the weights for one FAP frame (FAP units); returns `this.weights`. No allocation. */
+  /** Solves the weights for one FAP frame (FAP units) as a record by shape name (filled from `shapeWeights`). */
   solve(values: FapValues): ArkitWeights {
-    const w = this.weights;
+    const weights = this.solveShapes(values);
+    for (let i = 0; i < ARKIT_BLENDSHAPES.length; i++) this.weights[ARKIT_BLENDSHAPES[i]!] = weights[i]!;
+    return this.weights;
+  }
+
+  /** Solves the weights for one FAP frame (FAP units) into `shapeWeights` and returns it. No allocation. */
+  solveShapes(values: FapValues): Float64Array {
+    const w = this.shapeWeights;
+    const I = SHAPE_INDEX;
     // Gaze: FAP 23/24 yaw + = to the face's left for both eyes; 25/26 pitch + = down (1e-5 rad).
-    w.eyeLookOutLeft = clamp01(values[23]! / 60000);
-    w.eyeLookInLeft = clamp01(-values[23]! / 60000);
-    w.eyeLookInRight = clamp01(values[24]! / 60000);
-    w.eyeLookOutRight = clamp01(-values[24]! / 60000);
-    w.eyeLookDownLeft = clamp01(values[25]! / 40000);
-    w.eyeLookUpLeft = clamp01(-values[25]! / 40000);
-    w.eyeLookDownRight = clamp01(values[26]! / 40000);
-    w.eyeLookUpRight = clamp01(-values[26]! / 40000);
-    w.tongueOut = clamp01(values[45]! / ARKIT_FAP_SIGNATURES.tongueOut[45]!);
+    w[I.eyeLookOutLeft] = clamp01(values[23]! / 60000);
+    w[I.eyeLookInLeft] = clamp01(-values[23]! / 60000);
+    w[I.eyeLookInRight] = clamp01(values[24]! / 60000);
+    w[I.eyeLookOutRight] = clamp01(-values[24]! / 60000);
+    w[I.eyeLookDownLeft] = clamp01(values[25]! / 40000);
+    w[I.eyeLookUpLeft] = clamp01(-values[25]! / 40000);
+    w[I.eyeLookDownRight] = clamp01(values[26]! / 40000);
+    w[I.eyeLookUpRight] = clamp01(-values[26]! / 40000);
+    w[I.tongueOut] = clamp01(values[45]! / ARKIT_FAP_SIGNATURES.tongueOut[45]!);
     // What the gaze shapes already do to the lids is not asked of the lid shapes again.
     this.residual.set(values);
     for (const shape of GAZE_SHAPES) {
-      for (const fap of LID_FAPS) this.residual[fap]! -= (ARKIT_FAP_SIGNATURES[shape][fap] ?? 0) * w[shape];
+      for (const fap of LID_FAPS) this.residual[fap]! -= (ARKIT_FAP_SIGNATURES[shape][fap] ?? 0) * w[I[shape]]!;
     }
-    for (const { region, solver, weights, target } of this.regionSolvers) {
+    for (const { region, shapes, solver, weights, target } of this.regionSolvers) {
       for (let i = 0; i < region.faps.length; i++) {
         const fap = region.faps[i]!;
         target[i] = this.residual[fap]! * EQUATION_SCALE * (region.emphasis?.[fap] ?? 1);
       }
       solver.solve(target, weights);
-      for (let i = 0; i < region.shapes.length; i++) w[region.shapes[i]!] = weights[i]!;
+      for (let i = 0; i < shapes.length; i++) w[shapes[i]!] = weights[i]!;
     }
     // ARKit's mouthClose only makes sense on top of jawOpen (it closes the lips of an open jaw).
-    w.mouthClose = Math.min(w.mouthClose, w.jawOpen);
+    w[I.mouthClose] = Math.min(w[I.mouthClose]!, w[I.jawOpen]!);
     return w;
   }
 }
