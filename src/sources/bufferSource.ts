@@ -6,7 +6,7 @@ import { SpeechFaceError } from '../errors.ts';
 import { analyzeAudio } from '../inference/analyzeAudio.ts';
 import type { Connection, SourceWiring } from './connection.ts';
 
-/** A recording to play with its face (named so as not to shadow the DOM's `AudioBufferSourceNode` family). */
+/** A recording to play with its face (not `BufferSource`: that name is the DOM's ArrayBuffer-or-view type). */
 export interface SoundBufferSource {
   readonly kind: 'buffer';
   readonly audio: BufferAudio;
