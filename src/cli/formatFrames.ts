@@ -3,20 +3,49 @@
 import type { ModelFrame } from '../inference/fapStream.ts';
 
 /** Seconds and FAP values rounded for text: 1 µs and 1e-4 FAP units, far below what a face can show. */
-const round = (value: number, digits: number): number => Number(value.toFixed(digits)) + 0; // + 0: no "-0"
+export const round = (value: number, digits: number): number => Number(value.toFixed(digits)) + 0; // + 0: no "-0"
 
 export interface FramesMeta {
   model: string;
   frameRateHz: number;
   inputSampleRateHz: number;
+  /** Length of the input in seconds; the CLI sets it once the input is read (compressed inputs tell it late). */
   inputSeconds: number;
+  /** The input's path as given (Rhubarb's `soundFile`). */
+  soundFile: string;
 }
 
-/** A text format written in order: `head`, then `rows(frames)` for each batch of frames, then `tail`. */
+/**
+ * A text format written in order: `head`, then `rows(frames)` for each batch of frames, then `tail`. The CLI reads
+ * `head` and `tail` after the last rows, so they may use the input's length.
+ */
 export interface FrameText {
   readonly head: string;
   rows(frames: readonly ModelFrame[]): string;
   readonly tail: string;
+}
+
+/** Joins JSON array items written batch by batch: a comma before every item but the first. */
+export function jsonItems(): (items: readonly string[]) => string {
+  let first = true;
+  return (items) => {
+    if (items.length === 0) return '';
+    const text = `${first ? '' : ','}${items.join(',')}`;
+    first = false;
+    return text;
+  };
+}
+
+/** `{ model, inputSampleRateHz, inputSeconds, frameRateHz, ...fields, "frames":[` : a frames JSON up to its items. */
+export function jsonFramesHead(meta: FramesMeta, fields: Record<string, unknown>): string {
+  const header = JSON.stringify({
+    model: meta.model,
+    inputSampleRateHz: meta.inputSampleRateHz,
+    inputSeconds: round(meta.inputSeconds, 6),
+    frameRateHz: meta.frameRateHz,
+    ...fields,
+  });
+  return `${header.slice(0, -1)},"frames":[`;
 }
 
 export function csvText(faps: readonly number[]): FrameText {
@@ -31,29 +60,17 @@ export function csvText(faps: readonly number[]): FrameText {
 }
 
 export function jsonText(faps: readonly number[], meta: FramesMeta): FrameText {
-  const header = JSON.stringify({
-    model: meta.model,
-    inputSampleRateHz: meta.inputSampleRateHz,
-    inputSeconds: round(meta.inputSeconds, 6),
-    frameRateHz: meta.frameRateHz,
-    units: 'FAP',
-    faps,
-  });
-  let first = true;
+  const items = jsonItems();
   return {
-    head: `${header.slice(0, -1)},"frames":[`,
+    get head() {
+      return jsonFramesHead(meta, { units: 'FAP', faps });
+    },
     rows: (frames) =>
-      frames
-        .map((frame) => {
-          const text = JSON.stringify({
-            time: round(frame.time, 6),
-            values: faps.map((fap) => round(frame.values[fap]!, 4)),
-          });
-          const separated = first ? text : `,${text}`;
-          first = false;
-          return separated;
-        })
-        .join(''),
+      items(
+        frames.map((frame) =>
+          JSON.stringify({ time: round(frame.time, 6), values: faps.map((fap) => round(frame.values[fap]!, 4)) }),
+        ),
+      ),
     tail: ']}\n',
   };
 }
@@ -65,5 +82,6 @@ export function framesToCsv(frames: readonly ModelFrame[], faps: readonly number
 
 export function framesToJson(frames: readonly ModelFrame[], faps: readonly number[], meta: FramesMeta): string {
   const text = jsonText(faps, meta);
-  return text.head + text.rows(frames) + text.tail;
+  const rows = text.rows(frames);
+  return text.head + rows + text.tail;
 }

@@ -1,28 +1,60 @@
-// `speechface analyze IN.wav [--model M] [--format csv|json] [--out FILE]`: argument parsing, no side effects.
+// `speechface analyze IN [--model M] [--format F] [--out FILE|DIR]`: argument parsing and help texts, no side effects.
 
-export const OUTPUT_FORMATS = ['csv', 'json'] as const;
+/** What `--format` writes; `OUTPUT_EXTENSIONS` names the file each gets when a folder is analysed. */
+export const OUTPUT_FORMATS = ['csv', 'json', 'arkit-csv', 'visemes', 'rhubarb', 'rhubarb-tsv'] as const;
 export type OutputFormat = (typeof OUTPUT_FORMATS)[number];
+
+export const OUTPUT_EXTENSIONS: Readonly<Record<OutputFormat, string>> = {
+  csv: '.csv',
+  json: '.json',
+  'arkit-csv': '.csv',
+  visemes: '.json',
+  rhubarb: '.json',
+  'rhubarb-tsv': '.tsv',
+};
 
 export interface AnalyzeArguments {
   command: 'analyze';
+  /** An audio or video file, or a folder of them (then `out` is the output folder). */
   input: string;
   /** Path of the sidecar NAME.json (or NAME.onnx, whose sidecar is next to it); undefined: the shipped default. */
   model: string | undefined;
   format: OutputFormat;
-  /** Output file; undefined: standard output. */
+  /** Output file (a folder when `input` is one); undefined: standard output. */
   out: string | undefined;
 }
 
-export type CliArguments = AnalyzeArguments | { command: 'help' } | { command: 'version' };
+export type CliArguments =
+  AnalyzeArguments | { command: 'help'; topic: 'general' | 'analyze' } | { command: 'version' };
 
-export const USAGE = `Usage: speechface analyze IN.wav [--model MODEL.json] [--format csv|json] [--out FILE]
+export const USAGE = `Usage: speechface analyze IN [--model MODEL.json] [--format FORMAT] [--out FILE|DIR]
+       speechface analyze --help     (the formats and an example)
+       speechface --version
 
-  Speech in, MPEG-4 FAP frames out, with the same runtime as the browser library.
-  IN.wav    WAV: 8/16/24/32-bit PCM or 32/64-bit float, 8 to 96 kHz, any channel count (averaged)
+  Speech in, MPEG-4 FAP frames, ARKit weights, visemes or Rhubarb mouth cues out, with the browser library's runtime.`;
+
+export const ANALYZE_USAGE = `Usage: speechface analyze IN [--model MODEL.json] [--format FORMAT] [--out FILE|DIR]
+
+  IN        WAV (8/16/24/32-bit PCM or 32/64-bit float, 8 to 96 kHz, channels averaged), read by speechface itself;
+            mp3, ogg/opus, flac, m4a/aac and the audio of video files (mp4, mkv, webm, mov, ...) through ffmpeg,
+            which must be on PATH (Debian/Ubuntu: apt install ffmpeg; macOS: brew install ffmpeg).
+            A folder: every audio/video file in it, one output per file (name.ext -> DIR/name<format ext>).
   --model   a model sidecar (NAME.json next to NAME.onnx); default: the shipped default model
-  --format  csv (default): header "time,fap3,fap4,...", one row per model frame, time in seconds, FAP units;
-            json: { model, frameRateHz, faps, frames: [{ time, values }] }
-  --out     write to FILE instead of standard output`;
+  --format  csv (default)  "time,fap3,fap4,...": one row per model frame, time in s, values in FAP units
+            json           { model, frameRateHz, faps, frames: [{ time, values }] }
+            arkit-csv      ARKit-52 weights 0..1 per frame in Live Link Face's CSV columns
+                           (Timecode,BlendShapeCount,EyeBlinkLeft,...,RightEyeRoll)
+            visemes        { visemes: [15 Oculus names], frames: [{ time, weights: [15] }] }, weights 0..1
+            rhubarb        Rhubarb Lip Sync JSON: { metadata: { soundFile, duration }, mouthCues: [{ start, end,
+                           value }] }, values A-H and X
+            rhubarb-tsv    Rhubarb Lip Sync TSV: "start<TAB>value" lines, the last one the end with X
+  --out     write to FILE (to folder DIR for a folder IN) instead of standard output
+
+  A progress bar is drawn on standard error for inputs over 10 s when it is a terminal.
+
+Example:
+  npx speechface analyze interview.mp3 --format rhubarb --out interview.json
+  npx speechface analyze takes/ --format arkit-csv --out takes-arkit/`;
 
 export class UsageError extends Error {
   override readonly name = 'UsageError';
@@ -31,7 +63,7 @@ export class UsageError extends Error {
 export function parseArguments(argv: readonly string[]): CliArguments {
   const [command, ...rest] = argv;
   if (command === undefined || command === 'help' || command === '--help' || command === '-h')
-    return { command: 'help' };
+    return { command: 'help', topic: rest[0] === 'analyze' ? 'analyze' : 'general' };
   if (command === '--version' || command === 'version') return { command: 'version' };
   if (command !== 'analyze') throw new UsageError(`unknown command "${command}": the only command is "analyze"`);
   let input: string | undefined;
@@ -46,18 +78,20 @@ export function parseArguments(argv: readonly string[]): CliArguments {
       if (next === undefined || next === '') throw new UsageError(`${flag} needs a value`);
       return next;
     };
-    if (flag === '--help' || flag === '-h') return { command: 'help' };
+    if (flag === '--help' || flag === '-h') return { command: 'help', topic: 'analyze' };
     else if (flag === '--model') model = value();
     else if (flag === '--out') out = value();
     else if (flag === '--format') {
       const chosen = value();
       if (!(OUTPUT_FORMATS as readonly string[]).includes(chosen))
-        throw new UsageError(`--format is "${chosen}"; choose csv or json`);
+        throw new UsageError(
+          `--format is "${chosen}"; choose csv or json (FAP frames), arkit-csv, visemes, rhubarb or rhubarb-tsv`,
+        );
       format = chosen as OutputFormat;
     } else if (argument.startsWith('-')) throw new UsageError(`unknown option ${flag}`);
     else if (input === undefined) input = argument;
-    else throw new UsageError(`one input file only (got "${input}" and "${argument}")`);
+    else throw new UsageError(`one input file only, or one folder (got "${input}" and "${argument}")`);
   }
-  if (input === undefined) throw new UsageError('analyze needs an input WAV file');
+  if (input === undefined) throw new UsageError('analyze needs an input audio file or folder');
   return { command: 'analyze', input, model, format, out };
 }

@@ -1,13 +1,25 @@
-// The `speechface` command: `analyze` a WAV with the shipped runtime (the same code the browser runs).
-// File access comes in through `CliIo` (bin/speechface.mjs passes node:fs), so this stays platform-free. The input
-// is read in blocks and analysed as it is read: an hour-long file takes bounded memory besides the output text.
+// The `speechface` command: `analyze` an audio/video file or a folder of them with the shipped runtime (the same
+// code the browser runs). File and process access come in through `CliIo` (bin/nodeIo.mjs gives node's), so this
+// stays platform-free. The input is read in blocks and analysed as it is read: an hour-long file takes bounded
+// memory besides the output text.
 import { memoryByteReader, readWavBlocks, readWavLayout, type ByteReader } from '../audio/wavFile.ts';
 import { SpeechFaceError } from '../errors.ts';
 import { analyzeBlocks, type AnalyzeOptions } from '../inference/analyzeAudio.ts';
-import { loadModel } from '../inference/loadModel.ts';
+import { loadModel, type LoadedModel } from '../inference/loadModel.ts';
 import { VERSION } from '../version.ts';
-import { csvText, jsonText } from './formatFrames.ts';
-import { parseArguments, USAGE, UsageError } from './parseArguments.ts';
+import { AUDIO_FILE_EXTENSIONS, describeFormat, extensionOf, isWav } from './audioFormat.ts';
+import { noDecoderError, openWithFfmpeg, type RunProcess } from './ffmpegAudio.ts';
+import type { FramesMeta } from './formatFrames.ts';
+import { frameTextFor } from './outputFormats.ts';
+import {
+  ANALYZE_USAGE,
+  OUTPUT_EXTENSIONS,
+  parseArguments,
+  USAGE,
+  UsageError,
+  type AnalyzeArguments,
+} from './parseArguments.ts';
+import { ProgressBar } from './progressBar.ts';
 
 export interface CliIo {
   stdout(text: string): void;
@@ -17,7 +29,14 @@ export interface CliIo {
   readFile(path: string): Promise<Uint8Array>;
   /** Opens the input for reading in blocks; without it the input is read whole with `readFile`. */
   openFile?(path: string): Promise<ByteReader & { close(): Promise<void> }>;
+  /** Writes a file, making its folder when missing. */
   writeFile(path: string, text: string): Promise<void>;
+  /** The names in a folder; undefined when `path` is not a folder. Without it a folder input is refused. */
+  listDirectory?(path: string): Promise<string[] | undefined>;
+  /** Starts a process (ffmpeg, ffprobe); without it only WAV is read. */
+  runProcess?: RunProcess;
+  /** Whether standard error is a terminal (`process.stderr.isTTY`): only then is a progress bar drawn. */
+  stderrIsTerminal?: boolean;
   /** Feature code override (tests only). */
   analyzeOptions?: AnalyzeOptions;
 }
@@ -33,60 +52,150 @@ export async function runCli(argv: readonly string[], io: CliIo): Promise<number
     return 2;
   }
   if (parsed.command === 'help') {
-    io.stdout(`${USAGE}\n`);
+    io.stdout(`${parsed.topic === 'analyze' ? ANALYZE_USAGE : USAGE}\n`);
     return 0;
   }
   if (parsed.command === 'version') {
     io.stdout(`${VERSION}\n`);
     return 0;
   }
+  const folderNames = await io.listDirectory?.(parsed.input);
+  if (folderNames !== undefined && parsed.out === undefined) {
+    io.stderr(`speechface: ${parsed.input} is a folder: give --out DIR for its outputs\n\n${ANALYZE_USAGE}\n`);
+    return 2;
+  }
+  let model: LoadedModel;
   try {
-    const sidecarPath = sidecarFor(parsed.model ?? io.defaultModel);
-    const sidecarText = await readInput(io, sidecarPath, 'MODEL_LOAD_FAILED', 'the model sidecar');
-    let sidecar: unknown;
-    try {
-      sidecar = JSON.parse(new TextDecoder().decode(sidecarText));
-    } catch (error) {
-      throw new SpeechFaceError('MODEL_LOAD_FAILED', `${sidecarPath} is not valid JSON: ${String(error)}`);
+    model = await loadCliModel(io, parsed.model ?? io.defaultModel);
+  } catch (error) {
+    return fail(io, error);
+  }
+  try {
+    if (folderNames === undefined) {
+      const text = await analyzeFile(io, model, parsed, parsed.input);
+      if (parsed.out) await io.writeFile(parsed.out, text);
+      else io.stdout(text);
+      return 0;
     }
-    const modelFile = (sidecar as { modelFile?: unknown } | null)?.modelFile;
-    if (typeof modelFile !== 'string')
-      throw new SpeechFaceError('MODEL_INCOMPATIBLE', `${sidecarPath}: "modelFile" must name the ONNX file next to it`);
-    const onnx = await readInput(io, nextTo(sidecarPath, modelFile), 'MODEL_LOAD_FAILED', 'the ONNX model');
-    const model = await loadModel({ sidecar, onnx: new Uint8Array(onnx), label: sidecarPath });
-    try {
-      const input = await openInput(io, parsed.input);
+    const inputs = folderNames
+      .filter(
+        (name) => !name.startsWith('.') && (AUDIO_FILE_EXTENSIONS as readonly string[]).includes(extensionOf(name)),
+      )
+      .sort();
+    if (inputs.length === 0)
+      throw new SpeechFaceError(
+        'UNSUPPORTED_INPUT',
+        `the folder ${parsed.input} holds no audio or video file (${AUDIO_FILE_EXTENSIONS.join(' ')})`,
+      );
+    let failed = 0;
+    for (const name of inputs) {
+      const path = joinPath(parsed.input, name);
+      const out = joinPath(
+        parsed.out!,
+        `${name.slice(0, name.length - extensionOf(name).length)}${OUTPUT_EXTENSIONS[parsed.format]}`,
+      );
       try {
-        const layout = await readWavLayout(input, parsed.input);
-        const faps = model.sidecar.output.faps;
-        const format =
-          parsed.format === 'csv'
-            ? csvText(faps)
-            : jsonText(faps, {
-                model: model.sidecar.name,
-                frameRateHz: model.sidecar.output.frameRateHz,
-                inputSampleRateHz: layout.sampleRateHz,
-                inputSeconds: layout.frames / layout.sampleRateHz,
-              });
-        const parts = [format.head];
-        const blocks = readWavBlocks(input, layout);
-        const options = { ...io.analyzeOptions, label: parsed.input };
-        for await (const frames of analyzeBlocks(model, blocks, layout.sampleRateHz, options))
-          parts.push(format.rows(frames));
-        parts.push(format.tail);
-        const text = parts.join('');
-        if (parsed.out) await io.writeFile(parsed.out, text);
-        else io.stdout(text);
-      } finally {
-        await input.close();
+        await io.writeFile(out, await analyzeFile(io, model, parsed, path));
+      } catch (error) {
+        fail(io, error);
+        failed += 1;
+      }
+    }
+    return failed === 0 ? 0 : 1;
+  } catch (error) {
+    return fail(io, error);
+  } finally {
+    await model.dispose();
+  }
+}
+
+function fail(io: CliIo, error: unknown): 1 {
+  io.stderr(`speechface: ${error instanceof Error ? error.message : String(error)}\n`);
+  return 1;
+}
+
+async function loadCliModel(io: CliIo, modelPath: string): Promise<LoadedModel> {
+  const sidecarPath = sidecarFor(modelPath);
+  const sidecarText = await readInput(io, sidecarPath, 'MODEL_LOAD_FAILED', 'the model sidecar');
+  let sidecar: unknown;
+  try {
+    sidecar = JSON.parse(new TextDecoder().decode(sidecarText));
+  } catch (error) {
+    throw new SpeechFaceError('MODEL_LOAD_FAILED', `${sidecarPath} is not valid JSON: ${String(error)}`);
+  }
+  const modelFile = (sidecar as { modelFile?: unknown } | null)?.modelFile;
+  if (typeof modelFile !== 'string')
+    throw new SpeechFaceError('MODEL_INCOMPATIBLE', `${sidecarPath}: "modelFile" must name the ONNX file next to it`);
+  const onnx = await readInput(io, nextTo(sidecarPath, modelFile), 'MODEL_LOAD_FAILED', 'the ONNX model');
+  return loadModel({ sidecar, onnx: new Uint8Array(onnx), label: sidecarPath });
+}
+
+/** One input → the whole output text of `args.format`. */
+async function analyzeFile(io: CliIo, model: LoadedModel, args: AnalyzeArguments, path: string): Promise<string> {
+  const audio = await openAudio(io, path);
+  try {
+    const meta: FramesMeta = {
+      model: model.sidecar.name,
+      frameRateHz: model.sidecar.output.frameRateHz,
+      inputSampleRateHz: audio.sampleRateHz,
+      inputSeconds: audio.seconds ?? 0,
+      soundFile: path,
+    };
+    const format = frameTextFor(args.format, model.sidecar.output.faps, meta);
+    const progress = new ProgressBar(io.stderr, io.stderrIsTerminal === true, audio.seconds, path);
+    let samples = 0;
+    async function* counted(): AsyncGenerator<Float32Array> {
+      for await (const block of audio.blocks) {
+        samples += block.length;
+        yield block;
+      }
+    }
+    const rows: string[] = [];
+    try {
+      const options = { ...io.analyzeOptions, label: path };
+      for await (const frames of analyzeBlocks(model, counted(), audio.sampleRateHz, options)) {
+        rows.push(format.rows(frames));
+        progress.update(samples / audio.sampleRateHz);
       }
     } finally {
-      await model.dispose();
+      progress.finish();
     }
-    return 0;
+    meta.inputSeconds = samples / audio.sampleRateHz; // what was decoded, not what the container claimed
+    return format.head + rows.join('') + format.tail;
+  } finally {
+    await audio.close();
+  }
+}
+
+interface AudioInput {
+  sampleRateHz: number;
+  /** Length in seconds before reading it; undefined when unknown. */
+  seconds: number | undefined;
+  blocks: Iterable<Float32Array> | AsyncIterable<Float32Array>;
+  close(): Promise<void>;
+}
+
+/** WAV through speechface's own reader; anything else through ffmpeg when the CLI can run it. */
+async function openAudio(io: CliIo, path: string): Promise<AudioInput> {
+  const input = await openInput(io, path);
+  try {
+    const firstBytes = await input.read(0, 12);
+    if (!isWav(firstBytes, path)) {
+      await input.close();
+      const format = describeFormat(firstBytes, path);
+      if (!io.runProcess) throw noDecoderError(path, format);
+      return await openWithFfmpeg(io.runProcess, path, format);
+    }
+    const layout = await readWavLayout(input, path);
+    return {
+      sampleRateHz: layout.sampleRateHz,
+      seconds: layout.frames / layout.sampleRateHz,
+      blocks: readWavBlocks(input, layout),
+      close: () => input.close(),
+    };
   } catch (error) {
-    io.stderr(`speechface: ${error instanceof Error ? error.message : String(error)}\n`);
-    return 1;
+    await input.close().catch(() => undefined);
+    throw error;
   }
 }
 
@@ -100,6 +209,10 @@ function nextTo(file: string, name: string): string {
   if (/^([\\/]|[A-Za-z]:[\\/])/.test(name)) return name;
   const slash = Math.max(file.lastIndexOf('/'), file.lastIndexOf('\\'));
   return slash < 0 ? name : `${file.slice(0, slash + 1)}${name}`;
+}
+
+function joinPath(folder: string, name: string): string {
+  return /[\\/]$/.test(folder) ? `${folder}${name}` : `${folder}/${name}`;
 }
 
 async function openInput(io: CliIo, path: string): Promise<ByteReader & { close(): Promise<void> }> {
