@@ -2,13 +2,18 @@
 
 import shutil
 
-import numpy as np
 import pytest
 import soundfile
 
 from speechface_training.phones.agreement import alignment_agreement
 from speechface_training.phones.festival import Sentence, synthesize_corpus
-from speechface_training.phones.sphinx import AlignmentError, align_words, confident_phones, normalize_words
+from speechface_training.phones.sphinx import (
+    AlignmentError,
+    align_words,
+    confident_phones,
+    normalize_words,
+    phone_loop,
+)
 from speechface_training.phones.timing import PhoneSegment, merge_silences, read_phone_tsv
 
 
@@ -49,13 +54,21 @@ def test_agreement_of_an_alignment_with_itself_is_perfect(festival_sentence):
     assert agreement.midpoint_label_match == pytest.approx(1.0)
 
 
-def test_confident_phones_drop_whole_words_that_score_badly(festival_sentence):
+def test_confident_phones_keep_the_words_a_phone_loop_agrees_with(festival_sentence):
     samples, sample_rate_hz, _, text = festival_sentence
     aligned = align_words(samples, sample_rate_hz, normalize_words(text))
-    worst = min(aligned, key=lambda phone: phone.score_per_frame)
-    kept = confident_phones(aligned, min_score_per_frame=worst.score_per_frame + 1e-6)
-    assert worst.segment.word and worst.segment.word not in {s.word for s in kept}
-    assert len(kept) < len(merge_silences(p.segment for p in aligned))
-    everything = confident_phones(aligned, min_score_per_frame=-np.inf, min_frames_per_phone=0)
-    assert everything == merge_silences(p.segment for p in aligned)
-    assert all(isinstance(segment, PhoneSegment) for segment in everything)
+    everything = merge_silences(p.segment for p in aligned)
+    assert confident_phones(aligned, everything, min_agreement=1.0) == everything  # agrees with itself
+    # A loop that hears only silence agrees with no word: only the pauses are kept.
+    silence = [PhoneSegment(0.0, float(len(samples) / sample_rate_hz), "SIL")]
+    kept = confident_phones(aligned, silence, min_agreement=0.5)
+    assert kept and all(segment.phone == "SIL" for segment in kept)
+    assert confident_phones(aligned, silence, min_agreement=0.0) == everything
+
+
+def test_the_phone_loop_hears_the_bilabials_of_the_sentence(festival_sentence):
+    samples, sample_rate_hz, exact, _ = festival_sentence
+    loop = phone_loop(samples, sample_rate_hz)
+    assert loop[0].phone == "SIL" and loop[-1].phone == "SIL"
+    assert sum(segment.phone in {"B", "M", "P"} for segment in loop) >= 3
+    assert loop[-1].end_s == pytest.approx(exact[-1].end_s, abs=0.05)

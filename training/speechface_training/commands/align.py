@@ -35,7 +35,7 @@ def _festival_check(args: argparse.Namespace) -> None:
     from speechface_training.atomic import write_json_atomic
     from speechface_training.commands.synthesize import resolve_festival_voices
     from speechface_training.phones.agreement import alignment_agreement
-    from speechface_training.phones.corpora import festival_alignment_check
+    from speechface_training.phones.corpora import festival_alignment_check, festival_recognition_check
     from speechface_training.phones.festival import read_sentences, synthesize_corpus
     from speechface_training.phones.timing import read_phone_tsv
 
@@ -46,10 +46,12 @@ def _festival_check(args: argparse.Namespace) -> None:
         corpus = [(wav, read_phone_tsv(tsv), s.text) for (wav, tsv), s in zip(pairs, sentences, strict=True)]
         exact, aligned, scores, failed = festival_alignment_check(corpus)
         agreement = alignment_agreement(exact, aligned)
+        recognition = festival_recognition_check(corpus)
         report[voice] = {
             **agreement.to_json(),
             "score_per_frame_p10": float(np.percentile(scores, 10)),
             "failed_sentences": failed,
+            "recognition": {name: kept.__dict__ for name, kept in recognition.items()},
         }
         print(
             f"align: {voice}: median |boundary error| {agreement.median_boundary_error_ms:.1f} ms "
@@ -57,6 +59,11 @@ def _festival_check(args: argparse.Namespace) -> None:
             f"midpoint label match {100 * agreement.midpoint_label_match:.1f} % of {agreement.phones} phones; "
             f"{len(failed)} of {len(corpus)} sentences not aligned"
         )
+        for name, kept in recognition.items():
+            print(
+                f"align: {voice}: recognised, {name}: {kept.kept_phones} phones kept, {100 * kept.precision:.1f} % "
+                f"right, {100 * kept.coverage:.1f} % of the exact phones covered"
+            )
     write_json_atomic(args.out / "festival-check.json", report)
 
 

@@ -68,3 +68,29 @@ def alignment_agreement(
         phones=compared,
         midpoint_label_match=matches / compared,
     )
+
+
+@dataclass(frozen=True)
+class KeptAgreement:
+    kept_phones: int  # non-silence phones kept
+    precision: float  # share of kept phones whose midpoint lies in an exact phone of the same name
+    coverage: float  # share of exact non-silence phones whose midpoint lies in a kept phone
+
+
+def kept_agreement(exact: Sequence[Sequence[PhoneSegment]], kept: Sequence[Sequence[PhoneSegment]]) -> KeptAgreement:
+    """How right and how complete a partial labelling (confident words only, gaps = unknown) is, pooled."""
+    if len(exact) != len(kept) or not exact:
+        raise PhoneTimingError(f"need one labelling per exact utterance, got {len(exact)} and {len(kept)}")
+    right, kept_count, covered, total = 0, 0, 0, 0
+    for truth, estimate in zip(exact, kept, strict=True):
+        for segment in estimate:
+            if segment.phone != SILENCE:
+                kept_count += 1
+                right += int(label_at(truth, segment.midpoint_s) == segment.phone)
+        for segment in truth:
+            if segment.phone != SILENCE:
+                total += 1
+                covered += int(label_at(estimate, segment.midpoint_s) not in (None, SILENCE))
+    if total == 0:
+        raise PhoneTimingError("the exact utterances have no phones")
+    return KeptAgreement(kept_count, right / kept_count if kept_count else 0.0, covered / total)

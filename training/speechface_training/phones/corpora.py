@@ -16,13 +16,22 @@ from pathlib import Path
 
 import numpy as np
 
-from speechface_training.phones.sphinx import align_words, confident_phones, normalize_words, recognize_words
+from speechface_training.phones.agreement import KeptAgreement, kept_agreement
+from speechface_training.phones.sphinx import (
+    AlignedPhone,
+    align_words,
+    confident_phones,
+    normalize_words,
+    phone_loop,
+    recognize_words,
+)
 from speechface_training.phones.timing import PhoneSegment, merge_silences, write_phone_tsv
 
 GRID_SILENCE_WORDS = frozenset({"sil", "sp"})
-# Acoustic score per frame below which a recognised word's phones are dropped (LibriSpeech). Chosen on the
-# Festival voices: see training/README.md for the figures behind it.
-MIN_SCORE_PER_FRAME = -12.0
+# Share of a recognised word's phones that must agree with the phone loop for the word to be kept (LibriSpeech).
+# Measured on the Festival voices by recognition (training/README.md): keeping every recognised phone, 79-80 % are
+# right; at 0.5, about 86 % are right and half of the phones are kept; stricter thresholds gain little.
+MIN_WORD_AGREEMENT = 0.5
 
 
 def grid_words(align_path: Path) -> list[str]:
@@ -44,14 +53,27 @@ def grid_clip_phones(clip_path: Path, align_path: Path) -> list[PhoneSegment]:
     return merge_silences(phone.segment for phone in phones)
 
 
-def librispeech_phones(audio_path: Path, *, min_score_per_frame: float = MIN_SCORE_PER_FRAME) -> list[PhoneSegment]:
+def recognised_alignment(samples: np.ndarray, sample_rate_hz: float) -> list[AlignedPhone]:
+    """Recognise the words of mono audio (N,), then align them: every phone with its score (none if no words)."""
+    words = recognize_words(samples, sample_rate_hz)
+    return align_words(samples, sample_rate_hz, words) if words else []
+
+
+def recognised_confident_phones(
+    samples: np.ndarray, sample_rate_hz: float, *, min_agreement: float = MIN_WORD_AGREEMENT
+) -> list[PhoneSegment]:
+    """Recognise, align, and keep the words that the phone loop agrees with (mono audio (N,) at any rate)."""
+    aligned = recognised_alignment(samples, sample_rate_hz)
+    if not aligned:
+        return []
+    return confident_phones(aligned, phone_loop(samples, sample_rate_hz), min_agreement=min_agreement)
+
+
+def librispeech_phones(audio_path: Path) -> list[PhoneSegment]:
     import soundfile
 
     samples, sample_rate_hz = soundfile.read(str(audio_path), dtype="float64", always_2d=False)
-    words = recognize_words(samples, sample_rate_hz)
-    if not words:
-        return []
-    return confident_phones(align_words(samples, sample_rate_hz, words), min_score_per_frame=min_score_per_frame)
+    return recognised_confident_phones(samples, sample_rate_hz)
 
 
 def align_cached(
@@ -102,3 +124,28 @@ def festival_alignment_check(
         aligned.append(merge_silences(phone.segment for phone in phones))
         scores.extend(phone.score_per_frame for phone in phones)
     return exact, aligned, np.asarray(scores), failed
+
+
+def festival_recognition_check(corpus: Sequence[tuple[Path, list[PhoneSegment], str]]) -> dict[str, KeptAgreement]:
+    """The LibriSpeech path (recognise, align, keep confident words) on Festival sentences with exact timings:
+    {"all words": ..., "confident words": ...} precision and coverage of the kept phones."""
+    import soundfile
+
+    from speechface_training.phones.sphinx import AlignmentError
+
+    exact, aligned, loops = [], [], []
+    for wav_path, segments, _ in corpus:
+        samples, sample_rate_hz = soundfile.read(str(wav_path), dtype="float64", always_2d=False)
+        try:
+            phones = recognised_alignment(samples, sample_rate_hz)
+        except AlignmentError:
+            phones = []  # nothing kept from this sentence: it counts against coverage
+        exact.append(segments)
+        aligned.append(phones)
+        loops.append(phone_loop(samples, sample_rate_hz))
+    return {
+        name: kept_agreement(
+            exact, [confident_phones(a, loop, min_agreement=threshold) for a, loop in zip(aligned, loops, strict=True)]
+        )
+        for name, threshold in (("all words", 0.0), ("confident words", MIN_WORD_AGREEMENT))
+    }

@@ -5,10 +5,11 @@ Alignment runs the two passes pocketsphinx documents: a word-level pass over the
 pass that gives each phone its frames (10 ms each). Audio is resampled to 16 kHz (the acoustic model's rate)
 with the features package's resampler and quantised to 16-bit.
 
-Recognition confidence: pocketsphinx's word posteriors come out as 1.0 without a lattice rescoring pass, so a
-recognised word counts as confident when the forced alignment of the recognised text gives its phones an
-acoustic score per frame no worse than `min_score_per_frame` (log-likelihood in pocketsphinx's log base; the
-default was chosen on the Festival voices, see `agreement.py`) and it lasts at least 2 frames a phone.
+Recognition confidence: pocketsphinx's word posteriors come out as 1.0 here and the acoustic score per frame
+hardly separates right from wrong phones (on the Festival voices, keeping phones scoring ≥ −12 lifted the share
+that are right from 79 % to 86 % but kept a fifth of them), so a recognised word counts as confident when enough of
+its aligned phones agree with a free phone loop (`phone_loop`) at their midpoints: two searches that share the
+acoustic model but not the words. The threshold is measured on the Festival voices (training/README.md).
 """
 
 from __future__ import annotations
@@ -24,6 +25,11 @@ from speechface_training.phones.timing import SILENCE, PhoneSegment, merge_silen
 SPHINX_RATE_HZ = 16000  # the en-us acoustic model's sample rate
 FRAME_RATE_HZ = 100  # pocketsphinx's frames per second (10 ms step)
 FRAME_S = 1.0 / FRAME_RATE_HZ
+# Dither added before quantising, in 16-bit steps (std), far below any speech. pocketsphinx's phone pass fails now
+# and then on one exact input ("Failed to stop utterance processing") and succeeds on the same audio with other
+# noise, so an alignment that fails is retried with the next seed; fixed seeds keep every result deterministic.
+DITHER_LSB = 1.0
+DITHER_SEEDS = (0, 1, 2, 3)
 
 
 class AlignmentError(RuntimeError):
@@ -37,7 +43,7 @@ class AlignedPhone:
     word_index: int  # which word of the alignment (silences count as words) it belongs to
 
 
-def _pcm16(samples: np.ndarray, sample_rate_hz: float) -> bytes:
+def _pcm16(samples: np.ndarray, sample_rate_hz: float, *, seed: int = DITHER_SEEDS[0]) -> bytes:
     from speechface_training.features import resample_to_rate
 
     signal = np.asarray(samples, dtype=np.float64)
@@ -45,7 +51,8 @@ def _pcm16(samples: np.ndarray, sample_rate_hz: float) -> bytes:
         raise AlignmentError(f"audio must be mono (N,) with samples, got shape {signal.shape}")
     if sample_rate_hz != SPHINX_RATE_HZ:
         signal = resample_to_rate(signal, sample_rate_hz, SPHINX_RATE_HZ)
-    return (np.clip(signal, -1.0, 1.0) * 32767.0).round().astype("<i2").tobytes()
+    dither = np.random.default_rng(seed).normal(0.0, DITHER_LSB, signal.shape)  # (M,) 16-bit steps
+    return np.clip(signal * 32767.0 + dither, -32768, 32767).round().astype("<i2").tobytes()
 
 
 def _decoder(**options):
@@ -99,7 +106,13 @@ def align_words(samples: np.ndarray, sample_rate_hz: float, words: Sequence[str]
     """Forced phone alignment of the known `words` (lower case, in CMUdict) to mono audio (N,) at any rate."""
     if not words:
         raise AlignmentError("no words to align: give the sentence spoken in the audio")
-    return _align_pcm(_decoder(), _pcm16(samples, sample_rate_hz), list(words))
+    for seed in DITHER_SEEDS[:-1]:
+        try:
+            return _align_pcm(_decoder(), _pcm16(samples, sample_rate_hz, seed=seed), list(words))
+        except AlignmentError as error:
+            if "not in CMUdict" in str(error):
+                raise
+    return _align_pcm(_decoder(), _pcm16(samples, sample_rate_hz, seed=DITHER_SEEDS[-1]), list(words))
 
 
 def recognize_words(samples: np.ndarray, sample_rate_hz: float) -> list[str]:
@@ -110,22 +123,39 @@ def recognize_words(samples: np.ndarray, sample_rate_hz: float) -> list[str]:
     return [word for word in words if not (word.startswith("<") or word.startswith("[") or word.startswith("+"))]
 
 
+def phone_loop(samples: np.ndarray, sample_rate_hz: float) -> list[PhoneSegment]:
+    """Phones pocketsphinx hears with no words at all (its phone language model, `allphone` search): an
+    independent second opinion on a word alignment."""
+    import os
+
+    from pocketsphinx import get_model_path
+
+    decoder = _decoder(allphone=os.path.join(get_model_path(), "en-us", "en-us-phone.lm.bin"))
+    _decode_once(decoder, _pcm16(samples, sample_rate_hz))
+    segments = [
+        PhoneSegment(seg.start_frame / FRAME_RATE_HZ, (seg.end_frame + 1) / FRAME_RATE_HZ, normalize_phone(seg.word))
+        for seg in decoder.seg()
+        if seg.end_frame >= seg.start_frame
+    ]
+    return merge_silences(segments)
+
+
 def confident_phones(
-    phones: Sequence[AlignedPhone], *, min_score_per_frame: float, min_frames_per_phone: int = 2
+    phones: Sequence[AlignedPhone], loop: Sequence[PhoneSegment], *, min_agreement: float
 ) -> list[PhoneSegment]:
-    """The phones of words whose every phone scores ≥ `min_score_per_frame` and lasts ≥ `min_frames_per_phone`
-    frames, plus the silences; the rest is left out (a gap means "unknown")."""
+    """The phones of words where at least `min_agreement` of the aligned phones have the phone loop's label at
+    their midpoint, plus the silences; other words are left out (a gap means "unknown")."""
+    from speechface_training.phones.agreement import label_at
+
     words: dict[int, list[AlignedPhone]] = {}
     for phone in phones:
         words.setdefault(phone.word_index, []).append(phone)
     kept: list[PhoneSegment] = []
     for group in words.values():
-        is_silence = all(phone.segment.phone == SILENCE for phone in group)
-        confident = all(
-            phone.score_per_frame >= min_score_per_frame
-            and phone.segment.end_s - phone.segment.start_s >= min_frames_per_phone * FRAME_S - 1e-9
-            for phone in group
-        )
-        if is_silence or confident:
+        if all(phone.segment.phone == SILENCE for phone in group):
+            kept.extend(phone.segment for phone in group)
+            continue
+        agree = [label_at(loop, phone.segment.midpoint_s) == phone.segment.phone for phone in group]
+        if sum(agree) >= min_agreement * len(agree):
             kept.extend(phone.segment for phone in group)
     return merge_silences(kept)
