@@ -1,7 +1,8 @@
-"""Speak sentences with Festival voices: WAV + exact phone timing TSV per sentence, cached and resumable.
+"""Speak sentences with Festival (exact phone timings), flite or espeak-ng voices (timings by pocketsphinx).
 
-Writes OUT/VOICE/ID.wav and OUT/VOICE/ID.tsv (start_s, end_s, phone, word); sentences already done are skipped.
-`--voices held-out` / `train` picks the Festival voices of that side of reference/voice-split.tsv.
+Writes OUT/VOICE/ID.wav and OUT/VOICE/ID.tsv (start_s, end_s, phone, word) for Festival, OUT/ENGINE-VOICE/... for
+the others; sentences already done are skipped. `--voices held-out` / `train` picks the voices of that side of
+reference/voice-split.tsv for the chosen --engine.
 """
 
 from __future__ import annotations
@@ -15,30 +16,36 @@ DEFAULT_SENTENCES = Path(__file__).resolve().parent.parent / "reference" / "clos
 DEFAULT_VOICES_DIR = Path("work/voices")
 
 
-def resolve_festival_voices(names: list[str]) -> list[str]:
-    """'held-out' / 'train' → the Festival voices of that split; other names pass through."""
-    from speechface_training.phones.voice_split import festival_voices_in
+def resolve_festival_voices(names: list[str], engine: str = "festival") -> list[str]:
+    """'held-out' / 'train' → the `engine`'s voices of that split; other names pass through."""
+    from speechface_training.phones.voice_split import voices_in
 
     voices: list[str] = []
     for name in names:
-        voices.extend(festival_voices_in(name) if name in ("held-out", "train") else [name])
+        voices.extend(voices_in(engine, name) if name in ("held-out", "train") else [name])
     return voices
 
 
 def _add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--voices", nargs="+", default=["held-out"], help="Festival voices, or held-out / train")
+    parser.add_argument("--engine", choices=("festival", "flite", "espeak-ng"), default="festival", help="synthesiser")
+    parser.add_argument("--voices", nargs="+", default=["held-out"], help="voice names, or held-out / train")
     parser.add_argument("--sentences", type=Path, default=DEFAULT_SENTENCES, help="ID<TAB>text file")
     parser.add_argument("--out", type=Path, default=DEFAULT_VOICES_DIR, help="cache folder (default work/voices)")
 
 
 def _run(args: argparse.Namespace) -> int:
+    from speechface_training.phones.engines import synthesize_aligned_corpus
     from speechface_training.phones.festival import SynthesisError, read_sentences, synthesize_corpus
+    from speechface_training.phones.sphinx import AlignmentError
 
     try:
         sentences = read_sentences(args.sentences)
-        for voice in resolve_festival_voices(args.voices):
-            synthesize_corpus(sentences, voice, args.out)
-    except SynthesisError as error:
+        for voice in resolve_festival_voices(args.voices, args.engine):
+            if args.engine == "festival":
+                synthesize_corpus(sentences, voice, args.out)
+            else:
+                synthesize_aligned_corpus(sentences, args.engine, voice, args.out)
+    except (SynthesisError, AlignmentError) as error:
         print(f"synthesize: {error}")
         return 2
     print(f"synthesize: {len(sentences)} sentences per voice in {args.out}")

@@ -30,6 +30,9 @@ FRAME_S = 1.0 / FRAME_RATE_HZ
 # noise, so an alignment that fails is retried with the next seed; fixed seeds keep every result deterministic.
 DITHER_LSB = 1.0
 DITHER_SEEDS = (0, 1, 2, 3)
+# Silence added before and after the audio for alignment, seconds: speech that starts or ends at the first or last
+# sample (espeak-ng) otherwise loses its last words without an error. Times are shifted back afterwards.
+ALIGN_PAD_S = 0.3
 
 
 class AlignmentError(RuntimeError):
@@ -43,7 +46,7 @@ class AlignedPhone:
     word_index: int  # which word of the alignment (silences count as words) it belongs to
 
 
-def _pcm16(samples: np.ndarray, sample_rate_hz: float, *, seed: int = DITHER_SEEDS[0]) -> bytes:
+def _pcm16(samples: np.ndarray, sample_rate_hz: float, *, seed: int = DITHER_SEEDS[0], pad_s: float = 0.0) -> bytes:
     from speechface_training.features import resample_to_rate
 
     signal = np.asarray(samples, dtype=np.float64)
@@ -51,6 +54,8 @@ def _pcm16(samples: np.ndarray, sample_rate_hz: float, *, seed: int = DITHER_SEE
         raise AlignmentError(f"audio must be mono (N,) with samples, got shape {signal.shape}")
     if sample_rate_hz != SPHINX_RATE_HZ:
         signal = resample_to_rate(signal, sample_rate_hz, SPHINX_RATE_HZ)
+    pad = np.zeros(int(round(pad_s * SPHINX_RATE_HZ)))
+    signal = np.concatenate([pad, signal, pad])
     dither = np.random.default_rng(seed).normal(0.0, DITHER_LSB, signal.shape)  # (M,) 16-bit steps
     return np.clip(signal * 32767.0 + dither, -32768, 32767).round().astype("<i2").tobytes()
 
@@ -103,16 +108,40 @@ def _align_pcm(decoder, pcm: bytes, words: Sequence[str]) -> list[AlignedPhone]:
 
 
 def align_words(samples: np.ndarray, sample_rate_hz: float, words: Sequence[str]) -> list[AlignedPhone]:
-    """Forced phone alignment of the known `words` (lower case, in CMUdict) to mono audio (N,) at any rate."""
+    """Forced phone alignment of the known `words` (lower case, in CMUdict) to mono audio (N,) at any rate.
+    Raises AlignmentError when pocketsphinx fails on every dither seed or leaves out a word."""
     if not words:
         raise AlignmentError("no words to align: give the sentence spoken in the audio")
-    for seed in DITHER_SEEDS[:-1]:
+    duration_s = len(samples) / sample_rate_hz
+    error: AlignmentError | None = None
+    for seed in DITHER_SEEDS:
         try:
-            return _align_pcm(_decoder(), _pcm16(samples, sample_rate_hz, seed=seed), list(words))
-        except AlignmentError as error:
-            if "not in CMUdict" in str(error):
+            pcm = _pcm16(samples, sample_rate_hz, seed=seed, pad_s=ALIGN_PAD_S)
+            phones = _unpad(_align_pcm(_decoder(), pcm, list(words)), duration_s)
+        except AlignmentError as failure:
+            if "not in CMUdict" in str(failure):
                 raise
-    return _align_pcm(_decoder(), _pcm16(samples, sample_rate_hz, seed=DITHER_SEEDS[-1]), list(words))
+            error = failure
+            continue
+        words_by_index = {phone.word_index: phone.segment.word for phone in phones}  # in order of appearance
+        aligned_words = [word for word in words_by_index.values() if word]
+        if aligned_words != list(words):
+            raise AlignmentError(f"pocketsphinx aligned {aligned_words}, not the {len(words)} words given")
+        return phones
+    assert error is not None
+    raise error
+
+
+def _unpad(phones: list[AlignedPhone], duration_s: float) -> list[AlignedPhone]:
+    """Times shifted back by ALIGN_PAD_S and clipped to [0, duration_s]; phones left with no time dropped."""
+    shifted = []
+    for phone in phones:
+        start_s = min(max(phone.segment.start_s - ALIGN_PAD_S, 0.0), duration_s)
+        end_s = min(max(phone.segment.end_s - ALIGN_PAD_S, 0.0), duration_s)
+        if end_s > start_s:
+            segment = PhoneSegment(round(start_s, 5), round(end_s, 5), phone.segment.phone, phone.segment.word)
+            shifted.append(AlignedPhone(segment, phone.score_per_frame, phone.word_index))
+    return shifted
 
 
 def recognize_words(samples: np.ndarray, sample_rate_hz: float) -> list[str]:

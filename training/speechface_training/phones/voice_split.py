@@ -98,6 +98,11 @@ def split_of(corpus: str, voice: str) -> str:
     raise KeyError(f"{corpus} voice {voice!r} is not in the split: add it to phones/voice_split.py first")
 
 
+def voices_in(engine: str, split: str) -> list[str]:
+    """The voices of `engine` (festival, flite, espeak-ng) in `split` ('train' or 'held-out')."""
+    return [entry.voice for entry in SYNTHETIC_VOICES if entry.corpus == engine and entry.split == split]
+
+
 def festival_voices_in(split: str) -> list[str]:
     """Festival voices (exact timings) in `split` ('train' or 'held-out')."""
-    return [entry.voice for entry in SYNTHETIC_VOICES if entry.corpus == "festival" and entry.split == split]
+    return voices_in("festival", split)
