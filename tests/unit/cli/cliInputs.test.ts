@@ -6,6 +6,7 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { beforeAll, describe, expect, it, vi } from 'vitest';
 import { createNodeIo } from '../../../bin/nodeIo.mjs';
+import { openWithFfmpeg, type RunProcess } from '../../../src/cli/ffmpegAudio.ts';
 import { runCli, type CliIo } from '../../../src/cli/runCli.ts';
 
 vi.setConfig({ testTimeout: 60_000, hookTimeout: 60_000 });
@@ -124,6 +125,38 @@ describe('speechface analyze through ffmpeg', () => {
     expect(await runCli(['analyze', path], io)).toBe(1);
     expect(io.err).toMatch(/UNSUPPORTED_INPUT: .*broken\.mp3: ffmpeg cannot read a \.mp3 file: /);
     expect(io.out).toBe('');
+  });
+});
+
+describe('the ffmpeg pipe', () => {
+  it('reassembles floats split across pipe chunks and clips overshoot to [-1, 1]', async () => {
+    const samples = Float32Array.from({ length: 1001 }, (_, i) => 1.2 * Math.sin(i / 7));
+    const bytes = new Uint8Array(samples.buffer);
+    const started: string[] = [];
+    // ffprobe's JSON and ffmpeg's f32le bytes in 7-byte chunks, as a pipe may cut them.
+    const run: RunProcess = (command) => {
+      started.push(command);
+      const output =
+        command === 'ffprobe'
+          ? [new TextEncoder().encode('{"streams":[{"sample_rate":"22050"}],"format":{"duration":"0.045"}}')]
+          : Array.from({ length: Math.ceil(bytes.length / 7) }, (_, i) => bytes.slice(i * 7, i * 7 + 7));
+      return {
+        stdout: (async function* () {
+          yield* output;
+        })(),
+        exited: Promise.resolve({ exitCode: 0, stderr: '' }),
+        kill: () => undefined,
+      };
+    };
+    const stream = await openWithFfmpeg(run, 'x.ogg', 'Ogg audio');
+    expect(stream.sampleRateHz).toBe(22050);
+    expect(stream.seconds).toBeCloseTo(0.045, 6);
+    const decoded: number[] = [];
+    for await (const block of stream.blocks) decoded.push(...block);
+    await stream.close();
+    expect(started).toEqual(['ffprobe', 'ffmpeg']);
+    expect(decoded.length).toBe(samples.length);
+    decoded.forEach((value, i) => expect(value).toBe(Math.fround(Math.min(1, Math.max(-1, samples[i]!)))));
   });
 });
 
