@@ -88,12 +88,14 @@ export async function runCli(argv: readonly string[], io: CliIo): Promise<number
         `the folder ${parsed.input} holds no audio or video file (${AUDIO_FILE_EXTENSIONS.join(' ')})`,
       );
     let failed = 0;
+    // name.ext → name.<format ext>; two inputs of one name (take.wav, take.mp3) keep theirs: take.wav.csv, take.mp3.csv.
+    const stemOf = (name: string) => name.slice(0, name.length - extensionOf(name).length);
+    const stemCounts = new Map<string, number>();
+    for (const name of inputs) stemCounts.set(stemOf(name), (stemCounts.get(stemOf(name)) ?? 0) + 1);
     for (const name of inputs) {
       const path = joinPath(parsed.input, name);
-      const out = joinPath(
-        parsed.out!,
-        `${name.slice(0, name.length - extensionOf(name).length)}${OUTPUT_EXTENSIONS[parsed.format]}`,
-      );
+      const stem = stemCounts.get(stemOf(name))! > 1 ? name : stemOf(name);
+      const out = joinPath(parsed.out!, `${stem}${OUTPUT_EXTENSIONS[parsed.format]}`);
       try {
         await io.writeFile(out, await analyzeFile(io, model, parsed, path));
       } catch (error) {

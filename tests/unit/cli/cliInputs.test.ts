@@ -214,6 +214,18 @@ describe('speechface analyze FOLDER --out DIR', () => {
     expect(readFileSync(join(out, 'first.tsv'), 'utf8')).toMatch(/^0\.00\t[A-HX]\n/);
   });
 
+  it('keeps the extension in the output name when two inputs share a name (take.wav, take.flac)', async () => {
+    const input = join(folder, 'same-name');
+    mkdirSync(input);
+    copyFileSync(GRID_WAV, join(input, 'take.wav'));
+    copyFileSync(join(folder, 'grid.flac'), join(input, 'take.flac'));
+    copyFileSync(GRID_WAV, join(input, 'other.wav'));
+    const out = join(folder, 'same-name-out');
+    const io = nodeIo();
+    expect(await runCli(['analyze', input, '--model', RANDOM_MODEL, '--out', out], io)).toBe(0);
+    expect(readdirSync(out).sort()).toEqual(['other.csv', 'take.flac.csv', 'take.wav.csv']);
+  });
+
   it('goes on past a bad file, names it and exits 1', async () => {
     const input = join(folder, 'mixed');
     mkdirSync(input);
