@@ -102,6 +102,8 @@ export class SpeechFace {
   private readonly listeners = new Map<keyof SpeechFaceEvents, Set<Listener<never>>>();
   private pendingSpeechEvents: SpeechEvent[] = [];
   private lastEmittedFrameTime = -Infinity;
+  /** `update`'s last display time, context seconds. */
+  private lastDisplayTime = -Infinity;
   private measuredProcessing = 0;
   private measuredFrameDelay: number | undefined;
   private connectGeneration = 0;
@@ -128,15 +130,15 @@ export class SpeechFace {
     const valid = validateOptions(options);
     const signal = options.signal;
     const checkAborted = (): void => {
-      if (signal?.aborted)
-        throw new SpeechFaceError('INVALID_STATE', 'SpeechFace.create() was aborted by its options.signal');
+      if (signal?.aborted) throw createAborted();
     };
     checkAborted();
-    const model = await loadModel(valid.model, {
+    const loading = loadModel(valid.model, {
       ...(options.wasmPaths !== undefined ? { wasmPaths: options.wasmPaths } : {}),
       ...(options.numThreads !== undefined ? { numThreads: options.numThreads } : {}),
       timeoutSeconds: valid.loadTimeoutSeconds,
     });
+    const model = await untilAborted(loading, signal);
     try {
       checkAborted();
       if (!options.audioContext && typeof AudioContext === 'undefined')
@@ -213,10 +215,15 @@ export class SpeechFace {
   update(deltaTime: number): DrivenFapFrame {
     if (!Number.isFinite(deltaTime) || deltaTime < 0)
       throw new SpeechFaceError('INVALID_OPTIONS', `update(deltaTime) takes seconds >= 0, got ${deltaTime}`);
-    const time = this.displayTime();
+    // A context that does not run (suspended by the page or the OS, interrupted) holds its sound: the face rests
+    // until the clock moves on. (An OfflineAudioContext, stopped at each step, has moved on between updates.)
+    const clock = this.displayTime();
+    const stopped = this.context.state !== 'running' && clock <= this.lastDisplayTime;
+    const time = stopped ? this.lastDisplayTime : clock;
+    this.lastDisplayTime = time;
     const frame = this.output.frame;
     frame.time = time;
-    if (this.currentState === 'disposed' || !this.timeline.sample(time, frame.values))
+    if (this.currentState === 'disposed' || stopped || !this.timeline.sample(time, frame.values))
       this.output.easeToRest(deltaTime);
     else this.output.markModelDriven();
     this.emitDue(time);
@@ -419,12 +426,41 @@ export class SpeechFace {
   }
 }
 
-/** Context time (s) of the sample being heard now: getOutputTimestamp, else currentTime − outputLatency. */
+/**
+ * Context time (s) of the sample being heard now: getOutputTimestamp (carried forward to this instant while the
+ * context runs; a suspended context's sound stands still), else currentTime − outputLatency.
+ */
 export function outputClock(context: AudioContext): number {
   const stamp = typeof context.getOutputTimestamp === 'function' ? context.getOutputTimestamp() : undefined;
   if (stamp?.contextTime !== undefined && stamp.performanceTime !== undefined && stamp.performanceTime > 0)
-    return stamp.contextTime + (performance.now() - stamp.performanceTime) / 1000;
+    return context.state === 'running'
+      ? stamp.contextTime + (performance.now() - stamp.performanceTime) / 1000
+      : stamp.contextTime;
   return context.currentTime - (context.outputLatency ?? context.baseLatency ?? 0);
+}
+
+function createAborted(): SpeechFaceError {
+  return new SpeechFaceError('INVALID_STATE', 'SpeechFace.create() was aborted by its options.signal');
+}
+
+/**
+ * `loading`, or INVALID_STATE as soon as `signal` aborts, whatever the download is doing; a model that arrives after
+ * the abort is released.
+ */
+function untilAborted(loading: Promise<LoadedModel>, signal: AbortSignal | undefined): Promise<LoadedModel> {
+  if (!signal) return loading;
+  return new Promise((resolve, reject) => {
+    const onAbort = (): void => {
+      reject(createAborted());
+      loading.then(
+        (model) => model.dispose(),
+        () => undefined,
+      );
+    };
+    if (signal.aborted) return onAbort();
+    signal.addEventListener('abort', onAbort, { once: true });
+    loading.then(resolve, reject).finally(() => signal.removeEventListener('abort', onAbort));
+  });
 }
 
 interface ValidOptions {

@@ -79,7 +79,7 @@ export async function loadModel(source: ModelSource, options: ModelLoadingSeams 
   if (!(timeoutSeconds > 0))
     throw new SpeechFaceError('INVALID_OPTIONS', `timeoutSeconds must be > 0 s (or Infinity), got ${timeoutSeconds}`);
   const fetchFunction = options.fetch ?? globalThis.fetch;
-  const { sidecarJson, onnxBytes, label } = await readModelSource(source, fetchFunction, timeoutSeconds);
+  const { sidecarJson, onnxBytes, label, onnxLabel } = await readModelSource(source, fetchFunction, timeoutSeconds);
   const sidecar = parseSidecar(sidecarJson, label);
   const timing = { ...readFeatureTiming(sidecar.features, label), ...windowContext(sidecar) };
   const smoothing = parseSmoothing(sidecar.smoothing);
@@ -87,14 +87,11 @@ export async function loadModel(source: ModelSource, options: ModelLoadingSeams 
   if (!options.skipFeatureCheck) modelFeatureConfig(sidecar, label);
 
   configureOnnxRuntime(options);
-  const session = await openSession(onnxBytes, label, fetchFunction, timeoutSeconds);
-  if (!session.inputNames.includes(sidecar.input.name) || !session.outputNames.includes(sidecar.output.name)) {
+  const session = await openSession(onnxBytes, onnxLabel, fetchFunction, timeoutSeconds);
+  const mismatch = sessionMismatch(session, sidecar, windowFrameCount(timing), decoder.outputDimension);
+  if (mismatch) {
     await session.release();
-    throw new SpeechFaceError(
-      'MODEL_INCOMPATIBLE',
-      `${label}: the ONNX model has inputs ${JSON.stringify(session.inputNames)} and outputs ` +
-        `${JSON.stringify(session.outputNames)}; the sidecar names "${sidecar.input.name}" and "${sidecar.output.name}"`,
-    );
+    throw new SpeechFaceError('MODEL_INCOMPATIBLE', `the ONNX model ${onnxLabel} ${mismatch} (sidecar ${label})`);
   }
   const windowSize = windowFrameCount(timing) * sidecar.featureDimension;
   let released = false;
@@ -148,7 +145,7 @@ export async function loadModel(source: ModelSource, options: ModelLoadingSeams 
  */
 async function openSession(
   onnxBytes: Uint8Array,
-  label: string,
+  onnxLabel: string,
   fetchFunction: typeof fetch,
   timeoutSeconds: number,
 ): Promise<ort.InferenceSession> {
@@ -167,7 +164,7 @@ async function openSession(
           initialising
             ? `onnxruntime-web did not initialise within ${timeoutSeconds} s (its runtime from ` +
                 `${describeOrtRuntimeLocation(wasmPaths, pageUrl)} never arrived); ${ORT_RUNTIME_FIX}`
-            : `onnxruntime-web did not open ${label}'s ONNX model within ${timeoutSeconds} s`,
+            : `onnxruntime-web did not open the ONNX model ${onnxLabel} within ${timeoutSeconds} s`,
         ),
     );
   } catch (error) {
@@ -182,12 +179,50 @@ async function openSession(
       runtimeFailed
         ? `onnxruntime-web could not load its wasm runtime from ${describeOrtRuntimeLocation(wasmPaths, pageUrl)} ` +
             `(${String(error)}); ${ORT_RUNTIME_FIX}`
-        : `onnxruntime-web could not open ${label}'s ONNX model: ${String(error)}`,
+        : `onnxruntime-web could not open the ONNX model ${onnxLabel} (truncated, or not an ONNX file?): ${String(error)}`,
       { cause: error },
     );
   }
   runtimeReady = true;
   return session;
+}
+
+/**
+ * What in the session's inputs and outputs contradicts the sidecar (names, then the fixed dimensions of
+ * `[batch, windowFrames, featureDimension]` in and `[batch, outputDimension]` out), or undefined: another model's
+ * network under this sidecar fails here, at load, not as INFERENCE_FAILED at its first frame.
+ */
+function sessionMismatch(
+  session: ort.InferenceSession,
+  sidecar: ModelSidecar,
+  windowFrames: number,
+  outputDimension: number,
+): string | undefined {
+  const { input, output } = sidecar;
+  if (!session.inputNames.includes(input.name) || !session.outputNames.includes(output.name))
+    return (
+      `has inputs ${JSON.stringify(session.inputNames)} and outputs ${JSON.stringify(session.outputNames)}; ` +
+      `the sidecar names "${input.name}" and "${output.name}"`
+    );
+  const expected: [string, readonly ort.InferenceSession.ValueMetadata[] | undefined, (number | string)[]][] = [
+    [input.name, session.inputMetadata, ['batch', windowFrames, sidecar.featureDimension]],
+    [output.name, session.outputMetadata, ['batch', outputDimension]],
+  ];
+  for (const [name, metadata, shape] of expected) {
+    const value = metadata?.find((item) => item.name === name);
+    if (!value?.isTensor || value.shape.length === 0) continue; // onnxruntime-web could not say
+    const differs =
+      value.shape.length !== shape.length ||
+      shape.some(
+        (size, axis) => typeof size === 'number' && typeof value.shape[axis] === 'number' && value.shape[axis] !== size,
+      );
+    if (differs)
+      return (
+        `has "${name}" of shape ${JSON.stringify(value.shape)}, the sidecar's model ${JSON.stringify(shape)}: ` +
+        'it is the network of another model'
+      );
+  }
+  return undefined;
 }
 
 function windowContext(sidecar: ModelSidecar): Pick<WindowTiming, 'pastFrames' | 'futureFrames' | 'outputFrameRateHz'> {
@@ -202,7 +237,7 @@ async function readModelSource(
   source: ModelSource,
   fetchFunction: typeof fetch,
   timeoutSeconds: number,
-): Promise<{ sidecarJson: unknown; onnxBytes: Uint8Array; label: string }> {
+): Promise<{ sidecarJson: unknown; onnxBytes: Uint8Array; label: string; onnxLabel: string }> {
   if (typeof source === 'object' && 'sidecarUrl' in source)
     return fetchModel(source.sidecarUrl, source.onnxUrl, fetchFunction, timeoutSeconds);
   if (typeof source === 'object' && !(source instanceof URL)) {
@@ -217,7 +252,7 @@ async function readModelSource(
     }
     const onnxBytes = source.onnx instanceof Uint8Array ? source.onnx : new Uint8Array(source.onnx);
     if (onnxBytes.length === 0) throw new SpeechFaceError('MODEL_LOAD_FAILED', `${label}'s ONNX bytes are empty`);
-    return { sidecarJson, onnxBytes, label };
+    return { sidecarJson, onnxBytes, label, onnxLabel: `${label}'s ONNX bytes` };
   }
   return fetchModel(source, undefined, fetchFunction, timeoutSeconds);
 }
@@ -228,7 +263,7 @@ async function fetchModel(
   onnxUrl: string | URL | undefined,
   fetchFunction: typeof fetch,
   timeoutSeconds: number,
-): Promise<{ sidecarJson: unknown; onnxBytes: Uint8Array; label: string }> {
+): Promise<{ sidecarJson: unknown; onnxBytes: Uint8Array; label: string; onnxLabel: string }> {
   const pageUrl = (globalThis as { location?: Location }).location?.href;
   const sidecarUrl = new URL(String(source), pageUrl);
   const label = sidecarUrl.href;
@@ -251,7 +286,7 @@ async function fetchModel(
     );
   const onnxLocation = onnxUrl === undefined ? new URL(modelFile, sidecarUrl) : new URL(String(onnxUrl), pageUrl);
   const onnxBytes = await fetchBytes(onnxLocation, fetchFunction, 'ONNX model', timeoutSeconds);
-  return { sidecarJson, onnxBytes, label };
+  return { sidecarJson, onnxBytes, label, onnxLabel: onnxLocation.href };
 }
 
 /** Fetches a file whole; the request and its body together are bounded by `timeoutSeconds`. */

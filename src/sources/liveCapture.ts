@@ -46,6 +46,9 @@ export function loadCaptureWorklet(
   return loading;
 }
 
+/** Seconds from a capture message's posting to its frames beyond which they do not count in the measured delay. */
+const MAX_CHUNK_WAIT_SECONDS = 0.25;
+
 /** Samples per worklet message at the model's rate: whole hops, about 10 ms. */
 export function captureChunkSamples(model: LoadedModel): number {
   const { hopSamples, sampleRateHz } = model.timing;
@@ -100,6 +103,7 @@ export class LiveCapture {
         started = true;
       }
       const arrivedAt = performance.now();
+      const postedAt = message.kind === 'audio' ? message.postedAtTime : context.currentTime;
       let pending;
       try {
         pending = stream.push(message.samples); // features are computed now, synchronously
@@ -116,9 +120,13 @@ export class LiveCapture {
         (frames) => {
           sink.addFrames(frames);
           const newest = frames[frames.length - 1];
+          // Frames that came out long after their chunk was posted (a frozen or stalled page, and the backlog it
+          // left) say nothing about the live path's delay: counting them would show the face seconds behind the
+          // voice long after the page runs again. They are shown late or skipped instead.
+          const counts = newest && context.currentTime - postedAt <= MAX_CHUNK_WAIT_SECONDS;
           sink.reportTiming(
             (performance.now() - arrivedAt) / 1000,
-            newest ? context.currentTime - newest.time : undefined,
+            counts ? context.currentTime - newest.time : undefined,
           );
         },
         (error: unknown) => sink.reportError(error),

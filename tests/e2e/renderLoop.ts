@@ -3,6 +3,9 @@
 // does and record what each tick showed, until a condition holds. Every loop has a tick limit, so a runtime that
 // never reaches the condition ends the loop and lets the test's assertions say what is missing.
 
+import type { SpeechSource } from '../../src/sources/index.ts';
+import type { SpeechFace } from '../../src/speechface.ts';
+
 /** What the loop needs of a SpeechFace (the page's own instance). */
 export interface UpdatingFace {
   update(deltaTime: number): { time: number; values: Float32Array };
@@ -84,4 +87,37 @@ export function squareBursts(context: BaseAudioContext, pattern: readonly [numbe
 /** Resolves after `milliseconds` of page time (a timer: throttled in a hidden tab, which is what some tests want). */
 export function pause(milliseconds: number): Promise<void> {
   return new Promise((resolve) => setTimeout(resolve, milliseconds));
+}
+
+/** Connects `source` (a buffer) and renders until its 'sourceend' (or `maxTicks`); resolves with every tick. */
+export async function playToEnd(speech: SpeechFace, source: SpeechSource, maxTicks = 1200): Promise<RenderTick[]> {
+  let ended = false;
+  const stop = speech.on('sourceend', () => (ended = true));
+  await speech.connect(source);
+  const ticks = await renderFrames(speech, { until: () => ended, maxTicks });
+  stop();
+  return ticks;
+}
+
+/** Plays a 1 s burst (amplitude 0.5) through a bufferSource to its end: the largest jaw shown, FAP units. */
+export async function maxJawOfBurst(speech: SpeechFace): Promise<number> {
+  const { bufferSource } = window.speechface;
+  const ticks = await playToEnd(speech, bufferSource(squareBursts(speech.context, [[1, 0.5]])));
+  return Math.max(...ticks.map((tick) => tick.jaw));
+}
+
+/**
+ * Keeps every MediaStream that `getUserMedia` opens from now on (the library opens the microphone itself), so a
+ * test can end its track as a device removal does; `restore()` puts the browser's function back.
+ */
+export function recordOpenedStreams(): { streams: MediaStream[]; restore(): void } {
+  const mediaDevices = navigator.mediaDevices;
+  const getUserMedia = mediaDevices.getUserMedia.bind(mediaDevices);
+  const streams: MediaStream[] = [];
+  mediaDevices.getUserMedia = async (constraints) => {
+    const stream = await getUserMedia(constraints);
+    streams.push(stream);
+    return stream;
+  };
+  return { streams, restore: () => void (mediaDevices.getUserMedia = getUserMedia) };
 }
