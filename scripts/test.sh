@@ -8,7 +8,7 @@ cd "$root"
 
 bash scripts/setup-system.sh
 [ -d node_modules ] || npm install --no-audit --no-fund
-# Before any suite: the TypeScript parity tests run the Python reference runtime too.
+# The Python suite needs the venv (the TypeScript suites run with Node alone: their Python outputs are committed fixtures).
 bash scripts/setup-python.sh
 
 logs="$(mktemp -d)"

@@ -64,7 +64,8 @@ export async function launchChromium(
 export async function startDemoServer(): Promise<{ url: string; server: ViteDevServer }> {
   const server = await createServer({
     configFile: new URL('../../vite.config.ts', import.meta.url).pathname,
-    server: { port: 0, host: '127.0.0.1' },
+    // No HMR: an edit to a source file while a test runs must not reload the page under it.
+    server: { port: 0, host: '127.0.0.1', hmr: false },
     logLevel: 'error',
   });
   await server.listen();

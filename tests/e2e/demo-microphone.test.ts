@@ -6,7 +6,7 @@ import { launchChromium, startDemoServer, watchPage } from './browser.ts';
 import { speechBetweenSilences } from './demoFixtures.ts';
 import { modelFramesSince, readHook, useDemoSession, waitForDemoReady } from './demoPage.ts';
 
-/** Long enough to cover one whole loop of the fake microphone's file (2 × 2 s silence + 4.4 s speech). */
+/** Audio-clock seconds to listen: one whole loop of the fake microphone's file (2 × 2 s silence + 4.4 s speech). */
 const LISTEN_SECONDS = 10;
 
 describe('the demo with a microphone', () => {
@@ -30,7 +30,17 @@ describe('the demo with a microphone', () => {
     expect(await page.isHidden('#mic-help'), (await page.textContent('#mic-help')) ?? '').toBe(true);
     expect(await page.getAttribute('#mic-button', 'aria-pressed')).toBe('true');
     const framesBefore = (await readHook(page)).modelFrames;
-    await page.waitForTimeout(LISTEN_SECONDS * 1000);
+    // Until the model frames since then span LISTEN_SECONDS of the audio clock (a condition, not a sleep).
+    await page.waitForFunction(
+      ({ before, seconds }) => {
+        const hook = window.__speechfaceDemo;
+        const fresh = (hook?.modelFrames ?? 0) - before;
+        if (!hook || fresh < 2) return false;
+        return hook.modelHistory.at(-1)!.time - hook.modelHistory.at(-fresh)!.time >= seconds;
+      },
+      { before: framesBefore, seconds: LISTEN_SECONDS },
+      { timeout: (LISTEN_SECONDS + 60) * 1000 },
+    );
     // Every model frame, classified by the runtime's own speech activity (frame RMS against a dBFS threshold).
     const history = await modelFramesSince(page, framesBefore);
 

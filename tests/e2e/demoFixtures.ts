@@ -82,21 +82,3 @@ export function speechBetweenSilences(
     totalSeconds: samples.length / speech.sampleRateHz,
   };
 }
-
-/** Mean absolute difference of two RGBA images of the same size, in a box, 0–255. */
-export function meanAbsoluteDifference(
-  first: { data: Uint8Array; width: number },
-  second: { data: Uint8Array; width: number },
-  box: { x: number; y: number; width: number; height: number },
-): number {
-  let total = 0;
-  let count = 0;
-  for (let y = box.y; y < box.y + box.height; y += 1)
-    for (let x = box.x; x < box.x + box.width; x += 1)
-      for (let channel = 0; channel < 3; channel += 1) {
-        const index = (y * first.width + x) * 4 + channel;
-        total += Math.abs((first.data[index] ?? 0) - (second.data[index] ?? 0));
-        count += 1;
-      }
-  return count ? total / count : 0;
-}

@@ -80,9 +80,10 @@ describe('the packed package in a fresh Vite + three.js app', () => {
     // FAP 3 (open_jaw, MNS/1024) of the face's composed frame, polled every render.
     const widest = await page.evaluate(async () => {
       const face = (window as unknown as AppWindow).__app.face;
+      // Until it opens (a condition; the 60 s guard only ends a face that never moves, for the assertion to say so).
       let widest = 0;
-      const end = performance.now() + 5000;
-      while (performance.now() < end) {
+      const end = performance.now() + 60_000;
+      while (widest <= 40 && performance.now() < end) {
         widest = Math.max(widest, (face.faps[3] ?? 0) - (face.faps[4] ?? 0) - (face.faps[5] ?? 0));
         await new Promise((resolve) => requestAnimationFrame(resolve));
       }

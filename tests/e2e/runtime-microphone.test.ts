@@ -109,7 +109,7 @@ describe('the microphone in Chromium', () => {
       const page = await openPage(browser, url);
       const outcome = await page.evaluate(async (modelUrl) => {
         const { SpeechFace, microphoneSource } = window.speechface;
-        const speech = await SpeechFace.create({ model: modelUrl });
+        const speech = await SpeechFace.create({ model: modelUrl, loadTimeoutSeconds: Infinity });
         try {
           await speech.connect(microphoneSource());
           return { code: 'connected', message: '', state: speech.state };
@@ -140,7 +140,11 @@ describe('the microphone in Chromium', () => {
         await context.suspend();
         const realResume = context.resume.bind(context);
         context.resume = () => new Promise<void>(() => undefined); // pending until a gesture
-        const speech = await SpeechFace.create({ model: modelUrl, audioContext: context });
+        const speech = await SpeechFace.create({
+          model: modelUrl,
+          audioContext: context,
+          loadTimeoutSeconds: Infinity,
+        });
         const page = window as unknown as { speech: typeof speech; gesture: () => void };
         page.speech = speech;
         page.gesture = () => (context.resume = realResume);

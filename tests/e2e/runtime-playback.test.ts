@@ -118,7 +118,8 @@ describe('a buffer source in Chromium', () => {
   it('with the shipped default model (the default option), opens the jaw in speech more than in silence', async () => {
     const frames = await page.evaluate(async (wavUrl) => {
       const { SpeechFace, bufferSource } = window.speechface;
-      const speech = await SpeechFace.create(); // public/models/default.{json,onnx}
+      // The default model (public/models/default.{json,onnx}); no load timeout on a loaded machine.
+      const speech = await SpeechFace.create({ loadTimeoutSeconds: Infinity });
       const frames: { time: number; jaw: number }[] = [];
       speech.on('frame', (frame) => frames.push({ time: frame.time, jaw: frame.values[3] ?? NaN }));
       let ended = false;

@@ -34,7 +34,8 @@ export function recordPlayback(page: Page, modelUrl: string, wavUrl: string): Pr
   return page.evaluate(
     async ({ modelUrl, wavUrl }) => {
       const { SpeechFace, bufferSource } = window.speechface;
-      const speech = await SpeechFace.create({ model: modelUrl });
+      // No load timeout: a loaded machine may take longer than the default 30 s (the hook timeout still ends a hang).
+      const speech = await SpeechFace.create({ model: modelUrl, loadTimeoutSeconds: Infinity });
       const states: string[] = [speech.state];
       speech.on('statechange', ({ state }) => states.push(state));
       const frames: { time: number; jaw: number }[] = [];
@@ -135,7 +136,8 @@ export function recordMicrophone(
   return page.evaluate(
     async ({ modelUrl, frameSeconds, guardSeconds }) => {
       const { SpeechFace, microphoneSource } = window.speechface;
-      const speech = await SpeechFace.create({ model: modelUrl });
+      // No load timeout: a loaded machine may take longer than the default 30 s (the hook timeout still ends a hang).
+      const speech = await SpeechFace.create({ model: modelUrl, loadTimeoutSeconds: Infinity });
       const frames: { time: number; jaw: number }[] = [];
       speech.on('frame', (frame) => frames.push({ time: frame.time, jaw: frame.values[3] ?? NaN }));
       const speechEvents: { kind: string; time: number }[] = [];
