@@ -32,7 +32,7 @@ export async function main(minutes = 30): Promise<void> {
     console.log(describeSoak(summary));
     console.log(
       `figures: heap start ${summary.heapStartMB.toFixed(2)} MB, end ${summary.heapEndMB.toFixed(2)} MB, ` +
-        `max ${summary.heapMaxMB.toFixed(2)} MB; drift ${summary.driftMs.toFixed(3)} ms over ${summary.progress.bursts.length} bursts; ` +
+        `max ${summary.heapMaxMB.toFixed(2)} MB; drift ${(summary.driftMs * 1000).toFixed(2)} µs over ${summary.progress.bursts.length} bursts; ` +
         `wall time ${summary.wallSeconds.toFixed(0)} s; page errors ${errors.length}`,
     );
   } finally {

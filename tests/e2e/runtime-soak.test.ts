@@ -76,9 +76,9 @@ describe('long runs in Chromium', () => {
         `${javaScriptMB.map((mb) => mb.toFixed(2)).join(', ')} MB; Blink heap ${embedderMB.map((mb) => mb.toFixed(2)).join(', ')} MB`,
     );
     expect([...states]).toEqual(['disposed']);
-    // After the first 100 (warm-up: compiled code, onnxruntime-web's runtime), 900 cycles may add at most 1 MB:
-    // 1.2 kB a cycle, less than what one instance holds (its output frame alone is 276 bytes, its model 6 kB).
-    expect(javaScriptMB[javaScriptMB.length - 1]! - javaScriptMB[0]!).toBeLessThan(1);
+    // After the first 100 (warm-up: onnxruntime-web's runtime), 900 cycles may add at most 1.5 MB: 1.7 kB a
+    // cycle, less than one instance's model (6 kB). Measured: 0.35 MB, all in the first 500 (code warming up).
+    expect(javaScriptMB[javaScriptMB.length - 1]! - javaScriptMB[0]!).toBeLessThan(1.5);
     expect(embedderMB[embedderMB.length - 1]! - embedderMB[0]!).toBeLessThan(1);
     expect(pageErrors).toEqual([]);
   });

@@ -98,8 +98,8 @@ export function describeSoak(summary: SoakSummary): string {
     `${minutes.toFixed(1)} min of audio in ${summary.wallSeconds.toFixed(0)} s (${(summary.audioSeconds / summary.wallSeconds).toFixed(0)}× real time); ` +
     `heap ${summary.heapStartMB.toFixed(2)} → ${summary.heapEndMB.toFixed(2)} MB (max ${summary.heapMaxMB.toFixed(2)}), ` +
     `Blink heap ${summary.embedderStartMB.toFixed(2)} → ${summary.embedderEndMB.toFixed(2)} MB; ` +
-    `${summary.progress.bursts.length} bursts: face − sound ${summary.meanOffsetMs.toFixed(2)} ms, drift (max − min) ` +
-    `${summary.driftMs.toFixed(3)} ms, trend ${summary.trendMs.toFixed(3)} ms; ${summary.progress.frames} frames, ` +
+    `${summary.progress.bursts.length} bursts: face − sound ${summary.meanOffsetMs.toFixed(3)} ms, drift (max − min) ` +
+    `${(summary.driftMs * 1000).toFixed(2)} µs, trend ${(summary.trendMs * 1000).toFixed(2)} µs; ${summary.progress.frames} frames, ` +
     `${summary.progress.utterances} utterance(s), schedule error ${(summary.progress.maxScheduleError * 1e9).toFixed(1)} ns`
   );
 }
