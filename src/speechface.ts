@@ -4,6 +4,7 @@ import captureWorkletUrl from './audio/captureWorklet.ts?worker&url';
 import { DEFAULT_SPEECH_ACTIVITY, type SpeechActivityOptions, type SpeechEvent } from './audio/speechActivity.ts';
 import { SpeechFaceError, isSpeechFaceError } from './errors.ts';
 import type { DrivenFapFrame } from './fap/fapFrame.ts';
+import { clampToFapLimits } from './fap/fapLimits.ts';
 import { SpeechOutputFrame } from './fap/speechOutputFrame.ts';
 import type { ModelFrame } from './inference/fapStream.ts';
 import { FapTimeline } from './inference/fapTimeline.ts';
@@ -330,6 +331,9 @@ export class SpeechFace {
 
   private readonly sink: FrameSink = {
     addFrames: (frames) => {
+      // Every source's frames enter here: clamped once, they are what 'frame' events carry and `update` blends
+      // (every range holds 0, so interpolating and easing to rest stay within the limits).
+      for (const frame of frames) clampToFapLimits(frame.values);
       this.timeline.add(frames);
       // Live frames are news when they arrive (the face shows them `latency.totalSeconds` later); playback frames
       // are emitted as the sound reaches them, in `update`.

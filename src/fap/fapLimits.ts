@@ -4,7 +4,11 @@
 import { FAP_COUNT } from './fapTable.ts';
 import type { FapValues } from './fapFrame.ts';
 
-/** [min, max] per FAP number, in FAP units (FAPU/1024, or 1e-5 rad). Chosen for a plausible human face. */
+/**
+ * [min, max] per FAP number, in FAP units (FAPU/1024, or 1e-5 rad). Chosen for a plausible human face, and wider
+ * than every FAP tracked from real video (GRID s1: the paper pattern book, prepared test clips), which is plausible
+ * by definition. The runtime's frames are clamped to these (`clampToFapLimits`), a face's pose too (`constrainFaps`).
+ */
 export const FAP_LIMITS: Readonly<Record<number, readonly [number, number]>> = (() => {
   const limits: Record<number, readonly [number, number]> = {};
   const set = (faps: number[], range: readonly [number, number]): void => {
@@ -18,7 +22,9 @@ export const FAP_LIMITS: Readonly<Record<number, readonly [number, number]>> = (
   set([14], [0, 500]); // thrust_jaw (unidirectional), MNS
   set([15], [-350, 350]); // shift_jaw, MW
   set([16, 17], [-500, 700]); // lip push, MNS
-  set([18], [-300, 500]); // depress_chin, MNS
+  // depress_chin, MNS. Tracked GRID s1 faces go to -374 (the paper pattern book's most open-mouthed centroid) and
+  // -317 (MediaPipe frames of 12 test clips); -300 cut them off, -600 covers them with the lower lips' margin.
+  set([18], [-600, 500]);
   set([19, 20], [-600, 1024]); // upper lids, IRISD: +1024 alone closes the eye (see the pair rule below)
   set([21, 22], [-500, 1024]); // lower lids, IRISD
   set([23, 24], [-50_000, 50_000]); // eyeball yaw, 1e-5 rad (±29°)
@@ -41,6 +47,22 @@ export const FAP_LIMITS: Readonly<Record<number, readonly [number, number]>> = (
   set([65, 66, 67, 68], [-300, 300]); // ears, ENS (the default face has none)
   return limits;
 })();
+
+/**
+ * Clamps every FAP to its `FAP_LIMITS` range and replaces a non-finite value by 0, in place: the plain per-FAP
+ * clamp of the frames the runtime hands out (analyzeAudio, the CLI, SpeechFace). The pair rules depend on a face's
+ * lip geometry and stay with `constrainFaps`. Every range holds 0, so easing to rest and interpolating between
+ * clamped frames stay within the limits.
+ */
+export function clampToFapLimits(values: FapValues): FapValues {
+  for (let fap = 1; fap <= FAP_COUNT; fap++) {
+    const value = values[fap]!;
+    const limit = FAP_LIMITS[fap];
+    if (!Number.isFinite(value)) values[fap] = 0;
+    else if (limit) values[fap] = Math.min(limit[1], Math.max(limit[0], value));
+  }
+  return values;
+}
 
 /** The neutral lip geometry that the no-crossing rule needs, in MNS FAP units (1024 = MNS0). */
 export interface LipClearance {
@@ -73,19 +95,11 @@ const LID_PAIRS: readonly (readonly [number, number])[] = [
 ];
 
 /**
- * Clamps every FAP to `FAP_LIMITS`, replaces non-finite values by 0, and enforces the pair rules, in place.
- * A pair that would cross is pulled back to contact, each side giving up in proportion to how far it pushed.
+ * What a face applies: `clampToFapLimits` (every FAP to `FAP_LIMITS`, non-finite values to 0), then the pair
+ * rules, in place. A pair that would cross is pulled back to contact, each side giving up in proportion to how far it pushed.
  */
 export function constrainFaps(values: FapValues, lips: LipClearance): FapValues {
-  for (let fap = 1; fap <= FAP_COUNT; fap++) {
-    const value = values[fap]!;
-    if (!Number.isFinite(value)) {
-      values[fap] = 0;
-      continue;
-    }
-    const limit = FAP_LIMITS[fap];
-    if (limit) values[fap] = Math.min(limit[1], Math.max(limit[0], value));
-  }
+  clampToFapLimits(values);
   for (const [upper, lower] of INNER_LIP_PAIRS) limitPairSum(values, upper, lower, lips.innerGap);
   for (const [outer, inner, lip] of OUTER_OVER_INNER) {
     const allowed = lip === 'upper' ? lips.upperCompression : lips.lowerCompression;

@@ -1,8 +1,10 @@
 // Whole-signal analysis: mono samples at any rate → the model's FAP frames. The same code as a live stream
 // (resample, then FapStream push + flush), so the CLI, playback sources and the Python reference agree. The signal
 // goes through in blocks of ANALYSIS_BLOCK_SAMPLES: memory stays bounded whatever its length (an hour of audio
-// would otherwise make gigabytes of context windows and one huge inference batch).
+// would otherwise make gigabytes of context windows and one huge inference batch). What comes out is clamped to
+// FAP_LIMITS; `analyzeRawBlocks` is the same before the clamp.
 import { checkSamples } from '../features/checkSamples.ts';
+import { clampToFapLimits } from '../fap/fapLimits.ts';
 import { StreamingResampler } from '../audio/resample/StreamingResampler.ts';
 import { FapStream, type ModelFrame } from './fapStream.ts';
 import type { FeatureNormalizer, StreamingFeatures } from './featureSource.ts';
@@ -24,16 +26,35 @@ export function createFapStream(model: LoadedModel, options: AnalyzeOptions = {}
 /** Input samples analysed per step (4.1 s at 16 kHz): bounds the windows and the inference batch of one step. */
 export const ANALYSIS_BLOCK_SAMPLES = 1 << 16;
 
+type BlockOptions = AnalyzeOptions & { label?: string; blockSamples?: number };
+
 /**
- * The model frames of a signal given in blocks (any lengths, mono at `sampleRateHz`), yielded as they complete:
- * memory stays bounded by the block size, not the signal's length. Each block is checked as it comes (a bad
- * sample is named by its index in the whole signal); the frames equal `analyzeAudio` on the concatenation.
+ * The model frames of a signal given in blocks (any lengths, mono at `sampleRateHz`), yielded as they complete,
+ * each clamped to FAP_LIMITS (what a user gets: the CLI, `analyzeAudio`): memory stays bounded by the block size,
+ * not the signal's length. Each block is checked as it comes (a bad sample is named by its index in the whole
+ * signal); the frames equal `analyzeAudio` on the concatenation.
  */
 export async function* analyzeBlocks(
   model: LoadedModel,
   blocks: Iterable<Float32Array> | AsyncIterable<Float32Array>,
   sampleRateHz: number,
-  options: AnalyzeOptions & { label?: string; blockSamples?: number } = {},
+  options: BlockOptions = {},
+): AsyncGenerator<ModelFrame[]> {
+  for await (const frames of analyzeRawBlocks(model, blocks, sampleRateHz, options)) {
+    for (const frame of frames) clampToFapLimits(frame.values);
+    yield frames;
+  }
+}
+
+/**
+ * `analyzeBlocks` before the clamp: the network's decoded, smoothed frames as the Python reference gives them
+ * (the parity goldens compare these).
+ */
+export async function* analyzeRawBlocks(
+  model: LoadedModel,
+  blocks: Iterable<Float32Array> | AsyncIterable<Float32Array>,
+  sampleRateHz: number,
+  options: BlockOptions = {},
 ): AsyncGenerator<ModelFrame[]> {
   const { label = 'the audio', blockSamples = ANALYSIS_BLOCK_SAMPLES } = options;
   checkSamples(new Float32Array(0), { sampleRateHz, label });
@@ -56,7 +77,10 @@ export async function* analyzeBlocks(
   yield await stream.flush();
 }
 
-/** All model frames of `samples` (mono, `[N]`, any supported rate), times in seconds from the first sample. */
+/**
+ * All model frames of `samples` (mono, `[N]`, any supported rate), times in seconds from the first sample, each
+ * clamped to FAP_LIMITS.
+ */
 export async function analyzeAudio(
   model: LoadedModel,
   samples: Float32Array,

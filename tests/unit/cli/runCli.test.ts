@@ -6,6 +6,8 @@ import { describe, expect, it } from 'vitest';
 import { decodeWav } from '../../../src/audio/wavFile.ts';
 import { runCli, type CliIo } from '../../../src/cli/runCli.ts';
 import { parseArguments } from '../../../src/cli/parseArguments.ts';
+import { createFapValues } from '../../../src/fap/fapFrame.ts';
+import { clampToFapLimits } from '../../../src/fap/fapLimits.ts';
 import { analyzeAudio } from '../../../src/inference/analyzeAudio.ts';
 import { loadModel } from '../../../src/inference/loadModel.ts';
 
@@ -100,11 +102,23 @@ describe('speechface analyze', () => {
       const reference = referenceTrack(model, wav);
       expect(header).toEqual(['time', ...reference.faps.map((fap) => `fap${fap}`)]);
       expect(rows.length).toBe(reference.times.length);
+      // The CLI prints frames clamped to FAP_LIMITS; Python's tracks are the network's, before any clamp (the
+      // random-weight models go far past the limits): compared clamped alike. The clamp moves no value further
+      // from its partner, so the tolerance holds as before.
       let worst = 0;
+      let clamped = 0;
       rows.forEach(([time, ...values], n) => {
         expect(time).toBeCloseTo(reference.times[n]!, 6);
-        values.forEach((value, k) => (worst = Math.max(worst, Math.abs(value - reference.values[n]![k]!))));
+        const expected = createFapValues();
+        reference.faps.forEach((fap, k) => (expected[fap] = reference.values[n]![k]!));
+        clampToFapLimits(expected);
+        values.forEach((value, k) => {
+          const fap = reference.faps[k]!;
+          if (expected[fap] !== Math.fround(reference.values[n]![k]!)) clamped += 1;
+          worst = Math.max(worst, Math.abs(value - expected[fap]!));
+        });
       });
+      console.log(`${label}: ${clamped} of ${rows.length * reference.faps.length} reference values clamped`);
       expect(worst).toBeLessThan(tolerance);
     });
   }

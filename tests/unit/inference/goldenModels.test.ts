@@ -4,7 +4,8 @@
 import { readdirSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { describe, expect, it, vi } from 'vitest';
-import { analyzeAudio } from '../../../src/inference/analyzeAudio.ts';
+import { analyzeRawBlocks } from '../../../src/inference/analyzeAudio.ts';
+import type { ModelFrame } from '../../../src/inference/fapStream.ts';
 import { loadModel, type LoadedModel } from '../../../src/inference/loadModel.ts';
 
 vi.setConfig({ testTimeout: 60_000 });
@@ -103,7 +104,11 @@ describe('golden model vectors from the Python reference', () => {
         samples: StoredArray;
         sampleRateHz: number;
       };
-      const frames = await analyzeAudio(model, decodeArray(features.samples), features.sampleRateHz);
+      // Before the clamp to FAP_LIMITS: the random-weight fixture models go far past the limits, and the network,
+      // decode and smoothing are what must match Python (tests/unit/inference/clampedFrames.test.ts checks the clamp).
+      const frames: ModelFrame[] = [];
+      for await (const ready of analyzeRawBlocks(model, [decodeArray(features.samples)], features.sampleRateHz))
+        frames.push(...ready);
       expect(frames.length).toBe(golden.outputFrameCount);
       const times = decodeArray(golden.times);
       frames.forEach((frame, n) => expect(frame.time).toBeCloseTo(times[n]!, 6));
