@@ -1,6 +1,6 @@
 // Property-based tests (fast-check, fixed seeds) of the FAP stream on both fixture models: any finite signal at any
-// input rate, pushed in any chunks, gives the batch frames, every FAP finite, and within FAP_LIMITS once a face
-// applies them.
+// input rate, pushed in any chunks, gives the batch frames, every FAP finite and within FAP_LIMITS (analyzeAudio's
+// and analyzeBlocks' frames themselves, and what a face applies).
 import { readFileSync } from 'node:fs';
 import fc from 'fast-check';
 import { afterAll, beforeAll, describe, expect, it, vi } from 'vitest';
@@ -54,6 +54,7 @@ function signalAt(rateHz: number, maxSeconds: number) {
     });
 }
 
+/** Every FAP the model drives is finite and within FAP_LIMITS in the frame itself, and still once a face applies it. */
 function expectWithinLimits(frames: readonly ModelFrame[], model: LoadedModel): void {
   for (const frame of frames) {
     const applied = constrainFaps(Float32Array.from(frame.values), {
@@ -62,8 +63,10 @@ function expectWithinLimits(frames: readonly ModelFrame[], model: LoadedModel): 
       lowerCompression: 300,
     });
     for (const fap of model.sidecar.output.faps) {
-      expect(Number.isFinite(frame.values[fap]!)).toBe(true);
       const [low, high] = FAP_LIMITS[fap]!;
+      expect(Number.isFinite(frame.values[fap]!)).toBe(true);
+      expect(frame.values[fap]!).toBeGreaterThanOrEqual(low);
+      expect(frame.values[fap]!).toBeLessThanOrEqual(high);
       expect(applied[fap]!).toBeGreaterThanOrEqual(low);
       expect(applied[fap]!).toBeLessThanOrEqual(high);
     }
@@ -71,7 +74,7 @@ function expectWithinLimits(frames: readonly ModelFrame[], model: LoadedModel): 
 }
 
 describe.each(['random-default', 'random-paper'])('the FAP stream of %s', (name) => {
-  it('gives the batch frames for any signal, rate and chunking; finite, within limits once applied', async () => {
+  it('gives the batch frames for any signal, rate and chunking; finite and within FAP_LIMITS', async () => {
     const model = models[name]!;
     const input = fc
       .constantFrom(8000, 16000, 22050, 44100, 48000)
@@ -96,8 +99,10 @@ describe.each(['random-default', 'random-paper'])('the FAP stream of %s', (name)
         const streamed: ModelFrame[] = [];
         for await (const frames of analyzeBlocks(model, chunks, rateHz, { blockSamples: 3000 }))
           streamed.push(...frames);
+        expectWithinLimits(streamed, model);
         expect(streamed.length).toBe(batch.length);
-        // Inference batch sizes differ between the two runs: equal to float32 rounding through the model.
+        // Inference batch sizes differ between the two runs: equal to float32 rounding through the model (the clamp
+        // moves no two values further apart).
         streamed.forEach((frame, n) => {
           for (const fap of model.sidecar.output.faps)
             expect(Math.abs(frame.values[fap]! - batch[n]!.values[fap]!)).toBeLessThanOrEqual(1e-3);
