@@ -5,6 +5,10 @@ import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import { isSpeechFaceError } from '../../src/errors.ts';
 import { SpeechFace, pushSource } from '../../src/index.ts';
+import { decodeWav } from '../../src/audio/wavFile.ts';
+import { clampToFapLimits, FAP_LIMITS } from '../../src/fap/fapLimits.ts';
+import { analyzeRawBlocks } from '../../src/inference/analyzeAudio.ts';
+import type { ModelFrame } from '../../src/inference/fapStream.ts';
 
 async function rejection(promise: Promise<unknown>): Promise<unknown> {
   return promise.then(
@@ -151,6 +155,42 @@ describe('SpeechFace lifecycle and faults', () => {
     expect(speaking.values.some((value) => value !== 0)).toBe(true);
     await speech.disconnect();
     expect(speech.update(1 / 60).values.every((value) => value === 0)).toBe(true);
+    await speech.dispose();
+  });
+
+  it("'frame' events and update() stay within FAP_LIMITS: the events are clampToFapLimits of the raw frames", async () => {
+    // random-paper on a hard-clipped GRID clip: its raw frames go past the limits (tests/unit/inference/clampedFrames).
+    const paper = {
+      sidecar: readFileSync(new URL('../fixtures/models/random-paper.json', import.meta.url), 'utf8'),
+      onnx: readFileSync(new URL('../fixtures/models/random-paper.onnx', import.meta.url)),
+    };
+    const grid = decodeWav(readFileSync(new URL('../fixtures/audio/grid-s1-bbaf3s.wav', import.meta.url)));
+    const samples = grid.samples.map((value) => Math.max(-1, Math.min(1, 4 * value)));
+    const context = new TestAudioContext();
+    const speech = await createWith(context, { model: paper });
+    const faps = speech.model.sidecar.output.faps;
+    const raw: ModelFrame[] = [];
+    for await (const ready of analyzeRawBlocks(speech.model, [samples], grid.sampleRateHz)) raw.push(...ready);
+    const outside = (values: Float32Array): number =>
+      faps.filter((fap) => !(values[fap]! >= FAP_LIMITS[fap]![0] && values[fap]! <= FAP_LIMITS[fap]![1])).length;
+    expect(raw.reduce((count, frame) => count + outside(frame.values), 0)).toBeGreaterThan(0);
+    const events: ModelFrame[] = [];
+    speech.on('frame', (frame) => events.push(frame));
+    const source = pushSource();
+    await speech.connect(source);
+    await source.append(samples, grid.sampleRateHz);
+    await source.flush();
+    for (let step = 0; step * (1 / 60) < samples.length / grid.sampleRateHz + 0.5; step += 1) {
+      context.currentTime = step / 60;
+      expect(outside(speech.update(1 / 60).values)).toBe(0);
+    }
+    expect(events.length).toBe(raw.length);
+    for (const event of events) {
+      const expected = clampToFapLimits(Float32Array.from(raw[event.index]!.values));
+      expect(outside(event.values)).toBe(0);
+      // The push source resamples in its own blocks: equal to float32 rounding.
+      for (const fap of faps) expect(Math.abs(event.values[fap]! - expected[fap]!)).toBeLessThanOrEqual(1e-3);
+    }
     await speech.dispose();
   });
 
