@@ -55,7 +55,7 @@ export {
   type FapMask,
   type FapValues,
 } from './fap/fapFrame.ts';
-export { FAP_LIMITS, constrainFaps, type LipClearance } from './fap/fapLimits.ts';
+export { FAP_LIMITS, clampToFapLimits, constrainFaps, type LipClearance } from './fap/fapLimits.ts';
 export { MIRRORED_FAP_PAIRS } from './fap/mirroredFapPairs.ts';
 export { addPreset, presetValues, symmetric, type FapPreset } from './fap/fapPreset.ts';
 export {
