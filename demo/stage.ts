@@ -100,7 +100,7 @@ export class Stage {
   }
 
   private async createDefaultFace(): Promise<ShownFace> {
-    const face = await Mpeg4Face.create();
+    const face = await Mpeg4Face.create({ idle: idleLifeWanted() });
     face.frameCamera(this.camera);
     return face;
   }
@@ -108,8 +108,13 @@ export class Stage {
   private async createAvatar(kind: Exclude<FaceKind, 'mpeg4'>): Promise<ShownFace> {
     const gltf = await new GLTFLoader().loadAsync(AVATAR_URLS[kind]);
     frameObject(this.camera, gltf.scene);
-    return AvatarBinding.fromObject(gltf.scene);
+    return AvatarBinding.fromObject(gltf.scene, { idle: idleLifeWanted() });
   }
+}
+
+/** Idle life (blinks, gaze, head drift) unless the visitor asked the system for reduced motion. */
+function idleLifeWanted(): boolean {
+  return !window.matchMedia('(prefers-reduced-motion: reduce)').matches;
 }
 
 const NEUTRAL_FAPS: Readonly<FapValues> = new Float32Array(69);

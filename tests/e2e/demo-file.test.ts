@@ -41,6 +41,9 @@ describe('the demo playing a file', () => {
 
   it('renders a speaking mouth that differs from the neutral one', async () => {
     const page = await session.browser.newPage();
+    // Reduced motion turns the demo's idle life (blinks, gaze, head drift) off, so the face at rest stands still
+    // however long a loaded machine takes between the two captures.
+    await page.emulateMedia({ reducedMotion: 'reduce' });
     await page.goto(session.url);
     await waitForDemoReady(page);
     await page.waitForFunction(() => window.__speechfaceDemo?.mouthBox !== null, undefined, { timeout: 60_000 });
@@ -54,13 +57,11 @@ describe('the demo playing a file', () => {
     const idleChange = alignedDifference(neutral, stillNeutral);
     const speechChange = alignedDifference(neutral, speaking);
     console.log(`mouth-box change: ${speechChange.toFixed(2)} in speech, ${idleChange.toFixed(2)} at rest (0-255)`);
-    // Mean absolute RGB difference in the mouth box, 0-255, at the best alignment: idle life (small head motion,
-    // the box's whole-pixel rounding) moves the mouth a few pixels, which the alignment takes out; an open mouth
-    // (dark cavity, teeth) changes its shape, which no shift undoes. Measured: 4.1-4.3 in speech on idle and loaded
-    // machines; at rest 1.2-2.4, more the longer the machine takes between the two captures (idle life goes on), so
-    // the rest figure is a sanity bound, not a ratio.
-    expect(speechChange, `mouth-box change in speech vs ${idleChange.toFixed(2)} at rest`).toBeGreaterThan(3);
-    expect(speechChange).toBeGreaterThan(idleChange);
+    // Mean absolute RGB difference in the mouth box, 0-255, at the best alignment (the box's whole-pixel rounding).
+    // With idle life off (reduced motion) the face at rest stands still: measured 0.00 at rest, 3.7-4.7 for the
+    // widest open mouth (dark cavity, teeth), on idle and loaded machines.
+    expect(idleChange, 'mouth-box change at rest with reduced motion').toBeLessThan(0.5);
+    expect(speechChange, `mouth-box change in speech vs ${idleChange.toFixed(2)} at rest`).toBeGreaterThan(2);
     await page.close();
   });
 });
