@@ -87,8 +87,20 @@ export async function analyzeAudio(
   sampleRateHz: number,
   options: AnalyzeOptions & { blockSamples?: number } = {},
 ): Promise<ModelFrame[]> {
+  const frames = await analyzeRawAudio(model, samples, sampleRateHz, options);
+  for (const frame of frames) clampToFapLimits(frame.values);
+  return frames;
+}
+
+/** `analyzeAudio` before the clamp (see `analyzeRawBlocks`). */
+export async function analyzeRawAudio(
+  model: LoadedModel,
+  samples: Float32Array,
+  sampleRateHz: number,
+  options: AnalyzeOptions & { blockSamples?: number } = {},
+): Promise<ModelFrame[]> {
   checkSamples(samples, { sampleRateHz, checkRange: true, label: 'the audio' }); // all of it first: a bad sample fails before any inference
   const frames: ModelFrame[] = [];
-  for await (const ready of analyzeBlocks(model, [samples], sampleRateHz, options)) frames.push(...ready);
+  for await (const ready of analyzeRawBlocks(model, [samples], sampleRateHz, options)) frames.push(...ready);
   return frames;
 }

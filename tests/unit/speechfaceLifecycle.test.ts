@@ -7,7 +7,7 @@ import { isSpeechFaceError } from '../../src/errors.ts';
 import { SpeechFace, pushSource } from '../../src/index.ts';
 import { decodeWav } from '../../src/audio/wavFile.ts';
 import { clampToFapLimits, FAP_LIMITS } from '../../src/fap/fapLimits.ts';
-import { analyzeRawBlocks } from '../../src/inference/analyzeAudio.ts';
+import { analyzeRawAudio } from '../../src/inference/analyzeAudio.ts';
 import type { ModelFrame } from '../../src/inference/fapStream.ts';
 
 async function rejection(promise: Promise<unknown>): Promise<unknown> {
@@ -169,8 +169,7 @@ describe('SpeechFace lifecycle and faults', () => {
     const context = new TestAudioContext();
     const speech = await createWith(context, { model: paper });
     const faps = speech.model.sidecar.output.faps;
-    const raw: ModelFrame[] = [];
-    for await (const ready of analyzeRawBlocks(speech.model, [samples], grid.sampleRateHz)) raw.push(...ready);
+    const raw = await analyzeRawAudio(speech.model, samples, grid.sampleRateHz);
     const outside = (values: Float32Array): number =>
       faps.filter((fap) => !(values[fap]! >= FAP_LIMITS[fap]![0] && values[fap]! <= FAP_LIMITS[fap]![1])).length;
     expect(raw.reduce((count, frame) => count + outside(frame.values), 0)).toBeGreaterThan(0);

@@ -8,7 +8,7 @@ import { afterAll, beforeAll, describe, expect, it, vi } from 'vitest';
 import { decodeWav, encodeWav } from '../../../src/audio/wavFile.ts';
 import { runCli, type CliIo } from '../../../src/cli/runCli.ts';
 import { clampToFapLimits, FAP_LIMITS } from '../../../src/fap/fapLimits.ts';
-import { analyzeAudio, analyzeRawBlocks } from '../../../src/inference/analyzeAudio.ts';
+import { analyzeAudio, analyzeRawAudio } from '../../../src/inference/analyzeAudio.ts';
 import type { ModelFrame } from '../../../src/inference/fapStream.ts';
 import { loadModel, type LoadedModel } from '../../../src/inference/loadModel.ts';
 
@@ -43,12 +43,6 @@ function signals(): { label: string; samples: Float32Array; sampleRateHz: number
   ];
 }
 
-async function rawFrames(model: LoadedModel, samples: Float32Array, sampleRateHz: number): Promise<ModelFrame[]> {
-  const frames: ModelFrame[] = [];
-  for await (const ready of analyzeRawBlocks(model, [samples], sampleRateHz)) frames.push(...ready);
-  return frames;
-}
-
 /** Values of the model's FAPs outside FAP_LIMITS. */
 function outside(frames: readonly ModelFrame[], faps: readonly number[]): number {
   let count = 0;
@@ -66,7 +60,7 @@ describe.each(Object.keys(MODELS))('the frames a user gets from %s', (name) => {
     const faps = model.sidecar.output.faps;
     let rawOutside = 0;
     for (const { label, samples, sampleRateHz } of signals()) {
-      const raw = await rawFrames(model, samples, sampleRateHz);
+      const raw = await analyzeRawAudio(model, samples, sampleRateHz);
       const frames = await analyzeAudio(model, samples, sampleRateHz);
       rawOutside += outside(raw, faps);
       console.log(`${name}, ${label}: ${outside(raw, faps)} of ${raw.length * faps.length} raw values outside`);
@@ -89,7 +83,7 @@ describe('the CLI', () => {
     const model = models['random-paper']!;
     const faps = model.sidecar.output.faps;
     const [, clipped] = signals();
-    const raw = await rawFrames(model, clipped!.samples, clipped!.sampleRateHz);
+    const raw = await analyzeRawAudio(model, clipped!.samples, clipped!.sampleRateHz);
     expect(outside(raw, faps)).toBeGreaterThan(0);
     const wav = join(mkdtempSync(join(tmpdir(), 'speechface-clamp-')), 'clipped.wav');
     writeFileSync(wav, encodeWav(clipped!.samples, clipped!.sampleRateHz, { bitsPerSample: -32 }));

@@ -1,5 +1,5 @@
 import { describe, expect, it, vi } from 'vitest';
-import { analyzeAudio, createFapStream } from '../../../src/inference/analyzeAudio.ts';
+import { analyzeAudio, analyzeRawAudio, createFapStream } from '../../../src/inference/analyzeAudio.ts';
 import { loadModel } from '../../../src/inference/loadModel.ts';
 import { outputFrameCount } from '../../../src/inference/windowTiming.ts';
 import { frameStatistics, identityNormalizer } from './helpers/testFeatures.ts';
@@ -24,7 +24,8 @@ describe('the FAP stream', () => {
       const { sidecar, onnx } = tinyModel(name);
       const model = await loadModel({ sidecar, onnx }, { skipFeatureCheck: true });
       const samples = signal();
-      const batch = await analyzeAudio(model, samples, 8000, { features: testFeatures() });
+      // The stream's frames are the raw ones (analyzeAudio clamps them to FAP_LIMITS; tiny-pattern goes below 0 on FAP 3).
+      const batch = await analyzeRawAudio(model, samples, 8000, { features: testFeatures() });
       expect(batch.length).toBe(outputFrameCount(samples.length, model.timing));
       const stream = createFapStream(model, { features: testFeatures() });
       const streamed = [];

@@ -4,8 +4,7 @@
 import { readdirSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { describe, expect, it, vi } from 'vitest';
-import { analyzeRawBlocks } from '../../../src/inference/analyzeAudio.ts';
-import type { ModelFrame } from '../../../src/inference/fapStream.ts';
+import { analyzeRawAudio } from '../../../src/inference/analyzeAudio.ts';
 import { loadModel, type LoadedModel } from '../../../src/inference/loadModel.ts';
 
 vi.setConfig({ testTimeout: 60_000 });
@@ -106,9 +105,7 @@ describe('golden model vectors from the Python reference', () => {
       };
       // Before the clamp to FAP_LIMITS: the random-weight fixture models go far past the limits, and the network,
       // decode and smoothing are what must match Python (tests/unit/inference/clampedFrames.test.ts checks the clamp).
-      const frames: ModelFrame[] = [];
-      for await (const ready of analyzeRawBlocks(model, [decodeArray(features.samples)], features.sampleRateHz))
-        frames.push(...ready);
+      const frames = await analyzeRawAudio(model, decodeArray(features.samples), features.sampleRateHz);
       expect(frames.length).toBe(golden.outputFrameCount);
       const times = decodeArray(golden.times);
       frames.forEach((frame, n) => expect(frame.time).toBeCloseTo(times[n]!, 6));
