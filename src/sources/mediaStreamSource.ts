@@ -1,8 +1,7 @@
 // A MediaStream with an audio track (WebRTC, a screen capture, another page's audio): captured live.
 import { SpeechFaceError } from '../errors.ts';
 import type { Connection, SourceWiring } from './connection.ts';
-import { LiveCapture } from './liveCapture.ts';
-import { watchTrackEnd } from './trackEnd.ts';
+import { openLiveStream } from './liveStream.ts';
 
 export interface MediaStreamSource {
   readonly kind: 'media-stream';
@@ -21,17 +20,7 @@ export function mediaStreamSource(stream: MediaStream): MediaStreamSource {
   return { kind: 'media-stream', stream };
 }
 
-export async function openMediaStreamSource(source: MediaStreamSource, wiring: SourceWiring): Promise<Connection> {
-  const capture = await LiveCapture.start(wiring.context.createMediaStreamSource(source.stream), wiring);
+export function openMediaStreamSource(source: MediaStreamSource, wiring: SourceWiring): Promise<Connection> {
   // A stream's owner ending it is its normal end, not a fault.
-  const stopWatching = watchTrackEnd(source.stream, () => wiring.sink.sourceEnded());
-  return {
-    mode: 'live',
-    capture,
-    displayDelaySeconds: undefined,
-    release: () => {
-      stopWatching();
-      capture.stop();
-    },
-  };
+  return openLiveStream(source.stream, wiring, () => wiring.sink.sourceEnded());
 }

@@ -2,8 +2,7 @@
 import { openMicrophone, type MicrophoneOptions } from '../audio/microphone.ts';
 import { SpeechFaceError } from '../errors.ts';
 import type { Connection, SourceWiring } from './connection.ts';
-import { LiveCapture } from './liveCapture.ts';
-import { watchTrackEnd } from './trackEnd.ts';
+import { openLiveStream } from './liveStream.ts';
 
 export interface MicrophoneSource {
   readonly kind: 'microphone';
@@ -21,21 +20,18 @@ export async function openMicrophoneSource(source: MicrophoneSource, wiring: Sou
     for (const track of stream.getTracks()) track.stop();
   };
   try {
-    const capture = await LiveCapture.start(wiring.context.createMediaStreamSource(stream), wiring);
     // The microphone going away is a fault (an 'error'), then the source's end.
-    const stopWatching = watchTrackEnd(stream, () => {
+    const connection = await openLiveStream(stream, wiring, () => {
       wiring.sink.reportError(
         new SpeechFaceError('NO_INPUT_DEVICE', 'the microphone stopped (unplugged, or its permission was revoked)'),
       );
       wiring.sink.sourceEnded();
     });
+    // This source opened the stream, so releasing it also stops its tracks (the browser's recording indicator).
     return {
-      mode: 'live',
-      capture,
-      displayDelaySeconds: undefined,
+      ...connection,
       release: () => {
-        stopWatching();
-        capture.stop();
+        connection.release();
         stopTracks();
       },
     };

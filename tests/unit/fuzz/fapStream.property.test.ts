@@ -4,6 +4,7 @@
 import { readFileSync } from 'node:fs';
 import fc from 'fast-check';
 import { afterAll, beforeAll, describe, expect, it, vi } from 'vitest';
+import { DEFAULT_LIP_CLEARANCE } from '../../../src/fap/faceDriver.ts';
 import { constrainFaps, FAP_LIMITS } from '../../../src/fap/fapLimits.ts';
 import { analyzeAudio, analyzeBlocks } from '../../../src/inference/analyzeAudio.ts';
 import type { ModelFrame } from '../../../src/inference/fapStream.ts';
@@ -57,11 +58,7 @@ function signalAt(rateHz: number, maxSeconds: number) {
 /** Every FAP the model drives is finite and within FAP_LIMITS in the frame itself, and still once a face applies it. */
 function expectWithinLimits(frames: readonly ModelFrame[], model: LoadedModel): void {
   for (const frame of frames) {
-    const applied = constrainFaps(Float32Array.from(frame.values), {
-      innerGap: 0,
-      upperCompression: 240,
-      lowerCompression: 300,
-    });
+    const applied = constrainFaps(Float32Array.from(frame.values), DEFAULT_LIP_CLEARANCE);
     for (const fap of model.sidecar.output.faps) {
       const [low, high] = FAP_LIMITS[fap]!;
       expect(Number.isFinite(frame.values[fap]!)).toBe(true);

@@ -3,6 +3,7 @@
 import { readFileSync } from 'node:fs';
 import { afterAll, beforeAll, describe, expect, it, vi } from 'vitest';
 import { isSpeechFaceError } from '../../../src/errors.ts';
+import { DEFAULT_LIP_CLEARANCE } from '../../../src/fap/faceDriver.ts';
 import { constrainFaps, FAP_LIMITS } from '../../../src/fap/fapLimits.ts';
 import { ANALYSIS_BLOCK_SAMPLES, analyzeAudio, analyzeBlocks } from '../../../src/inference/analyzeAudio.ts';
 import { outputFrameCount } from '../../../src/inference/index.ts';
@@ -42,11 +43,7 @@ function expectFiniteFrames(frames: readonly ModelFrame[]): void {
   for (const frame of frames) {
     expect(Number.isFinite(frame.time)).toBe(true);
     for (const fap of model.sidecar.output.faps) expect(Number.isFinite(frame.values[fap]!)).toBe(true);
-    const applied = constrainFaps(Float32Array.from(frame.values), {
-      innerGap: 0,
-      upperCompression: 240,
-      lowerCompression: 300,
-    });
+    const applied = constrainFaps(Float32Array.from(frame.values), DEFAULT_LIP_CLEARANCE);
     for (const fap of model.sidecar.output.faps) {
       const [low, high] = FAP_LIMITS[fap]!;
       expect(applied[fap]!).toBeGreaterThanOrEqual(low);

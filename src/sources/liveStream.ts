@@ -1,0 +1,26 @@
+// A MediaStream captured live: the one path the microphone and a page's own stream share.
+import type { Connection, SourceWiring } from './connection.ts';
+import { LiveCapture } from './liveCapture.ts';
+import { watchTrackEnd } from './trackEnd.ts';
+
+/**
+ * Starts the live capture of `stream` and watches its audio tracks end (`onTrackEnd`, once). The connection's
+ * `release()` stops watching and capturing; the tracks themselves stay with whoever opened the stream.
+ */
+export async function openLiveStream(
+  stream: MediaStream,
+  wiring: SourceWiring,
+  onTrackEnd: () => void,
+): Promise<Connection> {
+  const capture = await LiveCapture.start(wiring.context.createMediaStreamSource(stream), wiring);
+  const stopWatching = watchTrackEnd(stream, onTrackEnd);
+  return {
+    mode: 'live',
+    capture,
+    displayDelaySeconds: undefined,
+    release: () => {
+      stopWatching();
+      capture.stop();
+    },
+  };
+}
