@@ -5,7 +5,11 @@ import { describe, expect, it } from 'vitest';
 import type { analyzeAudio, loadModel } from '../../src/index.ts';
 
 const ROOT = resolve(dirname(new URL(import.meta.url).pathname), '../..');
-const ENTRIES = { speechface: 'src/index.ts', 'speechface/features': 'src/featuresEntry.ts' } as const;
+const ENTRIES = {
+  speechface: 'src/index.ts',
+  'speechface/features': 'src/featuresEntry.ts',
+  'speechface/element': 'src/element/index.ts',
+} as const;
 
 /** Every name (value or type) an entry module exports, as the TypeScript checker resolves `export *` and aliases. */
 function realExports(entries: readonly string[]): Map<string, string[]> {
@@ -50,7 +54,7 @@ describe('docs/exports.md', () => {
     it(`lists exactly what the ${entry} entry (${file}) exports`, () => {
       const exported = real.get(file)!;
       const documented = documentedExports(entry);
-      expect(exported.length).toBeGreaterThan(10);
+      expect(exported.length).toBeGreaterThan(5);
       expect({ undocumented: exported.filter((name) => !documented.includes(name)) }).toEqual({ undocumented: [] });
       expect({ notExported: documented.filter((name) => !exported.includes(name)) }).toEqual({ notExported: [] });
     });
