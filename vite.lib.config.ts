@@ -82,7 +82,12 @@ export default defineConfig({
     minify: false,
     target: 'es2022',
     lib: {
-      entry: { index: 'src/index.ts', features: 'src/featuresEntry.ts', cli: 'src/cli/index.ts' },
+      entry: {
+        index: 'src/index.ts',
+        features: 'src/featuresEntry.ts',
+        element: 'src/element/index.ts',
+        cli: 'src/cli/index.ts',
+      },
       formats: ['es'],
     },
     rollupOptions: {

@@ -2,7 +2,7 @@
 // dist/, then a check that what a user's bundler needs is there: the entry, its types, and every file the code
 // names with `new URL('./…', import.meta.url)` (the worklet, the default model; see docs/packaging.md).
 import { execFileSync } from 'node:child_process';
-import { existsSync, readFileSync, statSync } from 'node:fs';
+import { existsSync, readFileSync, readdirSync, statSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { build } from 'vite';
 
@@ -12,10 +12,19 @@ const dist = join(root, 'dist');
 await build({ configFile: join(root, 'vite.lib.config.ts'), logLevel: 'warn' });
 execFileSync('npx', ['tsc', '-p', 'tsconfig.build.json'], { cwd: root, stdio: 'inherit' });
 
-const missing = ['index.js', 'index.d.ts', 'features.js', 'featuresEntry.d.ts'].filter(
-  (file) => !existsSync(join(dist, file)),
-);
-const code = readFileSync(join(dist, 'index.js'), 'utf8');
+const missing = [
+  'index.js',
+  'index.d.ts',
+  'features.js',
+  'featuresEntry.d.ts',
+  'element.js',
+  'element/index.d.ts',
+].filter((file) => !existsSync(join(dist, file)));
+// Every chunk: the entries share their code through chunks, which name the assets.
+const code = readdirSync(dist)
+  .filter((file) => file.endsWith('.js'))
+  .map((file) => readFileSync(join(dist, file), 'utf8'))
+  .join('\n');
 const assets = [...code.matchAll(/new URL\(\s*['"]\.\/([^'"?]+)(?:\?[^'"]*)?['"]\s*,\s*import\.meta\.url\s*\)/g)].map(
   (match) => match[1],
 );

@@ -14,6 +14,7 @@ import {
   type StaticServer,
 } from './browser.ts';
 import { SPEECH_SAMPLE } from './demoFixtures.ts';
+import { ELEMENT_APP_FILES, plainElementSite, runSpeakingElement, type ElementRun } from './elementPages.ts';
 import { createPackageApp, listFiles, type PackageApp } from './packageApp.ts';
 
 const README_MARKER = "<!-- package-install.test.ts uses the next code block as its app's main.js -->";
@@ -34,6 +35,7 @@ const TEST_HANDLE = '\nwindow.__app = { face, speech };\n';
 describe('the packed package in a fresh Vite + three.js app', () => {
   let app: PackageApp;
   let server: StaticServer;
+  let plainServer: StaticServer;
   let browser: BrowserContext;
   let close: () => Promise<void>;
 
@@ -44,14 +46,18 @@ describe('the packed package in a fresh Vite + three.js app', () => {
         '<body><button id="speak">Speak</button><script type="module" src="./main.js"></script></body></html>\n',
       'main.js': readmeExample() + TEST_HANDLE,
       'public/hello.wav': readFileSync(SPEECH_SAMPLE),
+      ...ELEMENT_APP_FILES,
     });
     server = await startStaticServer(join(app.dir, 'dist'), { 'content-security-policy': STRICT_CSP });
+    const plain = plainElementSite(join(app.dir, 'node_modules'), readFileSync(SPEECH_SAMPLE));
+    plainServer = await startStaticServer(plain.root, { 'content-security-policy': plain.csp });
     ({ browser, close } = await launchChromium());
   }, 400_000);
 
   afterAll(async () => {
     await close?.();
     await server?.close();
+    await plainServer?.close();
   });
 
   it('ships ESM, type declarations, the worklet and the default model', () => {
@@ -95,7 +101,47 @@ describe('the packed package in a fresh Vite + three.js app', () => {
     expect(problems.foreignRequests).toEqual([]);
     await page.close();
   });
+
+  it("speaks through README's one-tag page: an import map over node_modules, no bundler, a strict CSP", async () => {
+    const page = await browser.newPage();
+    const problems = watchPage(page, plainServer.url);
+    await page.goto(plainServer.url);
+    const run = await runSpeakingElement(page, { clickSelector: '#speak' });
+    expectSpeakingElement(run, 'A talking face');
+    expect(run.restingHeadMotion, 'idle head motion at rest, 1e-5 rad').toBeGreaterThan(0);
+    expect(problems.errors, `not found: ${plainServer.notFound.join(', ')}`).toEqual([]);
+    expect(problems.foreignRequests).toEqual([]);
+    await page.close();
+  });
+
+  it('speaks as <speech-face> in the Vite app, speak() resolving once played, idle still under reduced motion', async () => {
+    const page = await browser.newPage();
+    await page.emulateMedia({ reducedMotion: 'reduce' });
+    const problems = watchPage(page, server.url);
+    await page.goto(`${server.url}element.html`);
+    const run = await runSpeakingElement(page, { url: '/hello.wav' });
+    expectSpeakingElement(run, 'The test face');
+    expect(run.played).toBe(true);
+    expect(run.events.indexOf('played')).toBeGreaterThan(run.events.lastIndexOf('speechend'));
+    expect(run.restingHeadMotion, 'idle head motion at rest, 1e-5 rad').toBe(0);
+    expect(problems.errors, `not found: ${server.notFound.join(', ')}`).toEqual([]);
+    expect(problems.foreignRequests).toEqual([]);
+    await page.close();
+  });
 });
+
+/** What every `<speech-face>` run must show: a labelled, unfocusable image that speaks, in order, and lets go. */
+function expectSpeakingElement(run: ElementRun, label: string): void {
+  expect([run.role, run.label, run.canvasFocusable, run.stateBefore]).toEqual(['img', label, false, 'ready']);
+  const at = (event: string): number => run.events.indexOf(event);
+  expect(at('state:speaking'), run.events.join(' ')).toBeGreaterThanOrEqual(0);
+  expect(at('speechstart')).toBeGreaterThan(at('state:speaking'));
+  expect(at('speechend')).toBeGreaterThan(at('speechstart'));
+  expect(run.events.lastIndexOf('speechend')).toBeLessThan(at('state:ready'));
+  expect(run.events.filter((event) => event.startsWith('error:'))).toEqual([]);
+  expect(run.widestMouth, 'widest mouth opening while speaking, MNS/1024').toBeGreaterThan(40);
+  expect(run.released).toEqual({ state: 'detached', runtime: 'disposed', audio: 'closed', glLost: true, children: 0 });
+}
 
 interface AppWindow {
   __app: { face: { faps: Float32Array } };

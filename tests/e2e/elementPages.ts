@@ -1,0 +1,163 @@
+// The `<speech-face>` element from the packed package, as tests/e2e/package-install.test.ts runs it in its fresh app:
+// a plain HTML page with an import map (README.md "One tag", no bundler), served over the app's node_modules, and a
+// page of the Vite app built from it. One function drives either page and reports what the element did.
+import { createHash } from 'node:crypto';
+import { mkdtempSync, readFileSync, symlinkSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import type { Page } from 'playwright-core';
+import { REPOSITORY_ROOT, STRICT_CSP } from './browser.ts';
+
+const README_MARKER =
+  '<!-- package-install.test.ts serves the next code block as a plain page, with node_modules beside it -->';
+
+/** README.md's one-tag page: the first ```html block after the marker. */
+export function readmeElementPage(): string {
+  const readme = readFileSync(join(REPOSITORY_ROOT, 'README.md'), 'utf8');
+  const start = readme.indexOf(README_MARKER);
+  if (start < 0) throw new Error(`README.md has no "${README_MARKER}"`);
+  const match = /```html\n([\s\S]*?)```/.exec(readme.slice(start));
+  if (!match?.[1]) throw new Error('README.md has no ```html block after the one-tag marker');
+  return match[1];
+}
+
+/** Files added to the Vite app: a second page whose script imports the element (built by the app's vite.config.js). */
+export const ELEMENT_APP_FILES: Record<string, string> = {
+  'vite.config.js': "export default { build: { rollupOptions: { input: ['index.html', 'element.html'] } } };\n",
+  'element.html':
+    '<!doctype html>\n<html><head><meta charset="utf-8"><title>element</title><link rel="icon" href="data:,"></head>' +
+    '<body><speech-face label="The test face"></speech-face><script type="module" src="./element.js"></script></body></html>\n',
+  'element.js': "import 'speechface/element';\n",
+};
+
+/**
+ * A folder holding the README's page as index.html and `wav` as hello.wav, with `nodeModules` linked beside them,
+ * and the CSP it is served under: STRICT_CSP with the hashes of the page's inline scripts (the import map too).
+ */
+export function plainElementSite(nodeModules: string, wav: Uint8Array): { root: string; csp: string } {
+  const root = mkdtempSync(join(tmpdir(), 'speechface-plain-'));
+  const html = readmeElementPage();
+  writeFileSync(join(root, 'index.html'), html);
+  writeFileSync(join(root, 'hello.wav'), wav);
+  writeFileSync(join(root, 'favicon.ico'), new Uint8Array(0)); // what the browser asks for by itself
+  symlinkSync(nodeModules, join(root, 'node_modules'), 'dir');
+  const hashes = [...html.matchAll(/<script[^>]*>([\s\S]*?)<\/script>/g)]
+    .filter((match) => match[1]!.trim() !== '')
+    .map((match) => `'sha256-${createHash('sha256').update(match[1]!).digest('base64')}'`);
+  const csp = STRICT_CSP.replace("script-src 'self'", `script-src 'self' ${hashes.join(' ')}`);
+  return { root, csp };
+}
+
+/** What one speech did on the page. */
+export interface ElementRun {
+  /** role and aria-label of the element, and whether its canvas can take focus. */
+  role: string | null;
+  label: string | null;
+  canvasFocusable: boolean;
+  /** The element's state at rest, before speaking. */
+  stateBefore: string;
+  /** Head rotation FAPs 48-50 over 20 frames at rest: how far they moved (0 with idle life off). */
+  restingHeadMotion: number;
+  /** Events in the order they came: `speechstart`, `speechend`, `state:…`, `error:…`, and `played` (speak resolved). */
+  events: string[];
+  /** What `speak()` resolved to, when the test called it (undefined when the page's button did). */
+  played: boolean | undefined;
+  /** Widest mouth opening while speaking, MNS/1024: FAP 3 (open_jaw) − FAP 4 − FAP 5 (lip displacements). */
+  widestMouth: number;
+  /** After `remove()`: the element's state, the runtime's, its AudioContext's, the WebGL context lost, children left. */
+  released: { state: string; runtime: string; audio: string; glLost: boolean; children: number };
+}
+
+/**
+ * Waits for the element's face, then speaks (clicking `#speak` when `clickSelector` is given, else calling
+ * `el.speak(url)`), watches its events and mouth until it is back to 'ready', removes it and reports.
+ */
+export async function runSpeakingElement(
+  page: Page,
+  how: { clickSelector: string } | { url: string },
+): Promise<ElementRun> {
+  await page.waitForFunction(() => document.querySelector('speech-face')?.getAttribute('aria-label') !== null);
+  await page.waitForFunction(
+    () => (document.querySelector('speech-face') as { state?: string } | null)?.state === 'ready',
+    undefined,
+    {
+      timeout: 60_000,
+    },
+  );
+  const before = await page.evaluate(async () => {
+    const element = document.querySelector('speech-face') as unknown as TestElement;
+    const canvas = element.shadowRoot!.querySelector('canvas')!;
+    canvas.focus();
+    const head: number[][] = [];
+    for (let frame = 0; frame < 20; frame += 1) {
+      await new Promise((resolve) => requestAnimationFrame(resolve));
+      head.push([48, 49, 50].map((fap) => element.faps![fap]!));
+    }
+    const motion = Math.max(
+      ...[0, 1, 2].map((i) => Math.max(...head.map((h) => h[i]!)) - Math.min(...head.map((h) => h[i]!))),
+    );
+    const events: string[] = [];
+    (window as unknown as { __events: string[] }).__events = events;
+    element.addEventListener('speechstart', () => events.push('speechstart'));
+    element.addEventListener('speechend', () => events.push('speechend'));
+    element.addEventListener('statechange', (event) => events.push(`state:${(event as CustomEvent).detail.state}`));
+    element.addEventListener('error', (event) =>
+      events.push(`error:${(event as unknown as CustomEvent).detail.message}`),
+    );
+    return {
+      role: element.getAttribute('role'),
+      label: element.getAttribute('aria-label'),
+      canvasFocusable: element.shadowRoot!.activeElement === canvas,
+      stateBefore: element.state,
+      restingHeadMotion: motion,
+    };
+  });
+  const watching = page.evaluate(async () => {
+    const element = document.querySelector('speech-face') as unknown as TestElement;
+    const events = (window as unknown as { __events: string[] }).__events;
+    // Until it has spoken and is back at 'ready' (a condition; the 60 s guard only ends a face that never speaks).
+    let widest = 0;
+    const end = performance.now() + 60_000;
+    while (!(events.includes('speechend') && element.state === 'ready') && performance.now() < end) {
+      const faps = element.faps!;
+      widest = Math.max(widest, faps[3]! - faps[4]! - faps[5]!);
+      await new Promise((resolve) => requestAnimationFrame(resolve));
+    }
+    return widest;
+  });
+  let played: boolean | undefined;
+  if ('clickSelector' in how) await page.click(how.clickSelector);
+  else
+    played = await page.evaluate(async (url) => {
+      const element = document.querySelector('speech-face') as unknown as TestElement;
+      const result = await element.speak(url);
+      (window as unknown as { __events: string[] }).__events.push('played');
+      return result;
+    }, how.url);
+  const widestMouth = await watching;
+  const released = await page.evaluate(async () => {
+    const element = document.querySelector('speech-face') as unknown as TestElement;
+    const runtime = element.runtime!;
+    const gl = element.shadowRoot!.querySelector('canvas')!.getContext('webgl2')!;
+    element.remove();
+    // Until the AudioContext has closed (it closes after the runtime's disposal), or 10 s.
+    const end = performance.now() + 10_000;
+    while (runtime.context.state !== 'closed' && performance.now() < end) await new Promise((r) => setTimeout(r, 20));
+    return {
+      state: element.state,
+      runtime: runtime.state,
+      audio: runtime.context.state,
+      glLost: gl.isContextLost(),
+      children: element.shadowRoot!.childElementCount,
+    };
+  });
+  const events = await page.evaluate(() => (window as unknown as { __events: string[] }).__events);
+  return { ...before, events, played, widestMouth, released };
+}
+
+interface TestElement extends HTMLElement {
+  state: string;
+  faps: Float32Array | undefined;
+  runtime: { state: string; context: AudioContext } | undefined;
+  speak(audio: string): Promise<boolean>;
+}
