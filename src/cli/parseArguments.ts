@@ -1,4 +1,6 @@
 // `speechface analyze IN [--model M] [--format F] [--out FILE|DIR]`: argument parsing and help texts, no side effects.
+// `speechface bake` is parsed by bakeArguments.ts.
+import { parseBakeArguments, type BakeArguments } from './bakeArguments.ts';
 
 /** What `--format` writes; `OUTPUT_EXTENSIONS` names the file each gets when a folder is analysed. */
 export const OUTPUT_FORMATS = ['csv', 'json', 'arkit-csv', 'visemes', 'rhubarb', 'rhubarb-tsv'] as const;
@@ -25,13 +27,19 @@ export interface AnalyzeArguments {
 }
 
 export type CliArguments =
-  AnalyzeArguments | { command: 'help'; topic: 'general' | 'analyze' } | { command: 'version' };
+  | AnalyzeArguments
+  | BakeArguments
+  | { command: 'help'; topic: 'general' | 'analyze' | 'bake' }
+  | { command: 'version' };
 
 export const USAGE = `Usage: speechface analyze IN [--model MODEL.json] [--format FORMAT] [--out FILE|DIR]
+       speechface bake IN [--avatar FACE.glb] --out TALKING.glb [--model MODEL.json] [--idle]
        speechface analyze --help     (the formats and an example)
+       speechface bake --help        (the baked glTF and an example)
        speechface --version
 
-  Speech in, MPEG-4 FAP frames, ARKit weights, visemes or Rhubarb mouth cues out, with the browser library's runtime.`;
+  Speech in, MPEG-4 FAP frames, ARKit weights, visemes or Rhubarb mouth cues out, with the browser library's runtime;
+  or a glTF binary of the face (the default head or your avatar) animated by the speech, its audio beside it.`;
 
 export const ANALYZE_USAGE = `Usage: speechface analyze IN [--model MODEL.json] [--format FORMAT] [--out FILE|DIR]
 
@@ -63,22 +71,17 @@ export class UsageError extends Error {
 export function parseArguments(argv: readonly string[]): CliArguments {
   const [command, ...rest] = argv;
   if (command === undefined || command === 'help' || command === '--help' || command === '-h')
-    return { command: 'help', topic: rest[0] === 'analyze' ? 'analyze' : 'general' };
+    return { command: 'help', topic: rest[0] === 'analyze' || rest[0] === 'bake' ? rest[0] : 'general' };
   if (command === '--version' || command === 'version') return { command: 'version' };
-  if (command !== 'analyze') throw new UsageError(`unknown command "${command}": the only command is "analyze"`);
+  if (command === 'bake') return parseBakeArguments(rest);
+  if (command !== 'analyze')
+    throw new UsageError(`unknown command "${command}": the commands are "analyze" and "bake"`);
   let input: string | undefined;
   let model: string | undefined;
   let format: OutputFormat = 'csv';
   let out: string | undefined;
-  for (let i = 0; i < rest.length; i += 1) {
-    const argument = rest[i]!;
-    const [flag, inline] = argument.startsWith('--') ? argument.split(/=(.*)/s, 2) : [argument, undefined];
-    const value = (): string => {
-      const next = inline ?? rest[++i];
-      if (next === undefined || next === '') throw new UsageError(`${flag} needs a value`);
-      return next;
-    };
-    if (flag === '--help' || flag === '-h') return { command: 'help', topic: 'analyze' };
+  const help = walkArguments(rest, (flag, value, argument) => {
+    if (flag === '--help' || flag === '-h') return true;
     else if (flag === '--model') model = value();
     else if (flag === '--out') out = value();
     else if (flag === '--format') {
@@ -91,7 +94,31 @@ export function parseArguments(argv: readonly string[]): CliArguments {
     } else if (argument.startsWith('-')) throw new UsageError(`unknown option ${flag}`);
     else if (input === undefined) input = argument;
     else throw new UsageError(`one input file only, or one folder (got "${input}" and "${argument}")`);
-  }
+    return false;
+  });
+  if (help) return { command: 'help', topic: 'analyze' };
   if (input === undefined) throw new UsageError('analyze needs an input audio file or folder');
   return { command: 'analyze', input, model, format, out };
+}
+
+/**
+ * Walks a command's arguments in order: `visit(flag, value, argument)` for each, where `flag` is the argument up to
+ * an `=` and `value()` takes the flag's value (after the `=`, else the next argument; UsageError when there is
+ * none). Stops when `visit` returns true (`--help`) and says whether it did.
+ */
+export function walkArguments(
+  rest: readonly string[],
+  visit: (flag: string, value: () => string, argument: string) => boolean,
+): boolean {
+  for (let i = 0; i < rest.length; i += 1) {
+    const argument = rest[i]!;
+    const [flag = argument, inline] = argument.startsWith('--') ? argument.split(/=(.*)/s, 2) : [argument];
+    const value = (): string => {
+      const next = inline ?? rest[++i];
+      if (next === undefined || next === '') throw new UsageError(`${flag} needs a value`);
+      return next;
+    };
+    if (visit(flag, value, argument)) return true;
+  }
+  return false;
 }

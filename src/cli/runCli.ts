@@ -11,6 +11,7 @@ import { AUDIO_FILE_EXTENSIONS, describeFormat, extensionOf, isWav } from './aud
 import { noDecoderError, openWithFfmpeg, type RunProcess } from './ffmpegAudio.ts';
 import type { FramesMeta } from './formatFrames.ts';
 import { frameTextFor } from './outputFormats.ts';
+import { BAKE_USAGE } from './bakeArguments.ts';
 import {
   ANALYZE_USAGE,
   OUTPUT_EXTENSIONS,
@@ -20,6 +21,7 @@ import {
   type AnalyzeArguments,
 } from './parseArguments.ts';
 import { ProgressBar } from './progressBar.ts';
+import { runBake } from './runBake.ts';
 
 export interface CliIo {
   stdout(text: string): void;
@@ -29,8 +31,8 @@ export interface CliIo {
   readFile(path: string): Promise<Uint8Array>;
   /** Opens the input for reading in blocks; without it the input is read whole with `readFile`. */
   openFile?(path: string): Promise<ByteReader & { close(): Promise<void> }>;
-  /** Writes a file, making its folder when missing. */
-  writeFile(path: string, text: string): Promise<void>;
+  /** Writes a file (text, or bytes: `bake`'s .glb and .wav), making its folder when missing. */
+  writeFile(path: string, content: string | Uint8Array): Promise<void>;
   /** The names in a folder; undefined when `path` is not a folder. Without it a folder input is refused. */
   listDirectory?(path: string): Promise<string[] | undefined>;
   /** Starts a process (ffmpeg, ffprobe); without it only WAV is read. */
@@ -52,13 +54,14 @@ export async function runCli(argv: readonly string[], io: CliIo): Promise<number
     return 2;
   }
   if (parsed.command === 'help') {
-    io.stdout(`${parsed.topic === 'analyze' ? ANALYZE_USAGE : USAGE}\n`);
+    io.stdout(`${parsed.topic === 'analyze' ? ANALYZE_USAGE : parsed.topic === 'bake' ? BAKE_USAGE : USAGE}\n`);
     return 0;
   }
   if (parsed.command === 'version') {
     io.stdout(`${VERSION}\n`);
     return 0;
   }
+  if (parsed.command === 'bake') return runBake(parsed, io);
   const folderNames = await io.listDirectory?.(parsed.input);
   if (folderNames !== undefined && parsed.out === undefined) {
     io.stderr(`speechface: ${parsed.input} is a folder: give --out DIR for its outputs\n\n${ANALYZE_USAGE}\n`);
@@ -111,12 +114,12 @@ export async function runCli(argv: readonly string[], io: CliIo): Promise<number
   }
 }
 
-function fail(io: CliIo, error: unknown): 1 {
+export function fail(io: CliIo, error: unknown): 1 {
   io.stderr(`speechface: ${error instanceof Error ? error.message : String(error)}\n`);
   return 1;
 }
 
-async function loadCliModel(io: CliIo, modelPath: string): Promise<LoadedModel> {
+export async function loadCliModel(io: CliIo, modelPath: string): Promise<LoadedModel> {
   const sidecarPath = sidecarFor(modelPath);
   const sidecarText = await readInput(io, sidecarPath, 'MODEL_LOAD_FAILED', 'the model sidecar');
   let sidecar: unknown;
@@ -169,7 +172,7 @@ async function analyzeFile(io: CliIo, model: LoadedModel, args: AnalyzeArguments
   }
 }
 
-interface AudioInput {
+export interface AudioInput {
   sampleRateHz: number;
   /** Length in seconds before reading it; undefined when unknown. */
   seconds: number | undefined;
@@ -178,7 +181,7 @@ interface AudioInput {
 }
 
 /** WAV through speechface's own reader; anything else through ffmpeg when the CLI can run it. */
-async function openAudio(io: CliIo, path: string): Promise<AudioInput> {
+export async function openAudio(io: CliIo, path: string): Promise<AudioInput> {
   const input = await openInput(io, path);
   try {
     const firstBytes = await input.read(0, 12);

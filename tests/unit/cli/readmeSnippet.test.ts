@@ -1,5 +1,6 @@
 // README's "From the command line" snippet runs as written: each `npx speechface ...` line, its file names made in a
 // scratch folder (speech.wav and clips/ from the GRID clip, take.mp4 by ffmpeg), gives the output it says.
+// (`bake` writes the default head's glb and the audio beside it.)
 import { execFileSync } from 'node:child_process';
 import { copyFileSync, mkdirSync, mkdtempSync, readdirSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -34,7 +35,7 @@ it("runs the README's command-line snippet", async () => {
     ...['-c:v', 'mpeg4', '-c:a', 'aac', '-shortest', join(folder, 'take.mp4')],
   ]);
   const commands = snippetCommands();
-  expect(commands.length).toBe(3);
+  expect(commands.length).toBe(4);
   for (const [npx, name, ...args] of commands) {
     expect([npx, name]).toEqual(['npx', 'speechface']);
     // File names in the snippet are relative: here they are in the scratch folder.
@@ -49,4 +50,7 @@ it("runs the README's command-line snippet", async () => {
   expect(cues.mouthCues.length).toBeGreaterThan(1);
   expect(readFileSync(join(folder, 'take.csv'), 'utf8')).toMatch(/^Timecode,BlendShapeCount,EyeBlinkLeft,/);
   expect(readdirSync(join(folder, 'visemes')).sort()).toEqual(['one.json', 'two.json']);
+  // glTF binary: the magic "glTF", version 2; the audio beside it.
+  expect(readFileSync(join(folder, 'talking.glb')).subarray(0, 4).toString('latin1')).toBe('glTF');
+  expect(readFileSync(join(folder, 'talking.wav')).equals(readFileSync(GRID_WAV))).toBe(true);
 });
