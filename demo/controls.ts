@@ -12,7 +12,8 @@ export interface Sample {
   credit: string;
 }
 
-const SAMPLES_URL = '/samples/samples.json';
+/** Relative to the page, so the built site works from a sub-path. */
+const SAMPLES_URL = './samples/samples.json';
 
 export async function loadSamples(): Promise<Sample[]> {
   const response = await fetch(SAMPLES_URL);
@@ -21,7 +22,7 @@ export async function loadSamples(): Promise<Sample[]> {
 }
 
 export function sampleUrl(sample: Sample): string {
-  return `/samples/${sample.file}`;
+  return `./samples/${sample.file}`;
 }
 
 /** One button per sample; `onPlay` gets the sample. */

@@ -25,10 +25,13 @@ import { Stage, type FaceKind } from './stage.ts';
 import { createTestHook, recordHistory, recordSpeechEvent, speakingAt, type DemoSource } from './testHook.ts';
 
 const EXPRESSIONS = ['joy', 'sadness', 'anger', 'fear', 'disgust', 'surprise'] as const;
-/** The shipped models; `?model=URL` (a sidecar on this site) tries your own in place of the default. */
+/**
+ * The shipped models, relative to the page (so the built site works from a sub-path); `?model=URL` (a sidecar on
+ * this site) tries your own in place of the default.
+ */
 const MODEL_URLS: Record<string, string> = {
-  default: new URLSearchParams(location.search).get('model') ?? '/models/default.json',
-  paper: '/models/paper.json',
+  default: new URLSearchParams(location.search).get('model') ?? './models/default.json',
+  paper: './models/paper.json',
 };
 
 const hook = createTestHook();

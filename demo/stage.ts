@@ -6,10 +6,10 @@ import { AvatarBinding, Mpeg4Face, createFaceLights, type DrivenFaps, type FapVa
 
 export type FaceKind = 'mpeg4' | 'arkit' | 'vrm';
 
-/** Shipped avatars, on this site. */
+/** Shipped avatars, relative to the page (so the built site works from a sub-path). */
 const AVATAR_URLS: Record<Exclude<FaceKind, 'mpeg4'>, string> = {
-  arkit: '/avatars/arkit-face.glb',
-  vrm: '/avatars/vrm-face.glb',
+  arkit: './avatars/arkit-face.glb',
+  vrm: './avatars/vrm-face.glb',
 };
 
 /** What is shown: both drive FAPs through the same core (FaceDriver), so the stage treats them alike. */

@@ -1,12 +1,14 @@
 // Shared helpers for the browser tests: Debian's Chromium driven by playwright-core (no downloaded browser),
 // and a Vite server for the demo site, both on this machine only.
+import { execFile } from 'node:child_process';
 import { existsSync, mkdtempSync, readFileSync, statSync } from 'node:fs';
 import { createServer as createHttpServer, type OutgoingHttpHeaders } from 'node:http';
 import type { AddressInfo } from 'node:net';
 import { tmpdir } from 'node:os';
 import { extname, join, normalize, resolve, sep } from 'node:path';
+import { promisify } from 'node:util';
 import { chromium, type Browser, type BrowserContext, type Page } from 'playwright-core';
-import { build, createServer, type ViteDevServer } from 'vite';
+import { createServer, type ViteDevServer } from 'vite';
 
 /** The repository root. */
 export const REPOSITORY_ROOT = resolve(new URL('../..', import.meta.url).pathname);
@@ -139,23 +141,30 @@ export interface StaticServer {
 }
 
 /**
- * Serves a built site (e.g. `dist-demo/`) from a tiny local HTTP server, with extra response headers on every
- * response (e.g. a Content-Security-Policy). Unknown paths get 404; `/` and folders get their index.html.
+ * Serves a built site (e.g. `dist-demo/`) from a tiny local HTTP server (node:http: no Vite, no rewriting), with
+ * extra response headers on every response (e.g. a Content-Security-Policy). The site is at `mountPath` (default
+ * '/'; e.g. '/some/sub/path/', as a static host serves a project's pages): paths outside it, and unknown paths, get
+ * 404; folders get their index.html.
  */
-export async function startStaticServer(root: string, headers: OutgoingHttpHeaders = {}): Promise<StaticServer> {
+export async function startStaticServer(
+  root: string,
+  headers: OutgoingHttpHeaders = {},
+  mountPath = '/',
+): Promise<StaticServer> {
+  if (!mountPath.startsWith('/') || !mountPath.endsWith('/')) throw new Error(`mountPath ${mountPath}: use /…/`);
   const base = resolve(root);
   const requests: string[] = [];
   const notFound: string[] = [];
   const server = createHttpServer((request, response) => {
     const path = decodeURIComponent(new URL(request.url ?? '/', 'http://localhost').pathname);
     requests.push(path);
-    let file = normalize(join(base, path));
+    let file = normalize(join(base, path.slice(mountPath.length - 1)));
     if (file !== base && !file.startsWith(base + sep)) {
       response.writeHead(403).end();
       return;
     }
     if (existsSync(file) && statSync(file).isDirectory()) file = join(file, 'index.html');
-    if (!existsSync(file)) {
+    if (!path.startsWith(mountPath) || !existsSync(file)) {
       notFound.push(path);
       response.writeHead(404, headers).end(`not found: ${path}`);
       return;
@@ -167,20 +176,16 @@ export async function startStaticServer(root: string, headers: OutgoingHttpHeade
   await new Promise<void>((done) => server.listen(0, '127.0.0.1', done));
   const { port } = server.address() as AddressInfo;
   return {
-    url: `http://127.0.0.1:${port}/`,
+    url: `http://127.0.0.1:${port}${mountPath}`,
     requests,
     notFound,
     close: () => new Promise<void>((done) => server.close(() => done())),
   };
 }
 
-/** Builds the demo site (vite.config.ts) into `outDir`. */
+/** Builds the demo site into `outDir` with `npm run build:demo` (scripts/build-demo.mjs, its checks included). */
 export async function buildDemo(outDir: string): Promise<void> {
-  await build({
-    configFile: join(REPOSITORY_ROOT, 'vite.config.ts'),
-    logLevel: 'error',
-    build: { outDir, emptyOutDir: true },
-  });
+  await promisify(execFile)('npm', ['run', '--silent', 'build:demo', '--', '--out', outDir], { cwd: REPOSITORY_ROOT });
 }
 
 export type { Browser, Page };

@@ -1,0 +1,106 @@
+// The demo as a static site: `npm run build:demo`'s output (scripts/build-demo.mjs), served from a sub-path by a plain
+// node:http file server (no Vite), loads in Chromium, speaks a sample and listens to the (fake) microphone through
+// its worklet: every file it asks for is in the build (no 404), under the sub-path, and on 127.0.0.1. With the
+// COOP/COEP headers the README gives, the page is cross-origin isolated, onnxruntime-web runs worker threads, and the
+// page still speaks.
+import { mkdtempSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import type { BrowserContext } from 'playwright-core';
+import { buildDemo, launchChromium, startStaticServer, watchPage, type StaticServer } from './browser.ts';
+import { speechBetweenSilences } from './demoFixtures.ts';
+import { historySince, pageSeconds, readHook, waitForDemoReady, waitForMouthOpening } from './demoPage.ts';
+
+/** Where the site is mounted, as a static host serves a project's pages. */
+const SUB_PATH = '/speechface/demo/';
+
+describe('the built demo on a plain static file server', () => {
+  let outDir: string;
+  let browser: BrowserContext;
+  let close: () => Promise<void>;
+  const servers: StaticServer[] = [];
+
+  beforeAll(async () => {
+    outDir = mkdtempSync(join(tmpdir(), 'speechface-demo-site-'));
+    await buildDemo(outDir);
+    ({ browser, close } = await launchChromium({ fakeMicrophoneWav: speechBetweenSilences(1).path }));
+  });
+
+  afterAll(async () => {
+    await close?.();
+    await Promise.all(servers.map((server) => server.close()));
+  });
+
+  /**
+   * Serves the build under SUB_PATH with `headers`, opens it, plays a sample, then (if `listen`) listens to the
+   * microphone for 25 model frames (1 s of its clock); what the page and the server saw.
+   */
+  async function speakOnce(headers: Record<string, string>, listen: boolean) {
+    const server = await startStaticServer(outDir, headers, SUB_PATH);
+    servers.push(server);
+    const page = await browser.newPage();
+    const problems = watchPage(page, server.url);
+    await page.goto(server.url);
+    await waitForDemoReady(page);
+    const started = await pageSeconds(page);
+    await page.click('#samples button[data-sample="grid-bbaf3s"]');
+    await waitForMouthOpening(page, 40);
+    const frames = (await historySince(page, started)).length;
+    if (listen) {
+      await page.click('#mic-button');
+      await page.waitForFunction(() => window.__speechfaceDemo?.source === 'microphone', undefined, {
+        timeout: 30_000,
+      });
+      const before = (await readHook(page)).modelFrames;
+      await page.waitForFunction((count) => (window.__speechfaceDemo?.modelFrames ?? 0) >= count, before + 25, {
+        timeout: 30_000,
+      });
+    }
+    const isolated = await page.evaluate(() => globalThis.crossOriginIsolated);
+    await page.close();
+    return { server, problems, frames, isolated };
+  }
+
+  it('loads from a sub-path, speaks a sample and hears the microphone, with no 404 and no request off 127.0.0.1', async () => {
+    const { server, problems, frames } = await speakOnce({}, true);
+    expect(frames, 'render frames since the click').toBeGreaterThan(0);
+    expect(server.notFound).toEqual([]);
+    expect(problems.foreignRequests).toEqual([]);
+    expect(problems.errors).toEqual([]);
+    expect(server.requests.filter((path) => !path.startsWith(SUB_PATH))).toEqual([]);
+    for (const file of [
+      /\/models\/default[.\w]*\.onnx$/,
+      /\/assets\/ort-wasm-simd-threaded-[\w-]+\.wasm$/,
+      /captureWorklet/,
+    ])
+      expect(
+        server.requests.some((path) => file.test(path)),
+        `${file} fetched from the build`,
+      ).toBe(true);
+    expect(runtimeChunkLoads(server), 'loads of the onnxruntime-web chunk: the page alone').toBe(1);
+  });
+
+  it('is cross-origin isolated with the COOP and COEP headers, runs onnxruntime-web threads, and still speaks', async () => {
+    const { server, problems, frames, isolated } = await speakOnce(
+      {
+        'cross-origin-opener-policy': 'same-origin',
+        'cross-origin-embedder-policy': 'require-corp',
+      },
+      false,
+    );
+    expect(isolated, 'crossOriginIsolated').toBe(true);
+    // Each of onnxruntime-web's worker threads loads its chunk again (served with no-store, so each load is a request).
+    expect(runtimeChunkLoads(server), 'loads of the onnxruntime-web chunk: the page and its threads').toBeGreaterThan(
+      1,
+    );
+    expect(frames, 'render frames since the click').toBeGreaterThan(0);
+    expect(server.notFound).toEqual([]);
+    expect(problems.errors).toEqual([]);
+  });
+});
+
+/** How many times the page and its workers fetched the build's onnxruntime-web chunk (vite.config.ts). */
+function runtimeChunkLoads(server: StaticServer): number {
+  return server.requests.filter((path) => /\/assets\/onnxruntime-web-[\w-]+\.js$/.test(path)).length;
+}
