@@ -7,9 +7,10 @@ import { SpeechFaceError } from '../errors.ts';
 import { checkOneOf, type ComposedFaps, type FaceTarget } from '../fap/faceDriver.ts';
 import { FAP_ANGLE_UNIT_RAD } from '../fap/fapFrame.ts';
 import type { LipClearance } from '../fap/fapLimits.ts';
-import { ARKIT_BLENDSHAPES } from './arkitShapes.ts';
-import { FapToArkit } from './fapToArkit.ts';
+import { ARKIT_BLENDSHAPES, type ArkitBlendshape } from './arkitShapes.ts';
+import { ARKIT_REGIONS, FapToArkit } from './fapToArkit.ts';
 import { FapToVisemes } from './fapToVisemes.ts';
+import { VrmPresetSolver } from './vrmPresets.ts';
 import {
   AVATAR_CONVENTIONS,
   OCULUS_VISEMES,
@@ -41,7 +42,19 @@ export interface AvatarTargetOptions {
   jawRadiansPer1024?: number;
   /** The avatar's neutral lips for the no-crossing limit, MNS FAP units (default `DEFAULT_LIP_CLEARANCE`). */
   lipClearance?: LipClearance;
+  /**
+   * What shows the speech on an ARKit avatar that also has the Oculus visemes (Ready Player Me, Avaturn:
+   * `viseme_PP` … `viseme_U` beside `jawOpen`, `mouthClose`, …). 'auto' (default): 'visemes' when all 14 (`sil`
+   * optional) are there, else 'arkit'. 'visemes': the speech on the visemes only; the ARKit shapes show the rest
+   * (lids, brows, cheeks, gaze, and an expression's share of the mouth such as a smile), their jaw and lip
+   * articulation shapes held at 0, so nothing opens the mouth twice. 'arkit': everything on the ARKit shapes, the
+   * visemes left untouched.
+   */
+  mouth?: 'auto' | AvatarMouth;
 }
+
+/** How an avatar shows the speech: its viseme-like shapes (Oculus visemes, VRM vowels) or ARKit's mouth shapes. */
+export type AvatarMouth = 'arkit' | 'visemes';
 
 interface MorphBinding {
   mesh: Mesh;
@@ -68,13 +81,27 @@ const BONE_PATTERNS: Record<BoneName, RegExp> = {
 };
 
 const FACINGS = ['+z', '-z'] as const;
-const VRM_VOWELS = ['aa', 'ee', 'ih', 'oh', 'ou'] as const;
-/** MPEG-4 visemes 10-14, the vowels VRM's five stand for, in VRM_VOWELS' order. */
-const VRM_VOWEL_VISEMES = [10, 11, 12, 13, 14];
+const MOUTHS = ['auto', 'arkit', 'visemes'] as const;
+/** The ARKit mouth shapes an expression shapes (corners, sideways): the rest of the mouth region articulates speech. */
+const EXPRESSIVE_MOUTH: ReadonlySet<string> = new Set<ArkitBlendshape>([
+  'mouthSmileLeft',
+  'mouthSmileRight',
+  'mouthFrownLeft',
+  'mouthFrownRight',
+  'mouthDimpleLeft',
+  'mouthDimpleRight',
+  'mouthStretchLeft',
+  'mouthStretchRight',
+  'mouthLeft',
+  'mouthRight',
+]);
+/** The ARKit shapes that articulate speech (jaw, lip closure and rounding, tongue): held at 0 when visemes speak. */
+const ARTICULATION_SHAPES: ReadonlySet<string> = new Set([
+  ...ARKIT_REGIONS.mouth!.shapes.filter((shape) => !EXPRESSIVE_MOUTH.has(shape)),
+  'tongueOut',
+]);
 /** Eye rotation (1e-5 rad) at which a VRM look preset is full. */
 const FULL_LOOK = 30_000;
-/** Lid closure (IRISD units): upper (+ = down) + lower (+ = up) = 1024 shuts the eye. */
-const SHUT_LIDS = 1024;
 
 // Scratch objects for posing bones, as three.js keeps them at module scope: no allocation per frame.
 const scratchEuler = new Euler();
@@ -86,6 +113,10 @@ function clamp01(value: number): number {
 
 export class AvatarTarget implements FaceTarget {
   readonly convention: AvatarConvention;
+  /** What shows the speech: the visemes (Oculus, VRM vowels) or the ARKit mouth shapes. */
+  readonly mouth: AvatarMouth;
+  /** `[69]` the frame with the speech taken out of the mouth FAPs, for the ARKit shapes beside visemes. */
+  private readonly nonSpeech = new Float32Array(69);
   /** The last weight set per standard name (0..1), in `weightNames`' order: a typed array, so no boxing per frame. */
   private readonly weightValues: Float64Array;
   private readonly weightIndex = new Map<string, number>();
@@ -97,7 +128,8 @@ export class AvatarTarget implements FaceTarget {
   private readonly bones: Partial<Record<BoneName, BoneBinding>> = {};
   private readonly arkit = new FapToArkit();
   private readonly oculus = new FapToVisemes(OCULUS_VISEMES.map((_, i) => i).slice(1));
-  private readonly vowels = new FapToVisemes(VRM_VOWEL_VISEMES);
+  private readonly vrmPresets: VrmPresetSolver | null;
+  private readonly setPreset = (name: string, weight: number): void => this.setWeight(name, weight);
   private readonly facingSign: 1 | -1;
   private readonly jawRadiansPer1024: number;
   /** Whether eye bones carry the gaze (then the look shapes stay at 0). */
@@ -110,6 +142,7 @@ export class AvatarTarget implements FaceTarget {
     options: AvatarTargetOptions,
   ) {
     const convention = checkOneOf('convention', options.convention ?? 'auto', ['auto', ...AVATAR_CONVENTIONS]);
+    const mouth = checkOneOf('mouth', options.mouth ?? 'auto', MOUTHS);
     this.facingSign = checkOneOf('facing', options.facing ?? '+z', FACINGS) === '+z' ? 1 : -1;
     this.jawRadiansPer1024 = options.jawRadiansPer1024 ?? 0.2;
     if (!Number.isFinite(this.jawRadiansPer1024)) {
@@ -149,6 +182,35 @@ export class AvatarTarget implements FaceTarget {
       const found = candidates.flatMap((spelling) => byNormalized.get(normalizeMorphName(spelling)) ?? []);
       if (found.length > 0) this.morphs.set(standard, found);
     }
+    this.mouth = chosen === 'arkit' ? 'arkit' : 'visemes';
+    if (chosen === 'arkit' && mouth !== 'arkit') {
+      // Ready Player Me / Avaturn: ARKit-52 and the Oculus visemes on one head.
+      const visemes = new Map<string, MorphBinding[]>();
+      for (const [standard, spellings] of conventionNames('oculus')) {
+        const override = overrides[standard];
+        const found = (override ? [override] : spellings).flatMap(
+          (spelling) => byNormalized.get(normalizeMorphName(spelling)) ?? [],
+        );
+        if (found.length > 0) visemes.set(standard, found);
+      }
+      const complete = OCULUS_VISEMES.every((name) => name === 'sil' || visemes.has(name));
+      if (mouth === 'visemes' && !complete) {
+        const missing = OCULUS_VISEMES.filter((name) => name !== 'sil' && !visemes.has(name));
+        throw new SpeechFaceError(
+          'INVALID_FACE_OPTIONS',
+          `mouth: 'visemes' needs the Oculus visemes on the avatar, and viseme_${missing.join(', viseme_')} are missing: give their names in morphTargetNames or use mouth: 'arkit'`,
+        );
+      }
+      if (complete) {
+        this.mouth = 'visemes';
+        for (const [name, bindings] of visemes) this.morphs.set(name, bindings);
+      }
+    } else if (chosen !== 'arkit' && mouth === 'arkit') {
+      throw new SpeechFaceError(
+        'INVALID_FACE_OPTIONS',
+        `mouth: 'arkit' needs ARKit mouth shapes, and the avatar's morph targets are named as ${chosen}: leave mouth at 'auto'`,
+      );
+    }
 
     root.updateMatrixWorld(true);
     const rootInverse = new Matrix4().copy(root.matrixWorld).invert();
@@ -180,6 +242,10 @@ export class AvatarTarget implements FaceTarget {
     this.touched = new Uint8Array(this.weightIndex.size);
     this.eyeBones = Boolean(this.bones.leftEye || this.bones.rightEye);
     this.jawShape = this.morphs.has('jawOpen') || this.morphs.has('aa');
+    this.vrmPresets =
+      chosen === 'vrm1' || chosen === 'vrm0'
+        ? new VrmPresetSolver(this.morphs.has('blinkLeft') && this.morphs.has('blinkRight'))
+        : null;
   }
 
   /** The last weights set, 0..1 by standard name (a record filled when read). */
@@ -194,19 +260,19 @@ export class AvatarTarget implements FaceTarget {
   apply(frame: ComposedFaps): void {
     switch (this.convention) {
       case 'arkit': {
-        const weights = this.arkit.solveShapes(frame.values);
+        const visemes = this.mouth === 'visemes';
+        const weights = this.arkit.solveShapes(visemes ? this.withoutSpeech(frame) : frame.values);
         for (let i = 0; i < ARKIT_BLENDSHAPES.length; i++) {
           const name = ARKIT_BLENDSHAPES[i]!;
-          this.setWeight(name, this.eyeBones && name.startsWith('eyeLook') ? 0 : weights[i]!);
+          const held = (this.eyeBones && name.startsWith('eyeLook')) || (visemes && ARTICULATION_SHAPES.has(name));
+          this.setWeight(name, held ? 0 : weights[i]!);
         }
+        if (visemes) this.applyOculus(frame);
         break;
       }
-      case 'oculus': {
-        const weights = this.oculus.solve(frame.speech);
-        this.setWeight('sil', this.oculus.silence);
-        for (let i = 1; i < OCULUS_VISEMES.length; i++) this.setWeight(OCULUS_VISEMES[i]!, weights[i - 1]!);
+      case 'oculus':
+        this.applyOculus(frame);
         break;
-      }
       case 'vrm1':
       case 'vrm0':
         this.applyVrm(frame);
@@ -221,22 +287,22 @@ export class AvatarTarget implements FaceTarget {
     for (const binding of Object.values(this.bones)) binding.bone.quaternion.copy(binding.rest);
   }
 
+  private applyOculus(frame: ComposedFaps): void {
+    const weights = this.oculus.solve(frame.speech);
+    this.setWeight('sil', this.oculus.silence);
+    for (let i = 1; i < OCULUS_VISEMES.length; i++) this.setWeight(OCULUS_VISEMES[i]!, weights[i - 1]!);
+  }
+
+  /** The frame with the speech layer taken out of the mouth FAPs: what an expression adds there. */
+  private withoutSpeech(frame: ComposedFaps): Float32Array {
+    this.nonSpeech.set(frame.values);
+    for (const fap of ARKIT_REGIONS.mouth!.faps) this.nonSpeech[fap] = frame.values[fap]! - frame.speech[fap]!;
+    return this.nonSpeech;
+  }
+
   private applyVrm(frame: ComposedFaps): void {
     const f = frame.values;
-    const vowels = this.vowels.solve(frame.speech);
-    for (let i = 0; i < VRM_VOWELS.length; i++) this.setWeight(VRM_VOWELS[i]!, vowels[i]!);
-    // Lid closure (FAP 19 + 21 = 1024 is shut) on the avatar's own left and right.
-    const left = clamp01((f[19]! + f[21]!) / SHUT_LIDS);
-    const right = clamp01((f[20]! + f[22]!) / SHUT_LIDS);
-    if (this.morphs.has('blinkLeft') && this.morphs.has('blinkRight')) {
-      this.setWeight('blinkLeft', left);
-      this.setWeight('blinkRight', right);
-    } else this.setWeight('blink', Math.min(left, right));
-    const fear = frame.expressionWeight('fear');
-    this.setWeight('happy', frame.expressionWeight('joy'));
-    this.setWeight('angry', clamp01(frame.expressionWeight('anger') + 0.5 * frame.expressionWeight('disgust')));
-    this.setWeight('sad', clamp01(frame.expressionWeight('sadness') + 0.3 * fear));
-    this.setWeight('surprised', clamp01(frame.expressionWeight('surprise') + 0.6 * fear));
+    this.vrmPresets!.solve(frame, this.setPreset);
     const yaw = (f[23]! + f[24]!) / 2;
     const pitch = (f[25]! + f[26]!) / 2;
     const look = this.eyeBones ? 0 : 1;

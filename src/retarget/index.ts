@@ -1,5 +1,6 @@
-export { AvatarBinding, type AvatarBindingOptions } from './AvatarBinding.ts';
-export { AvatarTarget, type AvatarTargetOptions } from './avatarTarget.ts';
+export { AvatarBinding, type AvatarBindingOptions, type VrmBindingOptions } from './AvatarBinding.ts';
+export { AvatarTarget, type AvatarMouth, type AvatarTargetOptions } from './avatarTarget.ts';
+export { VrmTarget, type VrmExpressionManagerLike, type VrmLike, type VrmTargetOptions } from './vrmTarget.ts';
 export { ARKIT_BLENDSHAPES, ARKIT_FAP_SIGNATURES, type ArkitBlendshape } from './arkitShapes.ts';
 export { FapToArkit, type ArkitWeights } from './fapToArkit.ts';
 export { FapToVisemes } from './fapToVisemes.ts';

@@ -1,4 +1,4 @@
-import { Quaternion, Vector3, type Mesh, type Object3D } from 'three';
+import { Quaternion, Vector3 } from 'three';
 import { describe, expect, it } from 'vitest';
 import {
   ARKIT_BLENDSHAPES,
@@ -11,17 +11,7 @@ import {
   createFapValues,
   detectConvention,
 } from '../fap/faceEntry.ts';
-import { loadTestAvatar } from './avatarFixture.ts';
-
-function influence(root: Object3D, name: string): number {
-  let value = Number.NaN;
-  root.traverse((object) => {
-    const mesh = object as Mesh;
-    const index = mesh.morphTargetDictionary?.[name];
-    if (index !== undefined) value = mesh.morphTargetInfluences![index]!;
-  });
-  return value;
-}
+import { influence, loadTestAvatar } from './avatarFixture.ts';
 
 function visemeFrame(viseme: number): Float32Array {
   return addPreset(createFapValues(), VISEME_PRESETS[viseme]!, 1);

@@ -2,7 +2,7 @@
 // vertex, so influences are easy to read back), inside Head / LeftEye / RightEye nodes, written as GLB and
 // loaded back through three.js's GLTFLoader exactly as a user's avatar would be.
 
-import type { Object3D } from 'three';
+import type { Mesh, Object3D } from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { writeGlb } from '../../../scripts/face/glbWriter.ts';
 
@@ -42,4 +42,15 @@ export async function loadTestAvatar(
   });
   const gltf = await new GLTFLoader().parseAsync(glb.buffer as ArrayBuffer, '');
   return gltf.scene;
+}
+
+/** The influence of the morph target `name` (the last mesh that has one), as three.js renders it; NaN if none. */
+export function influence(root: Object3D, name: string): number {
+  let value = Number.NaN;
+  root.traverse((object) => {
+    const mesh = object as Mesh;
+    const index = mesh.morphTargetDictionary?.[name];
+    if (index !== undefined) value = mesh.morphTargetInfluences![index]!;
+  });
+  return value;
 }
