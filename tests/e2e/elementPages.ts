@@ -56,33 +56,29 @@ export interface ElementRun {
   canvasFocusable: boolean;
   /** The element's state at rest, before speaking. */
   stateBefore: string;
-  /** Head rotation FAPs 48-50 over 20 frames at rest: how far they moved (0 with idle life off). */
+  /** Head rotation FAPs 48-50 over 20 frames at rest: how far they moved (0 with idle life off), 1e-5 rad. */
   restingHeadMotion: number;
   /** Events in the order they came: `speechstart`, `speechend`, `state:…`, `error:…`, and `played` (speak resolved). */
   events: string[];
-  /** What `speak()` resolved to, when the test called it (undefined when the page's button did). */
+  /** What `speak()` resolved to, when the test called it (undefined otherwise). */
   played: boolean | undefined;
   /** Widest mouth opening while speaking, MNS/1024: FAP 3 (open_jaw) − FAP 4 − FAP 5 (lip displacements). */
   widestMouth: number;
-  /** After `remove()`: the element's state, the runtime's, its AudioContext's, the WebGL context lost, children left. */
-  released: { state: string; runtime: string; audio: string; glLost: boolean; children: number };
 }
 
+/** How a run speaks: the page's own button, `el.speak(url)`, or the file's samples through `el.tts` in 0.1 s chunks. */
+export type SpeakBy = { clickSelector: string } | { url: string } | { ttsUrl: string };
+
 /**
- * Waits for the element's face, then speaks (clicking `#speak` when `clickSelector` is given, else calling
- * `el.speak(url)`), watches its events and mouth until it is back to 'ready', removes it and reports.
+ * Waits for the element's face, then speaks as `how` says, and watches its events and mouth until it is back to
+ * 'ready'.
  */
-export async function runSpeakingElement(
-  page: Page,
-  how: { clickSelector: string } | { url: string },
-): Promise<ElementRun> {
+export async function runSpeakingElement(page: Page, how: SpeakBy): Promise<ElementRun> {
   await page.waitForFunction(() => document.querySelector('speech-face')?.getAttribute('aria-label') !== null);
   await page.waitForFunction(
     () => (document.querySelector('speech-face') as { state?: string } | null)?.state === 'ready',
     undefined,
-    {
-      timeout: 60_000,
-    },
+    { timeout: 60_000 },
   );
   const before = await page.evaluate(async () => {
     const element = document.querySelector('speech-face') as unknown as TestElement;
@@ -96,14 +92,17 @@ export async function runSpeakingElement(
     const motion = Math.max(
       ...[0, 1, 2].map((i) => Math.max(...head.map((h) => h[i]!)) - Math.min(...head.map((h) => h[i]!))),
     );
-    const events: string[] = [];
-    (window as unknown as { __events: string[] }).__events = events;
-    element.addEventListener('speechstart', () => events.push('speechstart'));
-    element.addEventListener('speechend', () => events.push('speechend'));
-    element.addEventListener('statechange', (event) => events.push(`state:${(event as CustomEvent).detail.state}`));
-    element.addEventListener('error', (event) =>
-      events.push(`error:${(event as unknown as CustomEvent).detail.message}`),
-    );
+    const page = window as unknown as { __events?: string[] };
+    if (page.__events) page.__events.length = 0;
+    else {
+      const events: string[] = (page.__events = []);
+      element.addEventListener('speechstart', () => events.push('speechstart'));
+      element.addEventListener('speechend', () => events.push('speechend'));
+      element.addEventListener('statechange', (event) => events.push(`state:${(event as CustomEvent).detail.state}`));
+      element.addEventListener('error', (event) =>
+        events.push(`error:${(event as unknown as CustomEvent).detail.message}`),
+      );
+    }
     return {
       role: element.getAttribute('role'),
       label: element.getAttribute('aria-label'),
@@ -127,15 +126,51 @@ export async function runSpeakingElement(
   });
   let played: boolean | undefined;
   if ('clickSelector' in how) await page.click(how.clickSelector);
-  else
+  else if ('url' in how)
     played = await page.evaluate(async (url) => {
       const element = document.querySelector('speech-face') as unknown as TestElement;
       const result = await element.speak(url);
       (window as unknown as { __events: string[] }).__events.push('played');
       return result;
     }, how.url);
+  else
+    await page.evaluate(async (url) => {
+      const element = document.querySelector('speech-face') as unknown as TestElement;
+      const decoder = new OfflineAudioContext(1, 1, 16_000); // decodes and resamples to 16 kHz
+      const samples = (await decoder.decodeAudioData(await (await fetch(url)).arrayBuffer())).getChannelData(0);
+      for (let start = 0; start < samples.length; start += 1600)
+        await element.tts.append(samples.slice(start, start + 1600), 16_000);
+      await element.tts.flush();
+    }, how.ttsUrl);
   const widestMouth = await watching;
-  const released = await page.evaluate(async () => {
+  const events = await page.evaluate(() => (window as unknown as { __events: string[] }).__events.slice());
+  return { ...before, events, played, widestMouth };
+}
+
+/** Sets the element's `avatar` and waits until it shows it (a new face: `el.faps` is another array), or 30 s. */
+export async function showAvatar(page: Page, url: string): Promise<{ shown: boolean }> {
+  return page.evaluate(async (avatar) => {
+    const element = document.querySelector('speech-face') as unknown as TestElement;
+    const before = element.faps;
+    element.avatar = avatar;
+    const end = performance.now() + 30_000;
+    while (element.faps === before && performance.now() < end) await new Promise((r) => setTimeout(r, 20));
+    return { shown: element.faps !== before };
+  }, url);
+}
+
+/** What removing the element left: its state, the runtime's, its AudioContext's, the WebGL context, its children. */
+export interface ElementRelease {
+  state: string;
+  runtime: string;
+  audio: string;
+  glLost: boolean;
+  children: number;
+}
+
+/** Removes the element from the page and reports what it released. */
+export async function removeElement(page: Page): Promise<ElementRelease> {
+  return page.evaluate(async () => {
     const element = document.querySelector('speech-face') as unknown as TestElement;
     const runtime = element.runtime!;
     const gl = element.shadowRoot!.querySelector('canvas')!.getContext('webgl2')!;
@@ -151,13 +186,13 @@ export async function runSpeakingElement(
       children: element.shadowRoot!.childElementCount,
     };
   });
-  const events = await page.evaluate(() => (window as unknown as { __events: string[] }).__events);
-  return { ...before, events, played, widestMouth, released };
 }
 
 interface TestElement extends HTMLElement {
   state: string;
+  avatar: string | null;
   faps: Float32Array | undefined;
   runtime: { state: string; context: AudioContext } | undefined;
+  tts: { append(samples: Float32Array, sampleRateHz: number): Promise<void>; flush(): Promise<void> };
   speak(audio: string): Promise<boolean>;
 }

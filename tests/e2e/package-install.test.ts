@@ -14,7 +14,14 @@ import {
   type StaticServer,
 } from './browser.ts';
 import { SPEECH_SAMPLE } from './demoFixtures.ts';
-import { ELEMENT_APP_FILES, plainElementSite, runSpeakingElement, type ElementRun } from './elementPages.ts';
+import {
+  ELEMENT_APP_FILES,
+  plainElementSite,
+  removeElement,
+  runSpeakingElement,
+  showAvatar,
+  type ElementRun,
+} from './elementPages.ts';
 import { createPackageApp, listFiles, type PackageApp } from './packageApp.ts';
 
 const README_MARKER = "<!-- package-install.test.ts uses the next code block as its app's main.js -->";
@@ -47,6 +54,7 @@ describe('the packed package in a fresh Vite + three.js app', () => {
       'main.js': readmeExample() + TEST_HANDLE,
       'public/hello.wav': readFileSync(SPEECH_SAMPLE),
       ...ELEMENT_APP_FILES,
+      'public/arkit-face.glb': readFileSync(join(REPOSITORY_ROOT, 'public/avatars/arkit-face.glb')),
     });
     server = await startStaticServer(join(app.dir, 'dist'), { 'content-security-policy': STRICT_CSP });
     const plain = plainElementSite(join(app.dir, 'node_modules'), readFileSync(SPEECH_SAMPLE));
@@ -109,12 +117,13 @@ describe('the packed package in a fresh Vite + three.js app', () => {
     const run = await runSpeakingElement(page, { clickSelector: '#speak' });
     expectSpeakingElement(run, 'A talking face');
     expect(run.restingHeadMotion, 'idle head motion at rest, 1e-5 rad').toBeGreaterThan(0);
+    expect(await removeElement(page)).toEqual(RELEASED);
     expect(problems.errors, `not found: ${plainServer.notFound.join(', ')}`).toEqual([]);
     expect(problems.foreignRequests).toEqual([]);
     await page.close();
   });
 
-  it('speaks as <speech-face> in the Vite app, speak() resolving once played, idle still under reduced motion', async () => {
+  it('speaks as <speech-face> in the Vite app: speak() resolving once played, idle still under reduced motion, an ARKit avatar through el.tts', async () => {
     const page = await browser.newPage();
     await page.emulateMedia({ reducedMotion: 'reduce' });
     const problems = watchPage(page, server.url);
@@ -124,24 +133,29 @@ describe('the packed package in a fresh Vite + three.js app', () => {
     expect(run.played).toBe(true);
     expect(run.events.indexOf('played')).toBeGreaterThan(run.events.lastIndexOf('speechend'));
     expect(run.restingHeadMotion, 'idle head motion at rest, 1e-5 rad').toBe(0);
+    expect(await showAvatar(page, '/arkit-face.glb')).toEqual({ shown: true });
+    const tts = await runSpeakingElement(page, { ttsUrl: '/hello.wav' });
+    expectSpeakingElement(tts, 'The test face');
+    expect(await removeElement(page)).toEqual(RELEASED);
     expect(problems.errors, `not found: ${server.notFound.join(', ')}`).toEqual([]);
     expect(problems.foreignRequests).toEqual([]);
     await page.close();
   });
 });
 
-/** What every `<speech-face>` run must show: a labelled, unfocusable image that speaks, in order, and lets go. */
+/** What every `<speech-face>` run must show: a labelled, unfocusable image that speaks, with its events in order. */
 function expectSpeakingElement(run: ElementRun, label: string): void {
   expect([run.role, run.label, run.canvasFocusable, run.stateBefore]).toEqual(['img', label, false, 'ready']);
   const at = (event: string): number => run.events.indexOf(event);
   expect(at('state:speaking'), run.events.join(' ')).toBeGreaterThanOrEqual(0);
   expect(at('speechstart')).toBeGreaterThan(at('state:speaking'));
   expect(at('speechend')).toBeGreaterThan(at('speechstart'));
-  expect(run.events.lastIndexOf('speechend')).toBeLessThan(at('state:ready'));
+  expect(run.events.lastIndexOf('speechend')).toBeLessThan(run.events.lastIndexOf('state:ready'));
   expect(run.events.filter((event) => event.startsWith('error:'))).toEqual([]);
   expect(run.widestMouth, 'widest mouth opening while speaking, MNS/1024').toBeGreaterThan(40);
-  expect(run.released).toEqual({ state: 'detached', runtime: 'disposed', audio: 'closed', glLost: true, children: 0 });
 }
+
+const RELEASED = { state: 'detached', runtime: 'disposed', audio: 'closed', glLost: true, children: 0 };
 
 interface AppWindow {
   __app: { face: { faps: Float32Array } };
