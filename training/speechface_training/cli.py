@@ -35,6 +35,7 @@ COMMAND_NAMES: tuple[str, ...] = (
     "synthesize",
     "align",
     "closure",
+    "phonetic",
 )
 
 

@@ -271,6 +271,13 @@ def from_run(
         model: nn.Module = PaperNet(PaperNetConfig(**model_config))
         bits = model_config["output_bits"]
         decode = {"kind": "binary_pattern", "bits": bits}
+    elif "architecture" in model_config:  # issue 9's designs (models/phonetic.py), `default`'s contract
+        from speechface_training.models.phonetic import PhoneticNet, PhoneticNetConfig
+
+        for key in ("dilations", "phone_offsets_frames"):
+            model_config[key] = tuple(model_config[key])
+        model = PhoneticNet(PhoneticNetConfig(**model_config))
+        decode = {"kind": "direct"}
     else:
         model_config["dilations"] = tuple(model_config["dilations"])
         model = DefaultNet(DefaultNetConfig(**model_config))

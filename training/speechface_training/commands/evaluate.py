@@ -29,6 +29,10 @@ def _add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--name", default=None, help="data name in the report title")
     parser.add_argument("--stem", default="evaluation", help="report file names: STEM.md, STEM.json")
+    parser.add_argument("--closure-voices", nargs="+", default=None,
+                        help="also the closure/rest table (closure_eval.py) of the models and the energy envelope on "
+                             "these Festival voices, e.g. held-out (spoken and cached in --voices-dir)")  # fmt: skip
+    parser.add_argument("--voices-dir", type=Path, default=Path("work/voices"), help="synthesis cache for the above")
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -44,6 +48,7 @@ def _run(args: argparse.Namespace) -> int:
     )
     from speechface_training.evaluate_report import plot_fig6, write_report
     from speechface_training.runtime import RuntimeInputError
+    from speechface_training.summary_figures import write_evaluation_summary
     from speechface_training.video import PreparedDatasetError, iter_prepared, read_manifest
 
     try:
@@ -117,6 +122,9 @@ def _run(args: argparse.Namespace) -> int:
         print(f"evaluate: {error}")
         return 2
 
+    closure = _closure_table(args) if args.closure_voices else None
+    if closure is not None and not isinstance(closure, dict):
+        return closure
     data = {
         "name": args.name or args.prepared.name,
         "prepared": str(args.prepared),
@@ -124,9 +132,19 @@ def _run(args: argparse.Namespace) -> int:
         "clips_by_split": taken,
         "models": [str(path) for path in args.model],
     }
+    if closure is not None:
+        data["closure"] = closure  # {predictor: {voice: row}}, closure_eval.score_voice's rows
     paths = write_report(
         args.out, results, data=data, eval_faps=eval_faps, pattern_source=pattern_source, stem=args.stem
     )
+    paths.append(write_evaluation_summary(paths[1], args.out / f"{args.stem}-summary.png"))  # summary_figures.py
+    if closure is not None:
+        from speechface_training.closure_eval import format_closure_markdown
+
+        with open(paths[0], "a", encoding="utf-8") as markdown:
+            voices = ", ".join(next(iter(closure.values())))
+            markdown.write(f"\n## Closure and rest on Festival voices {voices} (closure.py)\n\n")
+            markdown.write(format_closure_markdown(closure))
     if plot_fig6(args.out / "fig6.png", scored, [*baselines[1:], *models]):
         paths.append(args.out / "fig6.png")
     for result in results:
@@ -134,6 +152,27 @@ def _run(args: argparse.Namespace) -> int:
         print(f"  {result['name']:<12} eq. (1): {errors}")
     print("evaluate: wrote " + ", ".join(str(path) for path in paths))
     return 0
+
+
+def _closure_table(args: argparse.Namespace) -> dict | int:
+    """The closure/rest table of every --model and the energy envelope on --closure-voices, or exit status 2."""
+    from speechface_training.closure import ClosureMetricError
+    from speechface_training.closure_eval import EnergyEnvelopeTracks, ModelTracks, closure_table
+    from speechface_training.commands.synthesize import DEFAULT_SENTENCES, resolve_festival_voices
+    from speechface_training.phones.festival import SynthesisError, read_sentences, synthesize_corpus
+    from speechface_training.phones.timing import read_phone_tsv
+
+    try:
+        sentences = read_sentences(DEFAULT_SENTENCES)
+        voices = {}
+        for voice in resolve_festival_voices(args.closure_voices):
+            pairs = synthesize_corpus(sentences, voice, args.voices_dir)
+            voices[voice] = [(wav, read_phone_tsv(tsv)) for wav, tsv in pairs]
+        predictors = [*(ModelTracks(path) for path in args.model), EnergyEnvelopeTracks()]
+        return closure_table(predictors, voices)
+    except (SynthesisError, ClosureMetricError) as error:
+        print(f"evaluate: {error}")
+        return 2
 
 
 COMMAND = Command(help=__doc__.strip().splitlines()[0], add_arguments=_add_arguments, run=_run)
