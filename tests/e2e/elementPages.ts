@@ -159,6 +159,33 @@ export async function showAvatar(page: Page, url: string): Promise<{ shown: bool
   }, url);
 }
 
+/** `el.listen()` to the (fake) microphone until the mouth opens wide (or 30 s), then `el.stop()`. */
+export async function listenAndStop(
+  page: Page,
+): Promise<{ stateListening: string; widestMouth: number; stateAfter: string; errors: string[] }> {
+  return page.evaluate(async () => {
+    const element = document.querySelector('speech-face') as unknown as TestElement;
+    const events = (window as unknown as { __events: string[] }).__events;
+    events.length = 0;
+    await element.listen();
+    const stateListening = element.state;
+    let widest = 0;
+    const end = performance.now() + 30_000;
+    while (widest <= 40 && performance.now() < end) {
+      const faps = element.faps!;
+      widest = Math.max(widest, faps[3]! - faps[4]! - faps[5]!);
+      await new Promise((resolve) => requestAnimationFrame(resolve));
+    }
+    await element.stop();
+    return {
+      stateListening,
+      widestMouth: widest,
+      stateAfter: element.state,
+      errors: events.filter((event) => event.startsWith('error:')),
+    };
+  });
+}
+
 /** What removing the element left: its state, the runtime's, its AudioContext's, the WebGL context, its children. */
 export interface ElementRelease {
   state: string;
@@ -195,4 +222,6 @@ interface TestElement extends HTMLElement {
   runtime: { state: string; context: AudioContext } | undefined;
   tts: { append(samples: Float32Array, sampleRateHz: number): Promise<void>; flush(): Promise<void> };
   speak(audio: string): Promise<boolean>;
+  listen(): Promise<void>;
+  stop(): Promise<void>;
 }

@@ -16,6 +16,7 @@ import {
 import { SPEECH_SAMPLE } from './demoFixtures.ts';
 import {
   ELEMENT_APP_FILES,
+  listenAndStop,
   plainElementSite,
   removeElement,
   runSpeakingElement,
@@ -59,7 +60,7 @@ describe('the packed package in a fresh Vite + three.js app', () => {
     server = await startStaticServer(join(app.dir, 'dist'), { 'content-security-policy': STRICT_CSP });
     const plain = plainElementSite(join(app.dir, 'node_modules'), readFileSync(SPEECH_SAMPLE));
     plainServer = await startStaticServer(plain.root, { 'content-security-policy': plain.csp });
-    ({ browser, close } = await launchChromium());
+    ({ browser, close } = await launchChromium({ fakeMicrophoneWav: SPEECH_SAMPLE })); // for el.listen()
   }, 400_000);
 
   afterAll(async () => {
@@ -110,13 +111,16 @@ describe('the packed package in a fresh Vite + three.js app', () => {
     await page.close();
   });
 
-  it("speaks through README's one-tag page: an import map over node_modules, no bundler, a strict CSP", async () => {
+  it("speaks and listens through README's one-tag page: an import map over node_modules, no bundler, a strict CSP", async () => {
     const page = await browser.newPage();
     const problems = watchPage(page, plainServer.url);
     await page.goto(plainServer.url);
     const run = await runSpeakingElement(page, { clickSelector: '#speak' });
     expectSpeakingElement(run, 'A talking face');
     expect(run.restingHeadMotion, 'idle head motion at rest, 1e-5 rad').toBeGreaterThan(0);
+    const listened = await listenAndStop(page); // the capture worklet, found next to dist/ without a bundler
+    expect(listened).toMatchObject({ stateListening: 'listening', stateAfter: 'ready', errors: [] });
+    expect(listened.widestMouth, 'widest mouth opening from the microphone, MNS/1024').toBeGreaterThan(40);
     expect(await removeElement(page)).toEqual(RELEASED);
     expect(problems.errors, `not found: ${plainServer.notFound.join(', ')}`).toEqual([]);
     expect(problems.foreignRequests).toEqual([]);
