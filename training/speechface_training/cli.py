@@ -13,6 +13,8 @@ import importlib.util
 from collections.abc import Callable
 from dataclasses import dataclass
 
+from speechface_training.command_examples import example_epilog
+
 
 @dataclass(frozen=True)
 class Command:
@@ -58,7 +60,13 @@ def build_parser(chosen: str | None = None) -> argparse.ArgumentParser:
     for name in COMMAND_NAMES:
         if name == chosen:
             command: Command = importlib.import_module(f"speechface_training.commands.{name}").COMMAND
-            sub = subparsers.add_parser(name, help=command.help, description=command.help)
+            sub = subparsers.add_parser(
+                name,
+                help=command.help,
+                description=command.help,
+                epilog=example_epilog(name),  # an example per command: command_examples.py
+                formatter_class=argparse.RawDescriptionHelpFormatter,
+            )
             command.add_arguments(sub)
             sub.set_defaults(run=command.run)
         else:

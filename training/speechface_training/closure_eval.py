@@ -134,11 +134,11 @@ def score_voice(predictor, corpus: Sequence[tuple[Path, list[PhoneSegment]]]) ->
 
 def closure_table(predictors, voices: dict[str, Sequence[tuple[Path, list[PhoneSegment]]]], *, progress=True):
     """{predictor name: {voice: row}} for every predictor and voice."""
-    from tqdm import tqdm
+    from speechface_training.progress import progress_bar
 
     table: dict[str, dict[str, Any]] = {}
     jobs = [(predictor, voice) for predictor in predictors for voice in voices]
-    for predictor, voice in tqdm(jobs, desc="closure-eval", unit="voice", disable=not progress):
+    for predictor, voice in progress_bar(jobs, desc="closure-eval", unit="voice", enabled=progress):
         table.setdefault(predictor.name, {})[voice] = score_voice(predictor, voices[voice])
     return table
 

@@ -43,6 +43,7 @@ from speechface_training.metrics import (
     rms_frame_error,
     rmse_per_column,
 )
+from speechface_training.progress import progress_bar
 
 OFFSET_SEARCH_S = 0.5  # the cross-correlation lag search spans +/- this many seconds
 
@@ -271,7 +272,7 @@ def evaluate_predictor(
     width = _combination(eval_faps, MOUTH_WIDTH)
     max_lag = int(round(OFFSET_SEARCH_S * predictor.frame_rate_hz))
     by_split: dict[str, _SplitAccumulator] = {}
-    for clip in clips:
+    for clip in progress_bar(clips, desc=predictor.name, unit="clip"):
         prediction = predictor.predict(clip)
         truth_eval, valid = truth_at(clip, prediction.times_s, eval_faps)
         if not valid.any():

@@ -262,7 +262,7 @@ def prepare_folder(
     progress: bool = True,
 ) -> PrepareRun:
     """Prepare every video of `videos_dir` into `out_dir`; returns the manifest written."""
-    from tqdm import tqdm
+    from speechface_training.progress import progress_bar, progress_write
 
     started = time.perf_counter()
     started_utc = time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())
@@ -314,7 +314,7 @@ def prepare_folder(
         }
 
     done = 0
-    with tqdm(total=len(jobs), desc="prepare", unit="clip", disable=not progress or not jobs) as bar:
+    with progress_bar(total=len(jobs), desc="prepare", unit="clip", enabled=progress and bool(jobs)) as bar:
         if workers <= 1 or len(jobs) <= 1:
             results = map(_prepare_one, jobs)
             pool = None
@@ -329,7 +329,7 @@ def prepare_folder(
                 done += 1
                 bar.update(1)
                 if record["status"] == "failed":
-                    tqdm.write(f"skipped {record['failure']['source']}: {record['failure']['reason']}")
+                    progress_write(f"skipped {record['failure']['source']}: {record['failure']['reason']}")
                 if done % MANIFEST_EVERY_CLIPS == 0:
                     write_manifest(out_dir, build_manifest(records, order, split, settings, run_info(done)))
         finally:

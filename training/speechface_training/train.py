@@ -29,7 +29,6 @@ from typing import Any
 
 import numpy as np
 import torch
-from tqdm import tqdm
 
 from speechface_training.atomic import atomic_writer, write_json_atomic
 from speechface_training.dataset import (
@@ -51,6 +50,7 @@ from speechface_training.dataset import (
 from speechface_training.decode import Smoothing, decode_patterns, smooth_frames
 from speechface_training.models import DefaultNet, DefaultNetConfig, PaperNet, PaperNetConfig, bits_for_patterns
 from speechface_training.models.paper import pattern_codes
+from speechface_training.progress import progress_bar
 
 LOOKAHEAD_BUDGET_S = 0.060  # the default model's total look-ahead budget
 
@@ -149,7 +149,7 @@ def build_pairs(
     from speechface_training.video import load_prepared_clip
 
     pairs = []
-    for entry in tqdm(entries, desc=description, unit="clip"):
+    for entry in progress_bar(entries, desc=description, unit="clip"):
         clip = load_prepared_clip(prepared_dir / entry["npz"], split=entry.get("split"))
         columns = select_fap_columns(clip.fap_ids.tolist(), fap_ids)
         samples, rate = clip.load_audio()
@@ -225,7 +225,7 @@ def train_paper(config: TrainConfig, train_set: PairSet, val_set: PairSet, centr
 
     history, best, best_state, stale = [], math.inf, None, 0
     started = time.monotonic()
-    progress = tqdm(range(1, resolved(config, "max_epochs") + 1), desc="paper epochs", unit="epoch")
+    progress = progress_bar(range(1, resolved(config, "max_epochs") + 1), desc="paper epochs", unit="epoch")
     for epoch in progress:
         model.train()
         total, count = 0.0, 0
@@ -330,7 +330,7 @@ def train_default(config: TrainConfig, train_set: SequenceSet, val_set: Sequence
 
     history, best, best_state, stale = [], math.inf, None, 0
     started = time.monotonic()
-    progress = tqdm(range(1, epochs + 1), desc="default epochs", unit="epoch")
+    progress = progress_bar(range(1, epochs + 1), desc="default epochs", unit="epoch")
     stop = "maximum epochs"
     for epoch in progress:
         model.train()

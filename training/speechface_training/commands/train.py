@@ -1,4 +1,4 @@
-"""Train a speech-to-FAP model (preset paper or default) on a prepared dataset; writes checkpoint, run.json, loss.png.
+"""Train a speech-to-FAP model (paper or default) on a prepared dataset; writes checkpoint, run.json, loss/summary.png.
 
   nice -n 10 python -m speechface_training train --preset default --prepared work/grid-s1 --out work/runs/default
   nice -n 10 python -m speechface_training train --preset paper --prepared work/grid-s1 --out work/runs/paper \\
@@ -31,6 +31,7 @@ def _add_arguments(parser: argparse.ArgumentParser) -> None:
 def _run(args: argparse.Namespace) -> int:
     import json
 
+    from speechface_training.summary_figures import write_train_summary
     from speechface_training.train import TrainConfig, train
 
     config = TrainConfig(
@@ -44,8 +45,9 @@ def _run(args: argparse.Namespace) -> int:
         extra={"data_name": args.data_name},
     )
     run = train(config, args.prepared, args.out, patterns_path=args.patterns, cache_dir=args.cache)
+    write_train_summary(run, args.out)
     print(json.dumps({"metrics": run["metrics"], "seconds": run["seconds"]}, indent=2))
-    print(f"wrote {args.out}/checkpoint.pt, run.json, loss.png")
+    print(f"wrote {args.out}/checkpoint.pt, run.json, loss.png, summary.png")
     return 0
 
 

@@ -80,12 +80,11 @@ def align_cached(
     items: Sequence[tuple[str, Callable[[], list[PhoneSegment]]]], out_dir: Path, *, desc: str, progress: bool = True
 ) -> tuple[int, int, list[str]]:
     """Run each (name, aligner) whose out_dir/NAME.tsv is missing; returns (aligned now, cached, failures)."""
-    from tqdm import tqdm
-
     from speechface_training.phones.sphinx import AlignmentError
+    from speechface_training.progress import progress_bar
 
     aligned, cached, failures = 0, 0, []
-    for name, aligner in tqdm(items, desc=desc, unit="clip", disable=not progress):
+    for name, aligner in progress_bar(items, desc=desc, unit="clip", enabled=progress):
         path = out_dir / f"{name}.tsv"
         if path.is_file():
             cached += 1

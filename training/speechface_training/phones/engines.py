@@ -69,11 +69,11 @@ def synthesize_aligned_corpus(
     sentences: Sequence[Sentence], engine: str, voice: str, out_dir: Path, *, progress: bool = True
 ) -> list[tuple[Path, Path]]:
     """Each sentence into out_dir/ENGINE-VOICE/ID.wav + ID.tsv, skipping those done; (wav, tsv) in order."""
-    from tqdm import tqdm
+    from speechface_training.progress import progress_bar
 
     voice_dir = out_dir / f"{engine}-{voice}"
     done = []
-    for sentence in tqdm(sentences, desc=f"{engine} {voice}", unit="sentence", disable=not progress):
+    for sentence in progress_bar(sentences, desc=f"{engine} {voice}", unit="sentence", enabled=progress):
         wav_path, tsv_path = voice_dir / f"{sentence.sentence_id}.wav", voice_dir / f"{sentence.sentence_id}.tsv"
         if not (wav_path.is_file() and tsv_path.is_file()):
             write_phone_tsv(tsv_path, synthesize_aligned(engine, voice, sentence.text, wav_path))

@@ -138,11 +138,11 @@ def synthesize_corpus(
 ) -> list[tuple[Path, Path]]:
     """Each sentence spoken by `voice` into out_dir/voice/ID.wav + ID.tsv, skipping those already done.
     Returns the (wav, tsv) paths in sentence order."""
-    from tqdm import tqdm
+    from speechface_training.progress import progress_bar
 
     voice_dir = out_dir / voice
     done: list[tuple[Path, Path]] = []
-    for sentence in tqdm(sentences, desc=f"festival {voice}", unit="sentence", disable=not progress):
+    for sentence in progress_bar(sentences, desc=f"festival {voice}", unit="sentence", enabled=progress):
         wav_path = voice_dir / f"{sentence.sentence_id}.wav"
         tsv_path = voice_dir / f"{sentence.sentence_id}.tsv"
         if not (wav_path.is_file() and tsv_path.is_file()):
