@@ -35,6 +35,8 @@ def _pyplot():
 def write_train_summary(run: dict[str, Any], out_dir: Path) -> Path:
     """OUT/summary.png from a finished run (train's return value, run.json's content); returns its path."""
     plt = _pyplot()
+    from matplotlib.ticker import MaxNLocator
+
     history = run.get("history") or []
     figure, (axis, rmse_axis) = plt.subplots(1, 2, figsize=TRAIN_FIGURE_SIZE_IN, dpi=DPI)
     epochs = [entry["epoch"] for entry in history]
@@ -46,6 +48,7 @@ def write_train_summary(run: dict[str, Any], out_dir: Path) -> Path:
         if all(entry["train_loss"] > 0 and entry["val_loss"] > 0 for entry in history):
             axis.set_yscale("log")
     axis.set_xlabel("epoch")
+    axis.xaxis.set_major_locator(MaxNLocator(integer=True))
     axis.set_ylabel("loss (squared error per output)")
     axis.set_title(f"train {run.get('preset', '')}: {len(history)} epochs", fontsize=9)
     axis.legend(fontsize=8)
@@ -55,16 +58,21 @@ def write_train_summary(run: dict[str, Any], out_dir: Path) -> Path:
     by_fap, mean_face = metrics.get("val_rmse_fap_by_fap") or {}, metrics.get("val_rmse_fap_mean_face_by_fap") or {}
     faps = list(by_fap)
     positions = range(len(faps))
-    rmse_axis.bar([p - 0.2 for p in positions], [by_fap[f] for f in faps], 0.4, label="model")
-    rmse_axis.bar([p + 0.2 for p in positions], [mean_face.get(f, float("nan")) for f in faps], 0.4, label="mean face")
-    rmse_axis.set_xticks(list(positions), faps, fontsize=6, rotation=90)
+    if faps:
+        rmse_axis.bar([p - 0.2 for p in positions], [by_fap[f] for f in faps], 0.4, label="model")
+        mean_values = [mean_face.get(f, float("nan")) for f in faps]
+        rmse_axis.bar([p + 0.2 for p in positions], mean_values, 0.4, label="mean face")
+        rmse_axis.set_xticks(list(positions), faps, fontsize=6, rotation=90)
+        rmse_axis.legend(fontsize=8)
+    else:  # a run whose metrics have no per-FAP RMSE (e.g. the phonetic designs)
+        rmse_axis.text(0.5, 0.5, "no per-FAP validation RMSE in run.json", ha="center", va="center", fontsize=9)
+        rmse_axis.set_xticks([])
+        rmse_axis.set_yticks([])
     rmse_axis.set_xlabel("FAP")
-    rmse_axis.set_ylabel("validation RMSE (FAP units; rotations 1e-5 rad)")
+    rmse_axis.set_ylabel("val. RMSE (FAP units; rotations 1e-5 rad)")
     overall = metrics.get("val_rmse_fap")
-    rmse_axis.set_title(
-        "per-FAP validation RMSE" + (f": mean {overall:.1f}" if overall is not None else ""), fontsize=9
-    )
-    rmse_axis.legend(fontsize=8)
+    title = "per-FAP validation RMSE" + (f": mean {overall:.1f}" if overall is not None else "")
+    rmse_axis.set_title(title, fontsize=9)
     return _save(figure, out_dir / "summary.png")
 
 
@@ -143,6 +151,7 @@ def _save(figure, path: Path) -> Path:
     import matplotlib.pyplot as plt
 
     path.parent.mkdir(parents=True, exist_ok=True)
+    figure.tight_layout()  # within the figure: its size stays FIGURE_SIZE_IN
     figure.savefig(path, dpi=DPI)  # no bbox "tight": the pixel size stays FIGURE_SIZE_IN × DPI
     plt.close(figure)
     return path
