@@ -10,6 +10,7 @@ import { closeSync, mkdtempSync, openSync, rmSync, statSync, writeSync } from 'n
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { pcm16WavHeader } from './bench-offline.mjs';
 
 const root = fileURLToPath(new URL('..', import.meta.url));
 
@@ -20,21 +21,8 @@ const REPORT_PEAK_RSS =
 /** Writes `minutes` of a voice-like signal (harmonics of a gliding pitch, syllable-rate envelope, pauses). */
 function writeLongWav(path, minutes, rateHz) {
   const frames = Math.round(minutes * 60 * rateHz);
-  const header = Buffer.alloc(44);
-  header.write('RIFF', 0);
-  header.writeUInt32LE(36 + frames * 2, 4);
-  header.write('WAVEfmt ', 8);
-  header.writeUInt32LE(16, 16);
-  header.writeUInt16LE(1, 20);
-  header.writeUInt16LE(1, 22);
-  header.writeUInt32LE(rateHz, 24);
-  header.writeUInt32LE(rateHz * 2, 28);
-  header.writeUInt16LE(2, 32);
-  header.writeUInt16LE(16, 34);
-  header.write('data', 36);
-  header.writeUInt32LE(frames * 2, 40);
   const fd = openSync(path, 'w');
-  writeSync(fd, header);
+  writeSync(fd, pcm16WavHeader(frames, rateHz));
   const block = Buffer.alloc(rateHz * 2); // one second
   let phase = 0;
   for (let second = 0; second < frames / rateHz; second += 1) {

@@ -146,6 +146,7 @@ def write_energy_jaw_model(models: Path) -> None:
     sidecar["normalization"]["kind"] = "global"
     sidecar["features"]["normalization"]["kind"] = "global"
     sidecar.update(name="energy-jaw", modelFile="energy-jaw.onnx", training={"data": "none: a fixed test function"})
+    sidecar.pop("sequence", None)  # a fixed function of the centre frame: no sequence model
     write_json(models / "energy-jaw.json", sidecar)
 
 

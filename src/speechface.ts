@@ -532,3 +532,4 @@ function validateOptions(options: SpeechFaceOptions): ValidOptions {
   const workletUrl = String(options.workletUrl ?? captureWorkletUrl);
   return { model: model as ModelSource, workletUrl, restSeconds, speech, loadTimeoutSeconds, resumeTimeoutSeconds };
 }
+      sequenceOnnxUrl: new URL('../public/models/default.sequence.onnx', import.meta.url).href,

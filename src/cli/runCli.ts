@@ -132,7 +132,13 @@ export async function loadCliModel(io: CliIo, modelPath: string): Promise<Loaded
   if (typeof modelFile !== 'string')
     throw new SpeechFaceError('MODEL_INCOMPATIBLE', `${sidecarPath}: "modelFile" must name the ONNX file next to it`);
   const onnx = await readInput(io, nextTo(sidecarPath, modelFile), 'MODEL_LOAD_FAILED', 'the ONNX model');
-  return loadModel({ sidecar, onnx: new Uint8Array(onnx), label: sidecarPath });
+  // The sequence model, when the sidecar names one: each layer once per frame, not once per window (many times faster).
+  const sequenceFile = (sidecar as { sequence?: { modelFile?: unknown } }).sequence?.modelFile;
+  const sequenceOnnx =
+    typeof sequenceFile === 'string'
+      ? await readInput(io, nextTo(sidecarPath, sequenceFile), 'MODEL_LOAD_FAILED', 'the sequence model')
+      : undefined;
+  return loadModel({ sidecar, onnx, ...(sequenceOnnx ? { sequenceOnnx } : {}), label: sidecarPath });
 }
 
 /** One input → the whole output text of `args.format`. */

@@ -52,30 +52,27 @@ export function assembleContextWindows(
 }
 
 /**
- * The streaming side: feature frames arrive one at a time; `takeReady` returns the windows of every output frame
- * that is complete. Holds only the frames a later window can still need (a ring buffer sized at creation): each
- * window is copied out as soon as it is complete, so any number of pushes may come between two `takeReady`s.
+ * The streaming base: feature frames arrive one at a time and are held in a ring buffer sized at creation (only the
+ * frames a later window can still need); each push hands the output frames it completes to `collect`.
  */
-export class StreamingContextWindows {
+export abstract class StreamingFeatureFrames {
   private readonly ring: Float32Array; // [capacity, dimension]
   private readonly capacity: number;
-  private readonly windowSize: number;
-  private frameCount = 0;
-  private nextOutputFrame = 0;
-  private firstPendingOutputFrame = 0;
-  private pending: Float32Array[] = []; // complete windows not yet taken, each [windowFrames, dimension]
+  protected frameCount = 0;
+  protected nextOutputFrame = 0;
 
+  /** `extraFrames`: frames to hold beyond a window and one output frame's hop (a step between windows). */
   constructor(
-    private readonly timing: WindowTiming,
-    private readonly dimension: number,
+    protected readonly timing: WindowTiming,
+    protected readonly dimension: number,
+    extraFrames = 0,
   ) {
     const featureFramesPerOutputFrame = timing.sampleRateHz / timing.hopSamples / timing.outputFrameRateHz;
-    this.capacity = windowFrameCount(timing) + Math.ceil(featureFramesPerOutputFrame) + 4;
+    this.capacity = windowFrameCount(timing) + Math.max(extraFrames, Math.ceil(featureFramesPerOutputFrame)) + 4;
     this.ring = new Float32Array(this.capacity * dimension);
-    this.windowSize = windowFrameCount(timing) * dimension;
   }
 
-  /** Output frames whose windows are complete so far (taken or not). */
+  /** Output frames whose input is complete so far (taken or not). */
   get emittedOutputFrames(): number {
     return this.nextOutputFrame;
   }
@@ -85,13 +82,46 @@ export class StreamingContextWindows {
     return this.frameCount;
   }
 
-  /** Appends one normalised feature frame, `[dimension]`, and copies out the windows it completes. */
+  /** Appends one normalised feature frame, `[dimension]`, and collects the output frames it completes. */
   push(frame: Float32Array): void {
     if (frame.length !== this.dimension)
       throw new RangeError(`a feature frame has ${frame.length} values, not ${this.dimension}`);
     this.ring.set(frame, (this.frameCount % this.capacity) * this.dimension);
     this.frameCount += 1;
     this.collect(readyOutputFrameCount(this.frameCount, this.timing));
+  }
+
+  reset(): void {
+    this.frameCount = 0;
+    this.nextOutputFrame = 0;
+  }
+
+  /** Copies feature frame `index`, clamped to `[0, frameCount − 1]`, into `target` at `offset`. */
+  protected copyFrame(index: number, target: Float32Array, offset: number): void {
+    const clamped = Math.min(Math.max(index, 0), this.frameCount - 1);
+    if (clamped < this.frameCount - this.capacity)
+      throw new RangeError(`feature frame ${clamped} left the ring buffer (capacity too small)`);
+    const start = (clamped % this.capacity) * this.dimension;
+    target.set(this.ring.subarray(start, start + this.dimension), offset);
+  }
+
+  /** Takes in every output frame below `end` not taken in yet (`nextOutputFrame` onwards). */
+  protected abstract collect(end: number): void;
+}
+
+/**
+ * The streaming side: feature frames arrive one at a time; `takeReady` returns the windows of every output frame
+ * that is complete. Each window is copied out as soon as it is complete, so any number of pushes may come between
+ * two `takeReady`s.
+ */
+export class StreamingContextWindows extends StreamingFeatureFrames {
+  private readonly windowSize: number;
+  private firstPendingOutputFrame = 0;
+  private pending: Float32Array[] = []; // complete windows not yet taken, each [windowFrames, dimension]
+
+  constructor(timing: WindowTiming, dimension: number) {
+    super(timing, dimension);
+    this.windowSize = windowFrameCount(timing) * dimension;
   }
 
   /**
@@ -110,20 +140,14 @@ export class StreamingContextWindows {
     return { firstOutputFrame, count, windows };
   }
 
-  reset(): void {
-    this.frameCount = 0;
-    this.nextOutputFrame = 0;
+  override reset(): void {
+    super.reset();
     this.firstPendingOutputFrame = 0;
     this.pending = [];
   }
 
-  private collect(end: number): void {
-    const oldestHeld = Math.max(0, this.frameCount - this.capacity);
-    const copyFrame = (index: number, target: Float32Array, offset: number): void => {
-      if (index < oldestHeld) throw new RangeError(`feature frame ${index} left the ring buffer (capacity too small)`);
-      const start = (index % this.capacity) * this.dimension;
-      target.set(this.ring.subarray(start, start + this.dimension), offset);
-    };
+  protected collect(end: number): void {
+    const copyFrame = this.copyFrame.bind(this);
     for (; this.nextOutputFrame < end; this.nextOutputFrame += 1) {
       const window = new Float32Array(this.windowSize);
       writeWindow(this.nextOutputFrame, this.frameCount, this.timing, this.dimension, copyFrame, window, 0);

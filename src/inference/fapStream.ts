@@ -4,6 +4,7 @@ import { SpeechFaceError } from '../errors.ts';
 import type { FapFrame, FapValues } from '../fap/fapFrame.ts';
 import { createFapValues } from '../fap/fapFrame.ts';
 import { StreamingContextWindows, windowFrameCount } from './contextWindows.ts';
+import { StreamingFeatureSequence } from './featureSequence.ts';
 import type { FeatureNormalizer, StreamingFeatures } from './featureSource.ts';
 import { outputFrameCount } from './windowTiming.ts';
 import type { LoadedModel } from './loadModel.ts';
@@ -17,7 +18,8 @@ export interface ModelFrame extends FapFrame {
 export class FapStream {
   /** Seconds on the caller's clock at which sample 0 of this stream plays (or was captured). */
   startTime = 0;
-  private readonly windows: StreamingContextWindows;
+  /** The model's input as it completes: one window per output frame, or runs of frames for the sequence model. */
+  private readonly windows: StreamingContextWindows | StreamingFeatureSequence;
   private readonly smoother: StreamingSmoother;
   private readonly faps: readonly number[];
   private samplesReceived = 0;
@@ -37,7 +39,11 @@ export class FapStream {
     // Feature code handed in may have seen another signal: start it clean.
     features.reset();
     normalizer.reset();
-    this.windows = new StreamingContextWindows(model.timing, model.sidecar.featureDimension);
+    const dimension = model.sidecar.featureDimension;
+    this.windows =
+      model.runSequence && model.sequenceFramesPerOutput
+        ? new StreamingFeatureSequence(model.timing, dimension, model.sequenceFramesPerOutput)
+        : new StreamingContextWindows(model.timing, dimension);
     this.faps = model.sidecar.output.faps;
     this.smoother = new StreamingSmoother(this.faps, model.smoothing);
   }
@@ -87,16 +93,28 @@ export class FapStream {
       this.windows.push(normalized.subarray(offset, offset + dimension));
   }
 
+  /** `[count, outputDimension]` model outputs of `ready`: one batch of windows, or one call per run of frames. */
+  private async infer(ready: ReadyInput): Promise<Float32Array> {
+    if ('windows' in ready) return this.model.run(ready.windows, ready.count);
+    const { segments } = ready;
+    if (segments.length === 1) return this.model.runSequence!(segments[0]!.frames, segments[0]!.frameCount);
+    const outputs = new Float32Array(ready.count * this.model.decoder.outputDimension);
+    let offset = 0;
+    for (const segment of segments) {
+      const part = await this.model.runSequence!(segment.frames, segment.frameCount);
+      outputs.set(part, offset);
+      offset += part.length;
+    }
+    return outputs;
+  }
+
   /** Runs inference after every earlier call; a call from before a `reset` resolves with no frames. */
-  private enqueue(
-    ready: { firstOutputFrame: number; count: number; windows: Float32Array },
-    final: boolean,
-  ): Promise<ModelFrame[]> {
+  private enqueue(ready: ReadyInput, final: boolean): Promise<ModelFrame[]> {
     const generation = this.generation;
     const run = this.pending.then(async (): Promise<ModelFrame[]> => {
       if (generation !== this.generation) return [];
       const { decoder } = this.model;
-      const outputs = await this.model.run(ready.windows, ready.count);
+      const outputs = await this.infer(ready);
       if (generation !== this.generation) return [];
       // Inputs are finite (checked samples, checked features): a NaN/∞ output is a broken model, never a face.
       const bad = outputs.findIndex((value) => !Number.isFinite(value));
@@ -125,6 +143,8 @@ export class FapStream {
     return run;
   }
 }
+
+type ReadyInput = ReturnType<StreamingContextWindows['takeReady']> | ReturnType<StreamingFeatureSequence['takeReady']>;
 
 /** Input values per window, for callers sizing buffers. */
 export function windowValueCount(model: LoadedModel): number {

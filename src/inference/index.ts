@@ -5,6 +5,7 @@ export * from './contextWindows.ts';
 export * from './decode.ts';
 export * from './fapStream.ts';
 export * from './fapTimeline.ts';
+export * from './featureSequence.ts';
 export * from './featureSource.ts';
 export * from './loadModel.ts';
 export * from './modelFeatures.ts';

@@ -29,12 +29,19 @@ export type ModelSource =
        * (`default-3f2a.onnx`) needs both URLs, see docs/packaging.md.
        */
       onnxUrl?: string | URL;
+      /**
+       * URL of the sequence model (the sidecar's `sequence.modelFile`), when it is not next to the sidecar. With
+       * `onnxUrl` and without this, the batch model alone is used (same frames, more inference per frame).
+       */
+      sequenceOnnxUrl?: string | URL;
     }
   | {
       /** The sidecar: parsed JSON, or its text. */
       sidecar: unknown;
       /** The ONNX model bytes. */
       onnx: ArrayBuffer | Uint8Array;
+      /** The sequence model's bytes (the sidecar's `sequence.modelFile`), used instead of `onnx` when given. */
+      sequenceOnnx?: ArrayBuffer | Uint8Array;
       /** A name for the model in error messages, e.g. its path. */
       label?: string;
     };
@@ -49,6 +56,18 @@ export interface LoadedModel {
    * Throws INFERENCE_FAILED if onnxruntime fails or any output is not finite (never NaN on a face).
    */
   run(windows: Float32Array, batch: number): Promise<Float32Array>;
+  /**
+   * Feature frames between consecutive outputs of `runSequence`, when the sequence model (docs/contract.md,
+   * "Sequence model") is loaded; undefined when only the batch model is.
+   */
+  readonly sequenceFramesPerOutput?: number;
+  /**
+   * Runs the sequence model on `frames` `[frameCount, featureDimension]` normalised feature frames, frameCount =
+   * windowFrames + sequenceFramesPerOutput·(P − 1); returns `[P, outputDimension]`, row p equal (to float rounding)
+   * to `run` on frames `[p·sequenceFramesPerOutput, p·sequenceFramesPerOutput + windowFrames)`. Each layer is
+   * computed once per frame, not once per window. Present exactly when `sequenceFramesPerOutput` is.
+   */
+  runSequence?(frames: Float32Array, frameCount: number): Promise<Float32Array>;
   dispose(): Promise<void>;
 }
 
@@ -69,6 +88,8 @@ export interface LoadModelOptions extends OnnxRuntimeOptions {
  */
 export interface ModelLoadingSeams extends LoadModelOptions {
   skipFeatureCheck?: boolean;
+  /** Load the batch model even when the sidecar names a sequence model (parity tests, benchmarks). */
+  batchModelOnly?: boolean;
 }
 
 /** Set once a session opened: onnxruntime-web's wasm runtime is initialised for this page and is not probed again. */
@@ -79,8 +100,12 @@ export async function loadModel(source: ModelSource, options: ModelLoadingSeams 
   if (!(timeoutSeconds > 0))
     throw new SpeechFaceError('INVALID_OPTIONS', `timeoutSeconds must be > 0 s (or Infinity), got ${timeoutSeconds}`);
   const fetchFunction = options.fetch ?? globalThis.fetch;
-  const { sidecarJson, onnxBytes, label, onnxLabel } = await readModelSource(source, fetchFunction, timeoutSeconds);
+  const read = await readModelSource(source, fetchFunction, timeoutSeconds, options.batchModelOnly === true);
+  const { sidecarJson, label } = read;
   const sidecar = parseSidecar(sidecarJson, label);
+  // The sequence model replaces the batch one: it runs single windows too (frames = windowFrames, one output each).
+  const sequence = sidecar.sequence && read.sequence ? { ...sidecar.sequence, ...read.sequence } : undefined;
+  const { onnxBytes, onnxLabel } = sequence ?? read;
   const timing = { ...readFeatureTiming(sidecar.features, label), ...windowContext(sidecar) };
   const smoothing = parseSmoothing(sidecar.smoothing);
   const decoder = createDecoder(sidecar.decode, sidecar.output.faps, sidecar.patterns);
@@ -88,47 +113,68 @@ export async function loadModel(source: ModelSource, options: ModelLoadingSeams 
 
   configureOnnxRuntime(options);
   const session = await openSession(onnxBytes, onnxLabel, fetchFunction, timeoutSeconds);
-  const mismatch = sessionMismatch(session, sidecar, windowFrameCount(timing), decoder.outputDimension);
+  const mismatch = sessionMismatch(session, sidecar, windowFrameCount(timing), decoder.outputDimension, !!sequence);
   if (mismatch) {
     await session.release();
     throw new SpeechFaceError('MODEL_INCOMPATIBLE', `the ONNX model ${onnxLabel} ${mismatch} (sidecar ${label})`);
   }
-  const windowSize = windowFrameCount(timing) * sidecar.featureDimension;
+  const windowFrames = windowFrameCount(timing);
+  const windowSize = windowFrames * sidecar.featureDimension;
   let released = false;
+
+  /** `[batch, frames, D]` in → `[batch · outputs, K]` out (outputs 1 for the batch model). */
+  async function infer(values: Float32Array, batch: number, frames: number, outputs: number): Promise<Float32Array> {
+    if (released) throw new SpeechFaceError('INVALID_STATE', `${label} was disposed; it cannot run`);
+    let data: Float32Array;
+    try {
+      const shape = sequence
+        ? [batch, frames, sidecar.featureDimension]
+        : [batch, windowFrames, sidecar.featureDimension];
+      const input = new ort.Tensor('float32', values, shape);
+      const results = await session.run({ [sidecar.input.name]: input });
+      const output = results[sidecar.output.name];
+      if (!output) throw new Error(`no output "${sidecar.output.name}"`);
+      data = output.data as Float32Array;
+      const expected = batch * outputs * decoder.outputDimension;
+      if (data.length !== expected) throw new Error(`output has ${data.length} values, expected ${expected}`);
+      input.dispose();
+      for (const tensor of Object.values(results)) if (tensor !== output) tensor.dispose();
+    } catch (error) {
+      throw new SpeechFaceError('INFERENCE_FAILED', `${label}: onnxruntime-web failed to run: ${String(error)}`, {
+        cause: error,
+      });
+    }
+    for (let i = 0; i < data.length; i += 1)
+      if (!Number.isFinite(data[i]!))
+        throw new SpeechFaceError('INFERENCE_FAILED', `${label}: the model produced a non-finite output (${data[i]})`);
+    return data;
+  }
 
   return {
     sidecar,
     timing,
     decoder,
     smoothing,
+    ...(sequence
+      ? {
+          sequenceFramesPerOutput: sequence.framesPerOutput,
+          async runSequence(frames: Float32Array, frameCount: number) {
+            const outputs = (frameCount - windowFrames) / sequence.framesPerOutput + 1;
+            if (!Number.isInteger(outputs) || outputs < 1 || frames.length !== frameCount * sidecar.featureDimension)
+              throw new RangeError(
+                `frames has ${frames.length} values for ${frameCount} frames; expected ${windowFrames} + ` +
+                  `${sequence.framesPerOutput}·(outputs − 1) frames × ${sidecar.featureDimension}`,
+              );
+            return infer(frames, 1, frameCount, outputs);
+          },
+        }
+      : {}),
     async run(windows, batch) {
       if (released) throw new SpeechFaceError('INVALID_STATE', `${label} was disposed; it cannot run`);
       if (windows.length !== batch * windowSize)
         throw new RangeError(`windows has ${windows.length} values; expected batch ${batch} × ${windowSize}`);
       if (batch === 0) return new Float32Array(0);
-      let data: Float32Array;
-      try {
-        const input = new ort.Tensor('float32', windows, [batch, windowFrameCount(timing), sidecar.featureDimension]);
-        const results = await session.run({ [sidecar.input.name]: input });
-        const output = results[sidecar.output.name];
-        if (!output) throw new Error(`no output "${sidecar.output.name}"`);
-        data = output.data as Float32Array;
-        const expected = batch * decoder.outputDimension;
-        if (data.length !== expected) throw new Error(`output has ${data.length} values, expected ${expected}`);
-        input.dispose();
-        for (const tensor of Object.values(results)) if (tensor !== output) tensor.dispose();
-      } catch (error) {
-        throw new SpeechFaceError('INFERENCE_FAILED', `${label}: onnxruntime-web failed to run: ${String(error)}`, {
-          cause: error,
-        });
-      }
-      for (let i = 0; i < data.length; i += 1)
-        if (!Number.isFinite(data[i]!))
-          throw new SpeechFaceError(
-            'INFERENCE_FAILED',
-            `${label}: the model produced a non-finite output (${data[i]})`,
-          );
-      return data;
+      return infer(windows, batch, windowFrames, 1);
     },
     async dispose() {
       if (released) return;
@@ -197,6 +243,7 @@ function sessionMismatch(
   sidecar: ModelSidecar,
   windowFrames: number,
   outputDimension: number,
+  sequence: boolean,
 ): string | undefined {
   const { input, output } = sidecar;
   if (!session.inputNames.includes(input.name) || !session.outputNames.includes(output.name))
@@ -205,8 +252,12 @@ function sessionMismatch(
       `the sidecar names "${input.name}" and "${output.name}"`
     );
   const expected: [string, readonly ort.InferenceSession.ValueMetadata[] | undefined, (number | string)[]][] = [
-    [input.name, session.inputMetadata, ['batch', windowFrames, sidecar.featureDimension]],
-    [output.name, session.outputMetadata, ['batch', outputDimension]],
+    sequence
+      ? [input.name, session.inputMetadata, ['batch', 'frames', sidecar.featureDimension]]
+      : [input.name, session.inputMetadata, ['batch', windowFrames, sidecar.featureDimension]],
+    sequence
+      ? [output.name, session.outputMetadata, ['batch', 'outputs', outputDimension]]
+      : [output.name, session.outputMetadata, ['batch', outputDimension]],
   ];
   for (const [name, metadata, shape] of expected) {
     const value = metadata?.find((item) => item.name === name);
@@ -233,13 +284,27 @@ function windowContext(sidecar: ModelSidecar): Pick<WindowTiming, 'pastFrames' |
   };
 }
 
+/** The files of a model: the sidecar and the batch ONNX bytes, or the sequence model's bytes where it is used. */
+interface ModelFiles {
+  sidecarJson: unknown;
+  onnxBytes: Uint8Array;
+  label: string;
+  onnxLabel: string;
+  /** The sequence model (sidecar `sequence.modelFile`), when the sidecar names one and it is used. */
+  sequence?: { onnxBytes: Uint8Array; onnxLabel: string };
+}
+
 async function readModelSource(
   source: ModelSource,
   fetchFunction: typeof fetch,
   timeoutSeconds: number,
-): Promise<{ sidecarJson: unknown; onnxBytes: Uint8Array; label: string; onnxLabel: string }> {
-  if (typeof source === 'object' && 'sidecarUrl' in source)
-    return fetchModel(source.sidecarUrl, source.onnxUrl, fetchFunction, timeoutSeconds);
+  batchModelOnly: boolean,
+): Promise<ModelFiles> {
+  if (typeof source === 'object' && 'sidecarUrl' in source) {
+    // A renamed batch model without the sequence model's URL: the sequence file's name is unknown, use the batch one.
+    const sequenceUrl = batchModelOnly || (source.onnxUrl && !source.sequenceOnnxUrl) ? null : source.sequenceOnnxUrl;
+    return fetchModel(source.sidecarUrl, source.onnxUrl, sequenceUrl, fetchFunction, timeoutSeconds);
+  }
   if (typeof source === 'object' && !(source instanceof URL)) {
     const label = source.label ?? 'the model';
     let sidecarJson = source.sidecar;
@@ -250,20 +315,38 @@ async function readModelSource(
         throw new SpeechFaceError('MODEL_LOAD_FAILED', `${label}'s sidecar is not valid JSON: ${String(error)}`);
       }
     }
-    const onnxBytes = source.onnx instanceof Uint8Array ? source.onnx : new Uint8Array(source.onnx);
+    const bytes = (value: ArrayBuffer | Uint8Array): Uint8Array =>
+      value instanceof Uint8Array ? value : new Uint8Array(value);
+    const onnxBytes = bytes(source.onnx);
     if (onnxBytes.length === 0) throw new SpeechFaceError('MODEL_LOAD_FAILED', `${label}'s ONNX bytes are empty`);
-    return { sidecarJson, onnxBytes, label, onnxLabel: `${label}'s ONNX bytes` };
+    const sequenceBytes = source.sequenceOnnx && !batchModelOnly ? bytes(source.sequenceOnnx) : undefined;
+    if (sequenceBytes?.length === 0)
+      throw new SpeechFaceError('MODEL_LOAD_FAILED', `${label}'s sequence model bytes are empty`);
+    return {
+      sidecarJson,
+      onnxBytes,
+      label,
+      onnxLabel: `${label}'s ONNX bytes`,
+      ...(sequenceBytes
+        ? { sequence: { onnxBytes: sequenceBytes, onnxLabel: `${label}'s sequence model bytes` } }
+        : {}),
+    };
   }
-  return fetchModel(source, undefined, fetchFunction, timeoutSeconds);
+  return fetchModel(source, undefined, batchModelOnly ? null : undefined, fetchFunction, timeoutSeconds);
 }
 
-/** Fetches the sidecar, then the ONNX file at `onnxUrl` or, by default, the sidecar's `modelFile` next to it. */
+/**
+ * Fetches the sidecar, then the one ONNX file it runs on: its sequence model (`sequenceUrl`, by default the
+ * sidecar's `sequence.modelFile` next to it) when it names one and `sequenceUrl` is not null; else the batch model
+ * at `onnxUrl` or, by default, the sidecar's `modelFile` next to it.
+ */
 async function fetchModel(
   source: string | URL,
   onnxUrl: string | URL | undefined,
+  sequenceUrl: string | URL | undefined | null,
   fetchFunction: typeof fetch,
   timeoutSeconds: number,
-): Promise<{ sidecarJson: unknown; onnxBytes: Uint8Array; label: string; onnxLabel: string }> {
+): Promise<ModelFiles> {
   const pageUrl = (globalThis as { location?: Location }).location?.href;
   const sidecarUrl = new URL(String(source), pageUrl);
   const label = sidecarUrl.href;
@@ -284,6 +367,14 @@ async function fetchModel(
       'MODEL_INCOMPATIBLE',
       `${label}: "modelFile" must name the ONNX file next to the sidecar`,
     );
+  const sequenceFile = (sidecarJson as { sequence?: { modelFile?: unknown } }).sequence?.modelFile;
+  if (sequenceUrl !== null && typeof sequenceFile === 'string') {
+    const location =
+      sequenceUrl === undefined ? new URL(sequenceFile, sidecarUrl) : new URL(String(sequenceUrl), pageUrl);
+    const onnxBytes = await fetchBytes(location, fetchFunction, 'sequence model', timeoutSeconds);
+    const sequence = { onnxBytes, onnxLabel: location.href };
+    return { sidecarJson, label, ...sequence, sequence };
+  }
   const onnxLocation = onnxUrl === undefined ? new URL(modelFile, sidecarUrl) : new URL(String(onnxUrl), pageUrl);
   const onnxBytes = await fetchBytes(onnxLocation, fetchFunction, 'ONNX model', timeoutSeconds);
   return { sidecarJson, onnxBytes, label, onnxLabel: onnxLocation.href };

@@ -54,6 +54,7 @@ const TOP_LEVEL_FIELDS = [
   'training',
   'metrics',
   'createdBy',
+  'sequence',
 ] as const;
 
 export type DecodeConfig = { kind: 'direct' } | { kind: 'binary_pattern'; bits: number };
@@ -100,6 +101,12 @@ export interface ModelSidecar {
   smoothing: SmoothingConfig;
   training: Record<string, unknown>;
   metrics: Record<string, unknown>;
+  /**
+   * The same network over a run of frames (docs/contract.md, "Sequence model"): `modelFile` maps features
+   * `[batch, frames, featureDimension]` to `[batch, outputs, outputDimension]`, output p being the batch model on
+   * frames `[p·framesPerOutput, p·framesPerOutput + windowFrames)`.
+   */
+  sequence?: { modelFile: string; framesPerOutput: number };
 }
 
 /** Parses and validates a sidecar; `source` names the file in errors. Throws MODEL_INCOMPATIBLE. */
@@ -210,6 +217,15 @@ export function parseSidecar(json: unknown, source = 'the sidecar'): ModelSideca
 
   const smoothing = smoothingConfig(root.smoothing, fail);
   if (root.createdBy !== undefined && typeof root.createdBy !== 'string') fail('"createdBy" must be a string');
+  let sequence: ModelSidecar['sequence'];
+  if (root.sequence !== undefined) {
+    const sequenceJson = record(root.sequence, 'sequence', fail);
+    onlyFields(sequenceJson, ['modelFile', 'framesPerOutput'], 'sequence', fail);
+    sequence = {
+      modelFile: string(sequenceJson.modelFile, 'sequence.modelFile', fail),
+      framesPerOutput: boundedInteger(sequenceJson.framesPerOutput, 'sequence.framesPerOutput', 1, 1000, fail),
+    };
+  }
 
   return {
     name,
@@ -228,6 +244,7 @@ export function parseSidecar(json: unknown, source = 'the sidecar'): ModelSideca
     smoothing,
     training: root.training === undefined ? {} : record(root.training, 'training', fail),
     metrics: root.metrics === undefined ? {} : record(root.metrics, 'metrics', fail),
+    ...(sequence ? { sequence } : {}),
   };
 }
 

@@ -2,7 +2,8 @@
 
 `export_model` writes `NAME.onnx` (one file, weights inside, opset 17, dynamic batch) and `NAME.json` side by side,
 then checks that onnxruntime reproduces torch on random windows to 1e-5 (relative to each output's magnitude)
-and refuses to leave a model behind that does not.
+and refuses to leave a model behind that does not. A convolutional network also gets `NAME.sequence.onnx`, itself over
+a run of frames, checked equal to `NAME.onnx` and named in the sidecar's `sequence` (sequence_export.py).
 """
 
 from __future__ import annotations
@@ -129,17 +130,21 @@ def build_sidecar(description: ModelDescription) -> dict[str, Any]:
 
 def export_onnx(model: nn.Module, *, window_frames: int, feature_dimension: int, path: Path) -> None:
     """Write `model` as a single-file ONNX model: input `features` (batch, T, D) → `output` (batch, outputs)."""
-    model = model.eval()
     example = torch.zeros(1, window_frames, feature_dimension)
+    write_onnx(model, example, path, dynamic_axes={INPUT_NAME: {0: "batch"}, OUTPUT_NAME: {0: "batch"}})
+
+
+def write_onnx(model: nn.Module, example: torch.Tensor, path: Path, *, dynamic_axes: dict[str, dict[int, str]]) -> None:
+    """Export `model` (in eval mode) traced on `example` as one ONNX file at `path`, `features` in, `output` out."""
     path.parent.mkdir(parents=True, exist_ok=True)
     finished = path.with_name(f".{path.name}.export{PARTIAL_SUFFIX}")  # moved into place once whole
     torch.onnx.export(
-        model,
+        model.eval(),
         (example,),
         str(finished),
         input_names=[INPUT_NAME],
         output_names=[OUTPUT_NAME],
-        dynamic_axes={INPUT_NAME: {0: "batch"}, OUTPUT_NAME: {0: "batch"}},
+        dynamic_axes=dynamic_axes,
         opset_version=ONNX_OPSET,
         dynamo=False,  # the TorchScript exporter: one file, small graph, no onnxscript rewrite passes
     )
@@ -175,6 +180,13 @@ def export_model(model: nn.Module, description: ModelDescription, out_dir: Path)
     if not difference <= TORCH_ONNX_TOLERANCE:
         onnx_path.unlink(missing_ok=True)
         raise ExportError(f"onnxruntime differs from torch by {difference:.3g} (> {TORCH_ONNX_TOLERANCE}): not written")
+    # NAME.sequence.onnx, the same network over a run of frames, when the network has that form (sequence_export.py)
+    from speechface_training.sequence_export import write_sequence_model
+
+    sequence = write_sequence_model(model, sidecar, onnx_path=onnx_path, feature_dimension=dimension)
+    if sequence is not None:
+        sidecar["sequence"] = sequence
+        check_sidecar(sidecar, f"the sidecar of {description.name!r}")
     write_text_atomic(json_path, sidecar_json_text(sidecar))
     return onnx_path, json_path
 

@@ -47,7 +47,10 @@ def test_the_onnx_file_is_one_file_at_opset_17_or_later_with_the_contract_names(
     onnx.checker.check_model(proto)
     assert max(o.version for o in proto.opset_import if o.domain in ("", "ai.onnx")) >= 17
     assert not any(t.data_location == onnx.TensorProto.EXTERNAL for t in proto.graph.initializer)
-    assert sorted(p.name for p in onnx_path.parent.iterdir()) == sorted([onnx_path.name, f"{description.name}.json"])
+    # and the sequence model the sidecar names, when the network has one (test_sequence_export.py)
+    sequence = json.loads(onnx_path.with_suffix(".json").read_text()).get("sequence")
+    written = [onnx_path.name, f"{description.name}.json", *([sequence["modelFile"]] if sequence else [])]
+    assert sorted(p.name for p in onnx_path.parent.iterdir()) == sorted(written)
     (graph_input,) = proto.graph.input
     dims = [d.dim_param or d.dim_value for d in graph_input.type.tensor_type.shape.dim]
     assert graph_input.name == "features"

@@ -1,7 +1,7 @@
 import { readFile, writeFile } from 'node:fs/promises';
 import { mkdtempSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
-import { join } from 'node:path';
+import { dirname, join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { decodeWav } from '../../../src/audio/wavFile.ts';
 import { runCli, type CliIo } from '../../../src/cli/runCli.ts';
@@ -64,9 +64,12 @@ describe('speechface analyze', () => {
     const io = capture();
     expect(await runCli(['analyze', GRID_WAV, '--model', MODEL], io)).toBe(0);
     const { header, rows } = parseCsv(io.out);
+    const sidecar = JSON.parse(await readFile(MODEL, 'utf8')) as { sequence?: { modelFile: string } };
     const model = await loadModel({
-      sidecar: JSON.parse(await readFile(MODEL, 'utf8')),
+      sidecar,
       onnx: await readFile(MODEL.replace('.json', '.onnx')),
+      // as the CLI loads it: with its sequence model, when the sidecar names one
+      ...(sidecar.sequence ? { sequenceOnnx: await readFile(join(dirname(MODEL), sidecar.sequence.modelFile)) } : {}),
     });
     expect(header).toEqual(['time', ...model.sidecar.output.faps.map((fap) => `fap${fap}`)]);
     const { samples, sampleRateHz } = decodeWav(await readFile(GRID_WAV));

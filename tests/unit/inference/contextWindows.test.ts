@@ -1,23 +1,9 @@
 import { describe, expect, it } from 'vitest';
 import { assembleContextWindows, StreamingContextWindows } from '../../../src/inference/contextWindows.ts';
 import { featureFrameCount, outputFrameCount } from '../../../src/inference/windowTiming.ts';
+import { labelledFeatures, PAPER_TIMING as timing } from './helpers/timings.ts';
 
-const timing = {
-  sampleRateHz: 8040,
-  windowSamples: 156,
-  hopSamples: 90,
-  outputFrameRateHz: 15,
-  pastFrames: 3,
-  futureFrames: 2,
-};
 const dimension = 2;
-
-/** Feature frame i is [i, −i]: a window's values name the frames it holds. */
-function labelledFeatures(frames: number): Float32Array {
-  const features = new Float32Array(frames * dimension);
-  for (let i = 0; i < frames; i += 1) features.set([i, -i], i * dimension);
-  return features;
-}
 
 describe('context windows', () => {
   it('hold frames c_n − 3 … c_n + 2, clamped at the first frame', () => {

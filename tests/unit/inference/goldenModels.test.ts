@@ -6,23 +6,13 @@ import { join } from 'node:path';
 import { describe, expect, it, vi } from 'vitest';
 import { analyzeRawAudio } from '../../../src/inference/analyzeAudio.ts';
 import { loadModel, type LoadedModel } from '../../../src/inference/loadModel.ts';
+import { decodeArray, type StoredArray } from './helpers/goldenArrays.ts';
 
 vi.setConfig({ testTimeout: 60_000 });
 
 const ROOT = new URL('../../../', import.meta.url).pathname;
 const GOLDEN = join(ROOT, 'tests/fixtures/golden');
 const MODELS = join(ROOT, 'tests/fixtures/models');
-
-interface StoredArray {
-  dtype: 'float32';
-  shape: number[];
-  data: string;
-}
-
-function decodeArray(array: StoredArray): Float32Array {
-  const bytes = Buffer.from(array.data, 'base64');
-  return new Float32Array(bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength));
-}
 
 interface Tolerance {
   relative: number;

@@ -7,16 +7,7 @@ import {
   roundHalfEven,
   windowLookaheadSeconds,
 } from '../../../src/inference/windowTiming.ts';
-
-// The paper preset: 8040 Hz, window 156, hop 90, 15 fps, 3 past + 2 future frames.
-const paper = {
-  sampleRateHz: 8040,
-  windowSamples: 156,
-  hopSamples: 90,
-  outputFrameRateHz: 15,
-  pastFrames: 3,
-  futureFrames: 2,
-};
+import { PAPER_TIMING as paper } from './helpers/timings.ts';
 
 describe('frame timing', () => {
   it('counts feature frames without padding', () => {
