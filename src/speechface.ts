@@ -502,6 +502,7 @@ function validateOptions(options: SpeechFaceOptions): ValidOptions {
     model = {
       sidecarUrl: new URL('../public/models/default.json', import.meta.url).href,
       onnxUrl: new URL('../public/models/default.onnx', import.meta.url).href,
+      sequenceOnnxUrl: new URL('../public/models/default.sequence.onnx', import.meta.url).href,
     };
   } else if (typeof model !== 'string' && !(model instanceof URL) && (typeof model !== 'object' || model === null))
     fail('options.model must be a URL or { sidecar, onnx }');
@@ -532,4 +533,3 @@ function validateOptions(options: SpeechFaceOptions): ValidOptions {
   const workletUrl = String(options.workletUrl ?? captureWorkletUrl);
   return { model: model as ModelSource, workletUrl, restSeconds, speech, loadTimeoutSeconds, resumeTimeoutSeconds };
 }
-      sequenceOnnxUrl: new URL('../public/models/default.sequence.onnx', import.meta.url).href,
