@@ -1,3 +1,4 @@
+import { execFileSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, existsSync } from 'node:fs';
 import { readFile, writeFile } from 'node:fs/promises';
 import { tmpdir } from 'node:os';
@@ -5,6 +6,7 @@ import { join } from 'node:path';
 import { BoxGeometry, Mesh, MeshStandardMaterial, Quaternion, type AnimationClip, type Object3D } from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { beforeAll, describe, expect, it } from 'vitest';
+import { createNodeIo } from '../../../bin/nodeIo.mjs';
 import { decodeWav } from '../../../src/audio/wavFile.ts';
 import { exportGlb } from '../../../src/cli/bakeGlb.ts';
 import { runCli, type CliIo } from '../../../src/cli/runCli.ts';
@@ -175,6 +177,26 @@ describe('speechface bake', () => {
   it('writes the audio beside the glb: a WAV input is copied unchanged', () => {
     expect(readFileSync(join(folder, 'talking.wav')).equals(readFileSync(GRID_WAV))).toBe(true);
     expect(existsSync(join(folder, 'talking-arkit.wav'))).toBe(true);
+  });
+
+  it('writes the decoded audio as a 16-bit mono WAV beside the glb when the input is not a WAV (mp3 through ffmpeg)', async () => {
+    const mp3 = join(folder, 'speech.mp3');
+    execFileSync('ffmpeg', ['-v', 'error', '-y', '-i', GRID_WAV, mp3]);
+    const io = createNodeIo();
+    let err = '';
+    io.stderr = (text) => void (err += text);
+    const out = join(folder, 'from-mp3.glb');
+    expect(await runCli(['bake', mp3, '--avatar', ARKIT_AVATAR, '--out', out], io)).toBe(0);
+    expect(err).toBe('');
+    const bytes = readFileSync(join(folder, 'from-mp3.wav'));
+    expect([bytes.readUInt16LE(22), bytes.readUInt16LE(34)]).toEqual([1, 16]); // "fmt ": channels, bits per sample
+    const wav = decodeWav(bytes);
+    const original = decodeWav(readFileSync(GRID_WAV));
+    expect(wav.sampleRateHz).toBe(original.sampleRateHz);
+    // The mp3 decoder adds or drops up to a frame of 1152 samples at the ends.
+    expect(Math.abs(wav.samples.length - original.samples.length)).toBeLessThan(1152 * 2);
+    const clip = (await loadGlb(out)).animations[0]!;
+    expect(Math.abs(clip.tracks[0]!.times.length - frames.length)).toBeLessThanOrEqual(2);
   });
 
   it('refuses a missing avatar file with INVALID_OPTIONS and its fix, writing nothing', async () => {
