@@ -186,6 +186,40 @@ export async function listenAndStop(
   });
 }
 
+/**
+ * WebGL draw calls of the element's canvas over 10 animation frames: on screen, after it is moved out of the
+ * viewport (once the IntersectionObserver has told it: the first run of 10 frames without a draw, within 120
+ * frames), and back on screen.
+ */
+export async function drawsOnAndOffScreen(page: Page): Promise<{ onScreen: number; offScreen: number; back: number }> {
+  return page.evaluate(async () => {
+    const element = document.querySelector('speech-face') as unknown as TestElement;
+    const gl = element.shadowRoot!.querySelector('canvas')!.getContext('webgl2')!;
+    let draws = 0;
+    for (const name of ['drawArrays', 'drawElements', 'drawArraysInstanced', 'drawElementsInstanced'] as const) {
+      const original = gl[name].bind(gl) as (...args: unknown[]) => void;
+      (gl as unknown as Record<string, unknown>)[name] = (...args: unknown[]) => {
+        draws += 1;
+        original(...args);
+      };
+    }
+    const frame = (): Promise<unknown> => new Promise((resolve) => requestAnimationFrame(resolve));
+    const drawsOver = async (frames: number): Promise<number> => {
+      const start = draws;
+      for (let i = 0; i < frames; i += 1) await frame();
+      return draws - start;
+    };
+    const onScreen = await drawsOver(10);
+    element.style.marginTop = `${window.innerHeight * 3}px`;
+    let offScreen = -1;
+    for (let tries = 0; tries < 12 && offScreen !== 0; tries += 1) offScreen = await drawsOver(10);
+    element.style.marginTop = '';
+    let back = 0;
+    for (let tries = 0; tries < 12 && back === 0; tries += 1) back = await drawsOver(10);
+    return { onScreen, offScreen, back };
+  });
+}
+
 /** What removing the element left: its state, the runtime's, its AudioContext's, the WebGL context, its children. */
 export interface ElementRelease {
   state: string;

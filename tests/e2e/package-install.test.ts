@@ -16,6 +16,7 @@ import {
 import { SPEECH_SAMPLE } from './demoFixtures.ts';
 import {
   ELEMENT_APP_FILES,
+  drawsOnAndOffScreen,
   listenAndStop,
   plainElementSite,
   removeElement,
@@ -127,7 +128,7 @@ describe('the packed package in a fresh Vite + three.js app', () => {
     await page.close();
   });
 
-  it('speaks as <speech-face> in the Vite app: speak() resolving once played, idle still under reduced motion, an ARKit avatar through el.tts', async () => {
+  it('speaks as <speech-face> in the Vite app: speak() resolving once played, idle still under reduced motion, an ARKit avatar through el.tts, no drawing off-screen', async () => {
     const page = await browser.newPage();
     await page.emulateMedia({ reducedMotion: 'reduce' });
     const problems = watchPage(page, server.url);
@@ -140,6 +141,10 @@ describe('the packed package in a fresh Vite + three.js app', () => {
     expect(await showAvatar(page, '/arkit-face.glb')).toEqual({ shown: true });
     const tts = await runSpeakingElement(page, { ttsUrl: '/hello.wav' });
     expectSpeakingElement(tts, 'The test face');
+    const draws = await drawsOnAndOffScreen(page); // WebGL draw calls over 10 frames
+    expect(draws.onScreen).toBeGreaterThan(0);
+    expect(draws.offScreen, 'draws while out of the viewport').toBe(0);
+    expect(draws.back).toBeGreaterThan(0);
     expect(await removeElement(page)).toEqual(RELEASED);
     expect(problems.errors, `not found: ${server.notFound.join(', ')}`).toEqual([]);
     expect(problems.foreignRequests).toEqual([]);
