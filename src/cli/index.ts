@@ -1,7 +1,5 @@
 export * from './audioFormat.ts';
-export * from './bakeAnimation.ts';
 export * from './bakeArguments.ts';
-export * from './bakeGlb.ts';
 export * from './ffmpegAudio.ts';
 export * from './formatFrames.ts';
 export * from './liveLinkFaceCsv.ts';
@@ -9,6 +7,5 @@ export * from './outputFormats.ts';
 export * from './parseArguments.ts';
 export * from './progressBar.ts';
 export * from './rhubarbCues.ts';
-export * from './runBake.ts';
 export * from './runCli.ts';
 export * from './visemesJson.ts';

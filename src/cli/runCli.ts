@@ -21,7 +21,6 @@ import {
   type AnalyzeArguments,
 } from './parseArguments.ts';
 import { ProgressBar } from './progressBar.ts';
-import { runBake } from './runBake.ts';
 
 export interface CliIo {
   stdout(text: string): void;
@@ -61,7 +60,8 @@ export async function runCli(argv: readonly string[], io: CliIo): Promise<number
     io.stdout(`${VERSION}\n`);
     return 0;
   }
-  if (parsed.command === 'bake') return runBake(parsed, io);
+  // Loaded only for bake: `analyze` never loads three.js, the faces or the exporter.
+  if (parsed.command === 'bake') return (await import('./runBake.ts')).runBake(parsed, io);
   const folderNames = await io.listDirectory?.(parsed.input);
   if (folderNames !== undefined && parsed.out === undefined) {
     io.stderr(`speechface: ${parsed.input} is a folder: give --out DIR for its outputs\n\n${ANALYZE_USAGE}\n`);
