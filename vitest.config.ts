@@ -1,7 +1,8 @@
 import { defineConfig } from 'vitest/config';
 
 // Two projects: fast unit tests (Node), and browser end-to-end tests that drive Debian's Chromium
-// through playwright-core (run one file at a time: each starts a browser).
+// through playwright-core, and Firefox ESR through puppeteer-core in tests/e2e/firefox-*.test.ts (run one file at
+// a time: each starts a browser).
 export default defineConfig({
   test: {
     projects: [

@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
-# Installs the Debian packages the tests and the training pipeline need: Chromium and Firefox ESR (browser tests),
+# Installs the Debian packages the tests and the training pipeline need: Chromium, Firefox ESR and PulseAudio
+# (browser tests; PulseAudio gives Firefox a null sound card),
 # ffmpeg (video decoding), espeak-ng and sox (speech fixtures), Festival with three voices and flite
 # (synthetic voices with exact phone timings for the closure evaluation). Idempotent: does nothing when all
 # are present.
 set -euo pipefail
 
 # Each package with what shows it is installed: a command on PATH, or (for Festival voices) its folder.
-packages=(chromium firefox-esr ffmpeg espeak-ng sox festival festvox-kallpc16k festvox-kdlpc16k festvox-us-slt-hts flite)
-checks=(chromium firefox-esr ffmpeg espeak-ng sox festival
+packages=(chromium firefox-esr pulseaudio ffmpeg espeak-ng sox festival festvox-kallpc16k festvox-kdlpc16k festvox-us-slt-hts flite)
+checks=(chromium firefox-esr pulseaudio ffmpeg espeak-ng sox festival
   /usr/share/festival/voices/english/kal_diphone
   /usr/share/festival/voices/english/ked_diphone
   /usr/share/festival/voices/us/cmu_us_slt_arctic_hts

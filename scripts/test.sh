@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Every test suite: TypeScript types and formatting, TypeScript unit tests, the Python training package,
-# and the browser end-to-end tests in headless Chromium. Installs what is missing first (idempotent), then
+# and the browser end-to-end tests in headless Chromium (and Firefox ESR for the core runtime scenarios). Installs what is missing first (idempotent), then
 # prints the test counts of each suite and the time it took.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -34,7 +34,7 @@ run unit npx vitest run --project unit
 echo "== Python: training package"
 run python bash scripts/test-python.sh
 
-echo "== Browser: end-to-end tests (headless Chromium)"
+echo "== Browser: end-to-end tests (headless Chromium; the core runtime tests also in Firefox ESR)"
 run e2e npx vitest run --project e2e
 
 # vitest ends with "Tests  N passed (N)", pytest with "N passed in Xs"; colour codes stripped first.

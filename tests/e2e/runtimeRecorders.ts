@@ -3,6 +3,13 @@
 // wall clock did, from the same run of the same code. Every loop ends on a condition of the audio clock, with a
 // generous guard that stops it (and lets the test's assertions say what is missing) instead of hanging.
 import type { Page } from 'playwright-core';
+import type { Page as PuppeteerPage } from 'puppeteer-core';
+
+/**
+ * A page in Chromium (playwright-core) or in Firefox (puppeteer-core, tests/e2e/firefox.ts): the recorders only call
+ * `evaluate(function, argument)`, which both take alike.
+ */
+export type RecorderPage = Page | PuppeteerPage;
 
 export interface PlaybackRecord {
   /** Model frames as `update` reached them: context time (s) and FAP 3 (FAP units). */
@@ -30,8 +37,8 @@ export interface PlaybackRecord {
  * Plays `wavUrl` through `bufferSource` with the model at `modelUrl`, calling `update` at every animation frame
  * until the source has ended and the display clock has passed its last model frame.
  */
-export function recordPlayback(page: Page, modelUrl: string, wavUrl: string): Promise<PlaybackRecord> {
-  return page.evaluate(
+export function recordPlayback(page: RecorderPage, modelUrl: string, wavUrl: string): Promise<PlaybackRecord> {
+  return (page as Page).evaluate(
     async ({ modelUrl, wavUrl }) => {
       const { SpeechFace, bufferSource } = window.speechface;
       // No load timeout: a loaded machine may take longer than the default 30 s (the hook timeout still ends a hang).
@@ -128,12 +135,12 @@ export interface LiveRecord {
  * clock, calling `update` at every animation frame. Stops early (with fewer frames) after `guardSeconds` of page time.
  */
 export function recordMicrophone(
-  page: Page,
+  page: RecorderPage,
   modelUrl: string,
   frameSeconds: number,
   guardSeconds = 60 + 4 * frameSeconds,
 ): Promise<LiveRecord> {
-  return page.evaluate(
+  return (page as Page).evaluate(
     async ({ modelUrl, frameSeconds, guardSeconds }) => {
       const { SpeechFace, microphoneSource } = window.speechface;
       // No load timeout: a loaded machine may take longer than the default 30 s (the hook timeout still ends a hang).
