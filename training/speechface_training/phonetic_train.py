@@ -29,7 +29,6 @@ from typing import Any
 
 import numpy as np
 import torch
-from tqdm import tqdm
 
 from speechface_training.atomic import atomic_writer, write_json_atomic
 from speechface_training.dataset import (
@@ -50,6 +49,7 @@ from speechface_training.models.phonetic import (
     PhoneticNetConfig,
 )
 from speechface_training.phones.timing import SILENCE, PhoneSegment, read_phone_tsv
+from speechface_training.progress import progress_bar
 from speechface_training.train import future_frames_for_budget, save_loss_plot, split_clips
 
 LIP_JAW_FAPS = frozenset({3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 16, 17, *range(51, 61)})  # closed neutral = 0
@@ -192,7 +192,7 @@ def load_utterances(
     hop_s = timing.hop_samples / timing.sample_rate_hz
     offsets_s = np.array(config.phone_offsets_frames, dtype=np.float64) * hop_s
     utterances: list[Utterance] = []
-    for entry in tqdm(entries, desc=f"{description}: GRID s1", unit="clip"):
+    for entry in progress_bar(entries, desc=f"{description}: GRID s1", unit="clip"):
         clip = load_prepared_clip(prepared_dir / entry["npz"], split=entry.get("split"))
         columns = select_fap_columns(clip.fap_ids.tolist(), fap_ids)
         samples, rate = clip.load_audio()
@@ -217,7 +217,7 @@ def load_utterances(
     from speechface_training.runtime import centre_feature_frames, output_frame_count, resample
 
     for voice, corpus in voices.items():
-        for wav_path, segments in tqdm(corpus, desc=f"{description}: {voice}", unit="utterance"):
+        for wav_path, segments in progress_bar(corpus, desc=f"{description}: {voice}", unit="utterance"):
             samples, rate = soundfile.read(str(wav_path), dtype="float64", always_2d=False)
             for augmentation in voice_augmentations:
 
@@ -454,7 +454,7 @@ def train_phonetic(
 
     history, best, best_state, stale, stop = [], math.inf, None, 0, "maximum epochs"
     training_started = time.monotonic()
-    progress = tqdm(range(1, config.epochs + 1), desc=f"{config.architecture} epochs", unit="epoch")
+    progress = progress_bar(range(1, config.epochs + 1), desc=f"{config.architecture} epochs", unit="epoch")
     for epoch in progress:
         model.train()
         sums = np.zeros(3)
