@@ -8,11 +8,14 @@
 //   rendered, plus the context's outputLatency), ms; one model frame is 40 ms, one render tick ~17 ms.
 // - live microphone: `latency.totalSeconds` median and 95th percentile over the run, the algorithmic floor and the
 //   processing time per chunk, and the frames delivered per second of page time against the model rate.
+// - live path cost: main-thread ms per second of audio and CPU % of all threads, with the analysis worker and on the
+//   main thread, against a harness (scripts/bench-thread-cost.ts; `--thread-cost` runs only this).
 import os from 'node:os';
 import { launchChromium } from '../tests/e2e/browser.ts';
 import { speechBetweenSilences } from '../tests/e2e/demoFixtures.ts';
 import { ENERGY_JAW_MODEL, servedPath, startRuntimeServer } from '../tests/e2e/runtime-server.ts';
 import { recordMicrophone, recordPlayback, type PlaybackRecord } from '../tests/e2e/runtimeRecorders.ts';
+import { formatThreadCost, measureThreadCost } from './bench-thread-cost.ts';
 
 /** Face onset − heard onset, ms, and the mean render tick, ms. */
 function playbackSync(record: PlaybackRecord): { errorMs: number; tickMs: number } {
@@ -30,7 +33,12 @@ function percentile(sorted: readonly number[], fraction: number): number {
   return sorted[Math.min(sorted.length - 1, Math.floor(sorted.length * fraction))] ?? Number.NaN;
 }
 
-export async function main(runs = 3): Promise<void> {
+export async function main(runs = 3, options: { threadCostOnly?: boolean } = {}): Promise<void> {
+  if (!options.threadCostOnly) await latencyFigures(runs);
+  for (const line of formatThreadCost(await measureThreadCost())) console.log(line);
+}
+
+async function latencyFigures(runs: number): Promise<void> {
   const wav = speechBetweenSilences(1.5);
   const modelUrl = servedPath(ENERGY_JAW_MODEL);
   const { server, url } = await startRuntimeServer();

@@ -9,7 +9,10 @@ import { SpeechOutputFrame } from './fap/speechOutputFrame.ts';
 import type { ModelFrame } from './inference/fapStream.ts';
 import { FapTimeline } from './inference/fapTimeline.ts';
 import { loadModel, type LoadedModel, type ModelSource } from './inference/loadModel.ts';
+import { ort } from './inference/onnxRuntime.ts';
 import { DEFAULT_LOAD_TIMEOUT_SECONDS, withTimeout } from './inference/withTimeout.ts';
+import type { WorkerModelSource } from './sources/analysisProtocol.ts';
+import { AnalysisWorker } from './sources/analysisWorkerClient.ts';
 import type { Connection, SourceWiring } from './sources/connection.ts';
 import type { FrameSink } from './sources/frameSink.ts';
 import { liveAlgorithmicSeconds } from './sources/liveCapture.ts';
@@ -31,6 +34,14 @@ export interface SpeechFaceOptions {
   numThreads?: number;
   /** URL of the capture AudioWorklet module. Default: the one bundled with the library. */
   workletUrl?: string | URL;
+  /**
+   * Where features and inference run: 'worker' (default where Worker exists: a module Worker of its own, fed by the
+   * capture worklet directly; whole recordings analysed there in blocks while they play) or 'main' (the page's main
+   * thread, as where there is no Worker).
+   */
+  analysisThread?: AnalysisThread;
+  /** URL of the analysis Worker module (a module worker). Default: the one bundled with the library. */
+  workerUrl?: string | URL;
   /** An AudioContext to use (and not close on dispose). Default: a new one with latencyHint 'interactive'. */
   audioContext?: AudioContext;
   /** Speech start / end thresholds (dBFS of 10 ms RMS) and hangover (s). */
@@ -54,6 +65,10 @@ export interface SpeechFaceOptions {
   signal?: AbortSignal;
 }
 
+export const ANALYSIS_THREADS = ['worker', 'main'] as const;
+/** Where features and inference run; see `SpeechFaceOptions.analysisThread`. */
+export type AnalysisThread = (typeof ANALYSIS_THREADS)[number];
+
 /** Default of `resumeTimeoutSeconds`: a slow device takes hundreds of ms to start its audio output. */
 export const DEFAULT_RESUME_TIMEOUT_SECONDS = 3;
 
@@ -61,7 +76,7 @@ export const DEFAULT_RESUME_TIMEOUT_SECONDS = 3;
 export interface RuntimeLatency {
   /** Look-ahead + resampler delay + worklet framing of the live path; 0 for playback (analysed ahead). */
   algorithmicSeconds: number;
-  /** Measured main-thread time from a live chunk's arrival to its frames (moving average). */
+  /** Measured time from a live chunk's arrival (at the analysis worker, or the main thread) to its frames (moving average). */
   processingSeconds: number;
   /** The AudioContext's output latency (what the listener hears is this late). */
   outputSeconds: number;
@@ -90,6 +105,8 @@ const DELAY_DECAY_WEIGHT = 0.01;
 export class SpeechFace {
   readonly context: AudioContext;
   readonly model: LoadedModel;
+  /** The worker that runs features and inference, or undefined where they run on the main thread. */
+  private readonly analysis: AnalysisWorker | undefined;
   private currentState: SpeechFaceState = 'idle';
   private connection: Connection | undefined;
   private readonly timeline: FapTimeline;
@@ -110,8 +127,15 @@ export class SpeechFace {
   private connectGeneration = 0;
   private cachedAlgorithmicSeconds: number | undefined;
 
-  private constructor(model: LoadedModel, context: AudioContext, ownsContext: boolean, options: ValidOptions) {
+  private constructor(
+    model: LoadedModel,
+    analysis: AnalysisWorker | undefined,
+    context: AudioContext,
+    ownsContext: boolean,
+    options: ValidOptions,
+  ) {
     this.model = model;
+    this.analysis = analysis;
     this.context = context;
     this.ownsContext = ownsContext;
     this.output = new SpeechOutputFrame(model.sidecar.output.faps, options.restSeconds);
@@ -139,17 +163,35 @@ export class SpeechFace {
       ...(options.numThreads !== undefined ? { numThreads: options.numThreads } : {}),
       timeoutSeconds: valid.loadTimeoutSeconds,
     });
-    const model = await untilAborted(loading, signal);
+    // The worker loads its own copy at the same time; the main thread's load is the one whose errors are thrown.
+    const starting = valid.analysisThread === 'worker' ? startAnalysisWorker(valid, options) : undefined;
+    let model: LoadedModel;
     try {
+      model = await untilAborted(loading, signal);
+    } catch (error) {
+      starting?.then(
+        (worker) => worker?.terminate(),
+        () => undefined,
+      );
+      throw error;
+    }
+    let analysis: AnalysisWorker | undefined;
+    try {
+      analysis = await untilAborted(starting ?? Promise.resolve(undefined), signal);
       checkAborted();
       if (!options.audioContext && typeof AudioContext === 'undefined')
         throw new SpeechFaceError('UNSUPPORTED_INPUT', 'this environment has no Web Audio API (AudioContext)');
     } catch (error) {
+      analysis?.terminate();
+      starting?.then(
+        (worker) => worker?.terminate(),
+        () => undefined,
+      );
       await model.dispose();
       throw error;
     }
     const context = options.audioContext ?? new AudioContext({ latencyHint: 'interactive' });
-    return new SpeechFace(model, context, !options.audioContext, valid);
+    return new SpeechFace(model, analysis, context, !options.audioContext, valid);
   }
 
   get state(): SpeechFaceState {
@@ -268,6 +310,7 @@ export class SpeechFace {
     this.context.removeEventListener('statechange', this.onContextStateChange);
     this.setState('disposed');
     await this.disconnect();
+    this.analysis?.terminate();
     await this.model.dispose();
     if (this.ownsContext) await this.context.close().catch(() => undefined);
     this.listeners.clear();
@@ -315,6 +358,7 @@ export class SpeechFace {
       context: this.context,
       model: this.model,
       workletUrl: this.workletUrl,
+      analysis: this.analysis,
       loadTimeoutSeconds: this.loadTimeoutSeconds,
       speech: this.speechOptions,
       liveAlgorithmicSeconds: () => this.liveAlgorithmicSeconds(),
@@ -336,8 +380,9 @@ export class SpeechFace {
       for (const frame of frames) clampToFapLimits(frame.values);
       this.timeline.add(frames);
       // Live frames are news when they arrive (the face shows them `latency.totalSeconds` later); playback frames
-      // are emitted as the sound reaches them, in `update`.
+      // are emitted as the sound reaches them, in `update`, or now if it has passed them (analysis fell behind).
       if (this.connection?.mode === 'live') for (const frame of frames) this.emit('frame', frame);
+      else for (const frame of frames) if (frame.time <= this.lastEmittedFrameTime) this.emit('frame', frame);
     },
     addSpeechEvents: (events) => {
       if (events.length === 0) return;
@@ -448,16 +493,22 @@ function createAborted(): SpeechFaceError {
 }
 
 /**
- * `loading`, or INVALID_STATE as soon as `signal` aborts, whatever the download is doing; a model that arrives after
- * the abort is released.
+ * `loading`, or INVALID_STATE as soon as `signal` aborts, whatever the download is doing; what arrives after the
+ * abort is released.
  */
-function untilAborted(loading: Promise<LoadedModel>, signal: AbortSignal | undefined): Promise<LoadedModel> {
+function untilAborted<T extends { dispose(): unknown } | { terminate(): unknown } | undefined>(
+  loading: Promise<T>,
+  signal: AbortSignal | undefined,
+): Promise<T> {
   if (!signal) return loading;
   return new Promise((resolve, reject) => {
     const onAbort = (): void => {
       reject(createAborted());
       loading.then(
-        (model) => model.dispose(),
+        (value) => {
+          if (value && 'dispose' in value) void value.dispose();
+          else if (value && 'terminate' in value) value.terminate();
+        },
         () => undefined,
       );
     };
@@ -467,9 +518,60 @@ function untilAborted(loading: Promise<LoadedModel>, signal: AbortSignal | undef
   });
 }
 
+/**
+ * The analysis worker with its own copy of the model, or undefined (features and inference then run on the main
+ * thread) where there is no Worker or it failed to start: a bundler that did not emit its script, a CSP without
+ * `worker-src 'self'`. The failure is logged once with its fix; the main thread's load, done at the same time, is
+ * the one whose errors `create()` throws.
+ */
+async function startAnalysisWorker(
+  valid: ValidOptions,
+  options: SpeechFaceOptions,
+): Promise<AnalysisWorker | undefined> {
+  if (typeof Worker === 'undefined') return undefined;
+  try {
+    return await AnalysisWorker.start(valid.workerUrl, {
+      model: workerModelSource(valid.model),
+      wasmPaths: absoluteWasmPaths(options.wasmPaths ?? (ort.env.wasm.wasmPaths as SpeechFaceOptions['wasmPaths'])),
+      numThreads: options.numThreads,
+      timeoutSeconds: valid.loadTimeoutSeconds,
+    });
+  } catch (error) {
+    console.warn(`speechface: features and inference run on the main thread: ${String(error)}`);
+    return undefined;
+  }
+}
+
+/**
+ * The model source with its URLs (`sidecarUrl`, `onnxUrl`, every other `…Url`) made absolute against the page: a
+ * worker resolves against its own URL. Bytes are copied to the worker as they are.
+ */
+function workerModelSource(model: ModelSource): WorkerModelSource {
+  const base = (globalThis as { location?: Location }).location?.href;
+  const absolute = (url: unknown): string => new URL(String(url), base).href;
+  if (typeof model === 'string' || model instanceof URL) return { sidecarUrl: absolute(model) };
+  if (!('sidecarUrl' in model)) return model;
+  const urls = Object.entries(model).filter(([key, value]) => key.endsWith('Url') && value !== undefined);
+  return Object.fromEntries(urls.map(([key, value]) => [key, absolute(value)])) as WorkerModelSource;
+}
+
+function absoluteWasmPaths(paths: SpeechFaceOptions['wasmPaths']): SpeechFaceOptions['wasmPaths'] {
+  const base = (globalThis as { location?: Location }).location?.href;
+  const absolute = (url: string): string => new URL(url, base).href;
+  if (typeof paths === 'string') return absolute(paths);
+  if (typeof paths !== 'object' || paths === null) return undefined;
+  return {
+    ...(typeof paths.wasm === 'string' ? { wasm: absolute(paths.wasm) } : {}),
+    ...(typeof paths.mjs === 'string' ? { mjs: absolute(paths.mjs) } : {}),
+  };
+}
+
 interface ValidOptions {
   model: ModelSource;
   workletUrl: string;
+  analysisThread: AnalysisThread;
+  /** undefined: the worker bundled with the library. */
+  workerUrl: string | undefined;
   restSeconds: number;
   speech: SpeechActivityOptions;
   /** Seconds per loading step (loadModel's timeoutSeconds). */
@@ -487,6 +589,8 @@ function validateOptions(options: SpeechFaceOptions): ValidOptions {
     'wasmPaths',
     'numThreads',
     'workletUrl',
+    'analysisThread',
+    'workerUrl',
     'audioContext',
     'speech',
     'restSeconds',
@@ -531,5 +635,20 @@ function validateOptions(options: SpeechFaceOptions): ValidOptions {
   if (options.signal !== undefined && typeof options.signal?.aborted !== 'boolean')
     fail('options.signal must be an AbortSignal');
   const workletUrl = String(options.workletUrl ?? captureWorkletUrl);
-  return { model: model as ModelSource, workletUrl, restSeconds, speech, loadTimeoutSeconds, resumeTimeoutSeconds };
+  const analysisThread = options.analysisThread ?? 'worker';
+  if (!ANALYSIS_THREADS.includes(analysisThread))
+    fail(
+      `options.analysisThread must be ${ANALYSIS_THREADS.map((name) => `"${name}"`).join(' or ')}, got ${String(analysisThread)}`,
+    );
+  const workerUrl = options.workerUrl === undefined ? undefined : String(options.workerUrl);
+  return {
+    model: model as ModelSource,
+    workletUrl,
+    analysisThread,
+    workerUrl,
+    restSeconds,
+    speech,
+    loadTimeoutSeconds,
+    resumeTimeoutSeconds,
+  };
 }

@@ -1,9 +1,12 @@
-// A whole recording (AudioBuffer, encoded bytes or URL): decoded, analysed completely before it plays, then played
-// with its FAP frames placed at the context time each sample is scheduled to play, so face and sound are in sync.
+// A whole recording (AudioBuffer, encoded bytes or URL): decoded, then played with its FAP frames placed at the
+// context time each sample is scheduled to play, so face and sound are in sync. With the analysis worker, playback
+// starts once the first block (FIRST_BLOCK_SECONDS) is analysed, and the rest is analysed in blocks ahead of the
+// playhead, off the main thread; without one, the whole recording is analysed on the main thread before it plays.
 import { decodeBufferAudio, monoSamples, type BufferAudio } from '../audio/decodeAudio.ts';
 import { SpeechActivityDetector } from '../audio/speechActivity.ts';
 import { SpeechFaceError } from '../errors.ts';
 import { analyzeAudio } from '../inference/analyzeAudio.ts';
+import type { AnalysisJob, AnalysisJobReply, AnalysisWorker } from './analysisWorkerClient.ts';
 import type { Connection, SourceWiring } from './connection.ts';
 
 /** A recording to play with its face (not `BufferSource`: that name is the DOM's ArrayBuffer-or-view type). */
@@ -16,6 +19,13 @@ export interface SoundBufferSource {
 
 /** Default scheduling headroom between the end of the analysis and the first sample played, seconds. */
 const DEFAULT_START_DELAY_SECONDS = 0.05;
+/**
+ * Audio analysed before playback starts (worker path), seconds: short, so that a file of any length starts at once,
+ * and long enough that the next block is analysed before the playhead reaches its frames.
+ */
+export const FIRST_BLOCK_SECONDS = 1;
+/** Audio per analysis block after the first (worker path), seconds: each analysed at tens of times real time. */
+export const LATER_BLOCK_SECONDS = 2;
 
 export function bufferSource(audio: BufferAudio, options: { startDelaySeconds?: number } = {}): SoundBufferSource {
   const startDelaySeconds = options.startDelaySeconds ?? DEFAULT_START_DELAY_SECONDS;
@@ -27,6 +37,7 @@ export function bufferSource(audio: BufferAudio, options: { startDelaySeconds?: 
 export async function openBufferSource(source: SoundBufferSource, wiring: SourceWiring): Promise<Connection> {
   const { context, sink } = wiring;
   const buffer = await decodeBufferAudio(context, source.audio);
+  if (wiring.analysis) return playAnalysingAhead(buffer, source, wiring, wiring.analysis);
   const mono = monoSamples(buffer);
   const frames = await analyzeAudio(wiring.model, mono, buffer.sampleRate);
   const activity = new SpeechActivityDetector(buffer.sampleRate, wiring.speech);
@@ -38,16 +49,67 @@ export async function openBufferSource(source: SoundBufferSource, wiring: Source
   node.start(startTime);
   sink.addFrames(frames.map((frame) => ({ ...frame, time: frame.time + startTime })));
   sink.addSpeechEvents([...activity.push(mono, startTime), ...activity.flush(startTime)]);
-  return {
-    mode: 'playback',
-    release: () => {
-      node.onended = null;
-      try {
-        node.stop();
-      } catch {
-        // not started or already stopped
-      }
-      node.disconnect();
-    },
+  return { mode: 'playback', release: () => stopNode(node) };
+}
+
+/**
+ * The worker analyses the recording in blocks; playback is scheduled when the first block's frames arrive, and
+ * later blocks' frames join the timeline as they come. The analysis runs at tens of times real time, so the
+ * playhead does not reach frames still to come; if it did (a starved worker), the face eases to rest there until
+ * they arrive, the sound plays on, and the late frames' 'frame' events fire when they arrive.
+ */
+function playAnalysingAhead(
+  buffer: AudioBuffer,
+  source: SoundBufferSource,
+  wiring: SourceWiring,
+  analysis: AnalysisWorker,
+): Promise<Connection> {
+  const { context, sink } = wiring;
+  const rate = buffer.sampleRate;
+  const node = context.createBufferSource();
+  node.buffer = buffer;
+  node.connect(context.destination);
+  let startTime: number | undefined;
+  let job: AnalysisJob | undefined;
+  const release = (): void => {
+    job?.stop();
+    stopNode(node);
   };
+  return new Promise<Connection>((resolve, reject) => {
+    const onReply = (reply: AnalysisJobReply): void => {
+      if (reply.kind === 'error') {
+        const error = new SpeechFaceError(reply.code, reply.problem);
+        if (startTime === undefined) {
+          release();
+          reject(error);
+        } else sink.reportError(error);
+        return;
+      }
+      if (startTime === undefined) {
+        startTime = context.currentTime + source.startDelaySeconds;
+        node.onended = () => sink.sourceEnded();
+        node.start(startTime);
+        resolve({ mode: 'playback', release });
+      }
+      for (const frame of reply.frames) frame.time += startTime;
+      for (const event of reply.speechEvents) event.time += startTime;
+      sink.addFrames(reply.frames);
+      sink.addSpeechEvents(reply.speechEvents);
+    };
+    const blocks = {
+      firstBlockSamples: Math.max(1, Math.round(FIRST_BLOCK_SECONDS * rate)),
+      blockSamples: Math.round(LATER_BLOCK_SECONDS * rate),
+    };
+    job = analysis.analyse(monoSamples(buffer), rate, blocks, wiring.speech, onReply);
+  });
+}
+
+function stopNode(node: AudioBufferSourceNode): void {
+  node.onended = null;
+  try {
+    node.stop();
+  } catch {
+    // not started or already stopped
+  }
+  node.disconnect();
 }

@@ -2,6 +2,7 @@
 // module implements (`open…Source(source, wiring)`), so SpeechFace wires no source itself.
 import type { SpeechActivityOptions } from '../audio/speechActivity.ts';
 import type { LoadedModel } from '../inference/loadModel.ts';
+import type { AnalysisWorker } from './analysisWorkerClient.ts';
 import type { FrameSink } from './frameSink.ts';
 import type { LiveCapture } from './liveCapture.ts';
 
@@ -15,6 +16,8 @@ export interface SourceWiring {
   /** Where frames, speech events, timings and errors go. */
   readonly sink: FrameSink;
   readonly speech: SpeechActivityOptions;
+  /** The worker that runs features and inference off the main thread, or undefined: they run on the main thread. */
+  readonly analysis?: AnalysisWorker | undefined;
   /** The live path's algorithmic latency at this context's rate, seconds. */
   liveAlgorithmicSeconds(): number;
 }

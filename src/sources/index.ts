@@ -4,6 +4,7 @@ export * from './bufferSource.ts';
 export * from './connection.ts';
 export * from './frameSink.ts';
 export * from './liveCapture.ts';
+export * from './liveChunks.ts';
 export * from './mediaElementSource.ts';
 export * from './mediaStreamSource.ts';
 export * from './microphoneSource.ts';

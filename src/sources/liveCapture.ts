@@ -1,20 +1,16 @@
 // A live input (microphone, MediaStream, media element) through the capture AudioWorklet into the FAP stream.
-// The audio thread captures, resamples and frames; the main thread extracts features and runs the model on
-// chunks of about 10 ms, and measures how late each frame is.
-import {
-  CAPTURE_PROCESSOR_NAME,
-  type CaptureCommand,
-  type CaptureMessage,
-  type CaptureProcessorOptions,
-} from '../audio/captureProtocol.ts';
+// The audio thread captures, resamples and frames; features and the model run on chunks of about 10 ms in the
+// analysis worker, fed by the worklet directly (or on the main thread where there is no worker); the main thread
+// takes in the frames and measures how late each one is.
+import { CAPTURE_PROCESSOR_NAME, type CaptureMessage, type CaptureProcessorOptions } from '../audio/captureProtocol.ts';
 import { checkResamplerRate } from '../audio/resample/resamplerDesign.ts';
 import { StreamingResampler } from '../audio/resample/StreamingResampler.ts';
-import { SpeechActivityDetector } from '../audio/speechActivity.ts';
 import { SpeechFaceError } from '../errors.ts';
-import { createFapStream } from '../inference/analyzeAudio.ts';
 import type { LoadedModel } from '../inference/loadModel.ts';
 import { DEFAULT_LOAD_TIMEOUT_SECONDS, withTimeout } from '../inference/withTimeout.ts';
+import type { AnalysisWorker } from './analysisWorkerClient.ts';
 import type { SourceWiring } from './connection.ts';
+import { liveChunkAnalyser, type AnalysedChunk } from './liveChunks.ts';
 
 const loadedWorklets = new WeakMap<BaseAudioContext, Map<string, Promise<void>>>();
 
@@ -68,11 +64,15 @@ export class LiveCapture {
     private readonly node: AudioWorkletNode,
     private readonly keepAlive: GainNode,
     private readonly input: AudioNode,
+    private readonly stopAnalysis: () => void,
   ) {}
 
-  /** Captures `input` (a node of `wiring.context`) through the worklet into the model's FAP stream. */
+  /**
+   * Captures `input` (a node of `wiring.context`) through the worklet into the model's FAP stream: in the analysis
+   * worker when the wiring has one (the worklet's port goes to it), else on the main thread.
+   */
   static async start(input: AudioNode, wiring: SourceWiring): Promise<LiveCapture> {
-    const { context, model, sink, speech } = wiring;
+    const { context, model } = wiring;
     // The worklet resamples from the context's rate (fixed for the context's life; the browser resamples every
     // input to it): refuse a rate it cannot take here, where the error reaches the caller, not inside the worklet.
     checkResamplerRate('the AudioContext sample rate', context.sampleRate);
@@ -92,52 +92,15 @@ export class LiveCapture {
     const keepAlive = context.createGain();
     keepAlive.gain.value = 0;
     node.connect(keepAlive).connect(context.destination);
-
-    const stream = createFapStream(model);
-    const activity = new SpeechActivityDetector(model.timing.sampleRateHz, speech);
-    let started = false;
-    node.port.onmessage = (event: MessageEvent<CaptureMessage>) => {
-      const message = event.data;
-      if (!started) {
-        stream.reset(message.captureStartTime);
-        started = true;
-      }
-      const arrivedAt = performance.now();
-      const postedAt = message.kind === 'audio' ? message.postedAtTime : context.currentTime;
-      let pending;
-      try {
-        pending = stream.push(message.samples); // features are computed now, synchronously
-        sink.addSpeechEvents(activity.push(message.samples, stream.startTime));
-      } catch (error) {
-        sink.reportError(error);
-        return;
-      }
-      if (message.kind === 'audio') {
-        const command: CaptureCommand = { kind: 'recycle', buffer: message.samples };
-        node.port.postMessage(command, [message.samples.buffer]);
-      }
-      pending.then(
-        (frames) => {
-          sink.addFrames(frames);
-          const newest = frames[frames.length - 1];
-          // Frames that came out long after their chunk was posted (a frozen or stalled page, and the backlog it
-          // left) say nothing about the live path's delay: counting them would show the face seconds behind the
-          // voice long after the page runs again. They are shown late or skipped instead.
-          const counts = newest && context.currentTime - postedAt <= MAX_CHUNK_WAIT_SECONDS;
-          sink.reportTiming(
-            (performance.now() - arrivedAt) / 1000,
-            counts ? context.currentTime - newest.time : undefined,
-          );
-        },
-        (error: unknown) => sink.reportError(error),
-      );
-    };
+    const stopAnalysis = wiring.analysis
+      ? analyseInWorker(node, wiring.analysis, wiring)
+      : analyseOnMainThread(node, wiring);
     input.connect(node);
-    return new LiveCapture(node, keepAlive, input);
+    return new LiveCapture(node, keepAlive, input, stopAnalysis);
   }
 
   stop(): void {
-    this.node.port.onmessage = null;
+    this.stopAnalysis();
     try {
       this.input.disconnect(this.node);
     } catch {
@@ -145,6 +108,65 @@ export class LiveCapture {
     }
     this.node.disconnect();
     this.keepAlive.disconnect();
-    this.node.port.close();
   }
+}
+
+/**
+ * The worklet's chunks go straight to the analysis worker (the node's port is transferred to it); the main thread
+ * only takes in the frames it posts and measures how late they are. Returns what stops it.
+ */
+function analyseInWorker(node: AudioWorkletNode, analysis: AnalysisWorker, wiring: SourceWiring): () => void {
+  const { context, sink } = wiring;
+  const job = analysis.live(node.port, wiring.speech, (reply) => {
+    if (reply.kind === 'error') {
+      sink.reportError(new SpeechFaceError(reply.code, reply.problem));
+      return;
+    }
+    sink.addSpeechEvents(reply.speechEvents);
+    const newest = reply.frames[reply.frames.length - 1];
+    if (!newest) return;
+    sink.addFrames(reply.frames);
+    // As on the main thread (below): frames of a chunk posted long ago (a stalled page) do not count in the delay.
+    const counts = context.currentTime - reply.postedAtTime <= MAX_CHUNK_WAIT_SECONDS;
+    sink.reportTiming(reply.processingSeconds, counts ? context.currentTime - newest.time : undefined);
+  });
+  return () => job.stop();
+}
+
+/** Where there is no worker: features and inference on the main thread, per worklet chunk. Returns what stops it. */
+function analyseOnMainThread(node: AudioWorkletNode, wiring: SourceWiring): () => void {
+  const { context, sink } = wiring;
+  const analyse = liveChunkAnalyser(wiring.model, wiring.speech);
+  node.port.onmessage = (event: MessageEvent<CaptureMessage>) => {
+    const message = event.data;
+    const arrivedAt = performance.now();
+    const postedAt = message.kind === 'audio' ? message.postedAtTime : context.currentTime;
+    let chunk: AnalysedChunk;
+    try {
+      chunk = analyse(message, node.port);
+    } catch (error) {
+      sink.reportError(error);
+      return;
+    }
+    sink.addSpeechEvents(chunk.speechEvents);
+    chunk.frames.then(
+      (frames) => {
+        sink.addFrames(frames);
+        const newest = frames[frames.length - 1];
+        // Frames that came out long after their chunk was posted (a frozen or stalled page, and the backlog it
+        // left) say nothing about the live path's delay: counting them would show the face seconds behind the
+        // voice long after the page runs again. They are shown late or skipped instead.
+        const counts = newest && context.currentTime - postedAt <= MAX_CHUNK_WAIT_SECONDS;
+        sink.reportTiming(
+          (performance.now() - arrivedAt) / 1000,
+          counts ? context.currentTime - newest.time : undefined,
+        );
+      },
+      (error: unknown) => sink.reportError(error),
+    );
+  };
+  return () => {
+    node.port.onmessage = null;
+    node.port.close();
+  };
 }

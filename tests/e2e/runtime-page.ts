@@ -2,15 +2,17 @@
 // (the runtime modules only, not three.js, to keep the dev server quick), and records AudioBufferSourceNodes
 // connected to the destination so a test can tap what the library plays (`window.playedNodes`), and when each
 // AudioBufferSourceNode was scheduled to start (`window.scheduledStarts`), so a test can check the schedule itself;
-// `window.renderUntil` is the render loop the recorders share.
+// `window.renderUntil` is the render loop the recorders share. The analysis worker's client and its URL are there too
+// (`AnalysisWorker`), for the test that compares its frames with the main thread's.
 import * as audio from '../../src/audio/index.ts';
 import * as errors from '../../src/errors.ts';
 import type { FapFrame } from '../../src/fap/fapFrame.ts';
 import * as inference from '../../src/inference/index.ts';
+import { AnalysisWorker } from '../../src/sources/analysisWorkerClient.ts';
 import * as sources from '../../src/sources/index.ts';
 import * as runtime from '../../src/speechface.ts';
 
-const speechface = { ...audio, ...errors, ...inference, ...sources, ...runtime };
+const speechface = { ...audio, ...errors, ...inference, ...sources, ...runtime, AnalysisWorker };
 
 declare global {
   interface Window {

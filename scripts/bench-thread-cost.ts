@@ -1,0 +1,241 @@
+// What the live path costs, per thread, in headless Chromium: the fake microphone (a speech WAV in a loop) through
+// SpeechFace with the shipped default model and a render loop calling `update`, with features and inference in the
+// analysis worker ('worker', the default) or on the main thread ('main', the path before the worker), each against
+// a harness page that captures the same microphone and runs the same empty render loop without speechface.
+// Figures only, never a pass/fail: `measureThreadCost()` returns them, `node scripts/bench-runtime.mjs --thread-cost`
+// prints them.
+//
+// - main thread: the page's main-thread task time (DevTools `Performance.getMetrics` TaskDuration, µs resolution),
+//   minus the harness's, per second of audio, ms/s;
+// - all threads: CPU time (utime + stime, /proc, 10 ms ticks) of the whole Chromium process tree, minus the
+//   harness's, as % of one core; and per renderer thread name (main, worker, audio worklet), % of one core.
+import { readdirSync, readFileSync } from 'node:fs';
+import os from 'node:os';
+import type { Page } from 'playwright-core';
+import { launchChromium } from '../tests/e2e/browser.ts';
+import { speechBetweenSilences } from '../tests/e2e/demoFixtures.ts';
+import { startRuntimeServer } from '../tests/e2e/runtime-server.ts';
+
+export type ThreadCostMode = 'harness' | 'main' | 'worker';
+
+export interface ThreadCostRun {
+  mode: ThreadCostMode;
+  /** Live audio captured during the measurement, s. */
+  audioSeconds: number;
+  /** Main-thread task time, ms per second of audio (harness included). */
+  mainThreadMsPerSecond: number;
+  /** CPU of the whole Chromium process tree, % of one core (harness included). */
+  totalCpuPercent: number;
+  /** CPU per thread name of all Chromium processes (e.g. CrRendererMain, DedicatedWorker, AudioWorklet), % of one core. */
+  threads: Record<string, number>;
+  /** Model frames delivered per second of audio (25 when the live path keeps up). */
+  framesPerSecond: number;
+}
+
+export interface ThreadCostFigures {
+  /** 1-minute load average when the measurement started, and the core count. */
+  loadAverage: number;
+  cores: number;
+  runs: ThreadCostRun[];
+  /** Per speechface mode, minus the harness: main-thread ms per second of audio and total CPU % of one core. */
+  net: Record<'main' | 'worker', { mainThreadMsPerSecond: number; totalCpuPercent: number }>;
+}
+
+const TICKS_PER_SECOND = 100; // USER_HZ on Linux
+
+/** Every process whose ancestry reaches the browser process whose command line holds `token`. */
+function processTree(token: string): number[] {
+  const parents = new Map<number, number>();
+  let root: number | undefined;
+  for (const name of readdirSync('/proc')) {
+    const pid = Number(name);
+    if (!Number.isInteger(pid)) continue;
+    try {
+      const stat = readFileSync(`/proc/${pid}/stat`, 'utf8');
+      parents.set(pid, Number(stat.slice(stat.lastIndexOf(')') + 2).split(' ')[1]));
+      if (root === undefined && readFileSync(`/proc/${pid}/cmdline`, 'utf8').includes(token)) {
+        const cmdline = readFileSync(`/proc/${pid}/cmdline`, 'utf8');
+        if (!cmdline.includes('--type=')) root = pid; // the browser process, not one of its children
+      }
+    } catch {
+      // the process ended meanwhile
+    }
+  }
+  if (root === undefined) return [];
+  const tree = [root];
+  for (let grew = true; grew;) {
+    grew = false;
+    for (const [pid, parent] of parents)
+      if (tree.includes(parent) && !tree.includes(pid)) {
+        tree.push(pid);
+        grew = true;
+      }
+  }
+  return tree;
+}
+
+/** CPU ticks (utime + stime) per thread name, summed over `pids`' threads. */
+function threadTicks(pids: readonly number[]): Map<string, number> {
+  const ticks = new Map<string, number>();
+  for (const pid of pids) {
+    let tasks: string[];
+    try {
+      tasks = readdirSync(`/proc/${pid}/task`);
+    } catch {
+      continue;
+    }
+    for (const tid of tasks) {
+      try {
+        const stat = readFileSync(`/proc/${pid}/task/${tid}/stat`, 'utf8');
+        const name = stat.slice(stat.indexOf('(') + 1, stat.lastIndexOf(')'));
+        const fields = stat.slice(stat.lastIndexOf(')') + 2).split(' ');
+        const used = Number(fields[11]) + Number(fields[12]);
+        ticks.set(name, (ticks.get(name) ?? 0) + used);
+      } catch {
+        // the thread ended meanwhile
+      }
+    }
+  }
+  return ticks;
+}
+
+async function mainThreadSeconds(page: Page): Promise<number> {
+  const cdp = await page.context().newCDPSession(page);
+  await cdp.send('Performance.enable');
+  const { metrics } = await cdp.send('Performance.getMetrics');
+  await cdp.detach();
+  return metrics.find((metric) => metric.name === 'TaskDuration')?.value ?? Number.NaN;
+}
+
+async function measureMode(
+  mode: ThreadCostMode,
+  serverUrl: string,
+  wavPath: string,
+  warmUpSeconds: number,
+  measureSeconds: number,
+): Promise<ThreadCostRun> {
+  const token = `--speechface-thread-cost=${process.pid}-${mode}-${Date.now()}`;
+  const { browser, close } = await launchChromium({ fakeMicrophoneWav: wavPath, extraArgs: [token] });
+  try {
+    const page = await browser.newPage();
+    await page.goto(`${serverUrl}tests/e2e/runtime-page.html`, { waitUntil: 'domcontentloaded', timeout: 180_000 });
+    await page.waitForFunction(() => window.pageReady === true, undefined, { timeout: 180_000 });
+    await page.evaluate(async (mode) => {
+      const state = window as unknown as { benchFrames: number; benchUpdate: (deltaTime: number) => void };
+      state.benchFrames = 0;
+      if (mode === 'harness') {
+        const context = new AudioContext();
+        const stream = await navigator.mediaDevices.getUserMedia({ audio: true });
+        const silent = context.createGain();
+        silent.gain.value = 0;
+        context.createMediaStreamSource(stream).connect(silent).connect(context.destination);
+        state.benchUpdate = () => undefined;
+      } else {
+        const { SpeechFace, microphoneSource } = window.speechface;
+        const speech = await SpeechFace.create({ analysisThread: mode, loadTimeoutSeconds: Infinity });
+        speech.on('frame', () => (state.benchFrames += 1));
+        await speech.connect(microphoneSource());
+        state.benchUpdate = (deltaTime) => speech.update(deltaTime);
+      }
+      let last = performance.now();
+      const tick = (): void => {
+        const now = performance.now();
+        state.benchUpdate((now - last) / 1000);
+        last = now;
+        requestAnimationFrame(tick);
+      };
+      requestAnimationFrame(tick);
+    }, mode);
+    await new Promise((resolve) => setTimeout(resolve, warmUpSeconds * 1000));
+    const pids = processTree(token);
+    const frames = () => page.evaluate(() => (window as unknown as { benchFrames: number }).benchFrames);
+    const [task0, ticks0, frames0, wall0] = [
+      await mainThreadSeconds(page),
+      threadTicks(pids),
+      await frames(),
+      Date.now(),
+    ];
+    await new Promise((resolve) => setTimeout(resolve, measureSeconds * 1000));
+    const [task1, ticks1, frames1, wall1] = [
+      await mainThreadSeconds(page),
+      threadTicks(pids),
+      await frames(),
+      Date.now(),
+    ];
+    const audioSeconds = (wall1 - wall0) / 1000;
+    const threads: Record<string, number> = {};
+    let total = 0;
+    for (const [name, used] of ticks1) {
+      const delta = used - (ticks0.get(name) ?? 0);
+      total += delta;
+      if (delta > 0) threads[name] = (100 * delta) / TICKS_PER_SECOND / audioSeconds;
+    }
+    return {
+      mode,
+      audioSeconds,
+      mainThreadMsPerSecond: ((task1 - task0) * 1000) / audioSeconds,
+      totalCpuPercent: (100 * total) / TICKS_PER_SECOND / audioSeconds,
+      threads,
+      framesPerSecond: (frames1 - frames0) / audioSeconds,
+    };
+  } finally {
+    await close();
+  }
+}
+
+/**
+ * Measures the harness, the main-thread path and the worker path, one fresh Chromium each, `measureSeconds` of live
+ * audio after `warmUpSeconds`.
+ */
+export async function measureThreadCost(
+  options: { warmUpSeconds?: number; measureSeconds?: number } = {},
+): Promise<ThreadCostFigures> {
+  const { warmUpSeconds = 4, measureSeconds = 20 } = options;
+  const wav = speechBetweenSilences(1.5);
+  const loadAverage = os.loadavg()[0]!;
+  const { server, url } = await startRuntimeServer();
+  try {
+    const runs: ThreadCostRun[] = [];
+    for (const mode of ['harness', 'main', 'worker'] as const)
+      runs.push(await measureMode(mode, url, wav.path, warmUpSeconds, measureSeconds));
+    const harness = runs[0]!;
+    const net = (mode: 'main' | 'worker') => {
+      const run = runs.find((item) => item.mode === mode)!;
+      return {
+        mainThreadMsPerSecond: run.mainThreadMsPerSecond - harness.mainThreadMsPerSecond,
+        totalCpuPercent: run.totalCpuPercent - harness.totalCpuPercent,
+      };
+    };
+    return { loadAverage, cores: os.cpus().length, runs, net: { main: net('main'), worker: net('worker') } };
+  } finally {
+    await server.close();
+  }
+}
+
+/** The figures as lines of text. */
+export function formatThreadCost(figures: ThreadCostFigures): string[] {
+  const lines = [
+    `live path cost (fake microphone, shipped default model, headless Chromium; ${figures.cores} cores, ` +
+      `load average ${figures.loadAverage.toFixed(2)} at the start):`,
+  ];
+  for (const run of figures.runs) {
+    const threads = Object.entries(run.threads)
+      .sort((a, b) => b[1] - a[1])
+      .slice(0, 6)
+      .map(([name, percent]) => `${name} ${percent.toFixed(1)}`)
+      .join(', ');
+    lines.push(
+      `  ${run.mode}: main thread ${run.mainThreadMsPerSecond.toFixed(2)} ms/s, all threads ` +
+        `${run.totalCpuPercent.toFixed(1)} % of a core, ${run.framesPerSecond.toFixed(1)} frames/s over ` +
+        `${run.audioSeconds.toFixed(1)} s (busiest threads, %: ${threads})`,
+    );
+  }
+  for (const mode of ['main', 'worker'] as const) {
+    const { mainThreadMsPerSecond, totalCpuPercent } = figures.net[mode];
+    lines.push(
+      `  ${mode} − harness: main thread ${mainThreadMsPerSecond.toFixed(2)} ms per second of audio ` +
+        `(goal ≤ 0.2), all threads ${totalCpuPercent.toFixed(1)} % of one core (goal ≤ 1)`,
+    );
+  }
+  return lines;
+}

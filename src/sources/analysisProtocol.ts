@@ -1,0 +1,58 @@
+// Messages between the main thread and the analysis Worker (analysisWorker.ts), which runs the feature code and the
+// model off the main thread: the live capture worklet's port is handed to it, and whole recordings are sent to it
+// to analyse in blocks. Frames come back with their times on the caller's clock; the main thread only shows them.
+import type { SpeechActivityOptions, SpeechEvent } from '../audio/speechActivity.ts';
+import type { SpeechFaceErrorCode } from '../errors.ts';
+import type { ModelFrame } from '../inference/fapStream.ts';
+import type { ModelSource } from '../inference/loadModel.ts';
+
+/** The model as the worker loads it: absolute URLs (the worker's own URL is not the page's) or the bytes. */
+export type WorkerModelSource =
+  { sidecarUrl: string; onnxUrl?: string } | { sidecar: unknown; onnx: ArrayBuffer | Uint8Array; label?: string };
+
+export type AnalysisCommand =
+  | {
+      kind: 'init';
+      model: WorkerModelSource;
+      /** onnxruntime-web's runtime files, absolute (see OnnxRuntimeOptions.wasmPaths); undefined: its default. */
+      wasmPaths: string | { wasm?: string; mjs?: string } | undefined;
+      numThreads: number | undefined;
+      timeoutSeconds: number;
+    }
+  /**
+   * Live capture `id`: `port` is the capture worklet's (its CaptureMessages arrive there, its 'recycle' commands
+   * go back through it); frames are stamped on the capture clock (the message's captureStartTime).
+   */
+  | { kind: 'live-start'; id: number; port: MessagePort; speech: SpeechActivityOptions }
+  /**
+   * A whole recording `id`, mono at `sampleRateHz`: analysed in blocks (the first `firstBlockSamples`, then
+   * `blockSamples` at a time), each block's frames posted as soon as they are ready, times from sample 0.
+   */
+  | {
+      kind: 'analyse';
+      id: number;
+      samples: Float32Array;
+      sampleRateHz: number;
+      firstBlockSamples: number;
+      blockSamples: number;
+      speech: SpeechActivityOptions;
+    }
+  /** Stops job `id` (a live capture's port is closed; an analysis stops after its current block). */
+  | { kind: 'stop'; id: number };
+
+export type AnalysisReply =
+  | { kind: 'ready' }
+  | { kind: 'failed'; code: SpeechFaceErrorCode; problem: string }
+  | {
+      kind: 'frames';
+      id: number;
+      frames: ModelFrame[];
+      speechEvents: SpeechEvent[];
+      /** Live: the worker's time from the chunk's arrival to its frames, s. */
+      processingSeconds: number;
+      /** Live: AudioContext time (s) at which the worklet posted the chunk that completed these frames. */
+      postedAtTime: number;
+      /** Analysis: every frame of the recording has been posted. */
+      done: boolean;
+    }
+  | { kind: 'error'; id: number; code: SpeechFaceErrorCode; problem: string };

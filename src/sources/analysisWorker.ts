@@ -1,0 +1,170 @@
+// The analysis Worker: features and inference off the main thread. It loads its own copy of the model, then serves
+// jobs (analysisProtocol.ts): a live capture, fed by the capture worklet straight through the worklet's transferred
+// port, and whole recordings, analysed in blocks ahead of their playback. It posts FAP frames (clamped to FAP_LIMITS
+// on the main thread, as every source's are) and speech events; the main thread keeps the timeline and the face.
+import type { CaptureMessage } from '../audio/captureProtocol.ts';
+import { SpeechActivityDetector, type SpeechActivityOptions, type SpeechEvent } from '../audio/speechActivity.ts';
+import { SpeechFaceError, isSpeechFaceError } from '../errors.ts';
+import { analyzeRawBlocks } from '../inference/analyzeAudio.ts';
+import { loadModel, type LoadedModel } from '../inference/loadModel.ts';
+import type { AnalysisCommand, AnalysisReply } from './analysisProtocol.ts';
+import { liveChunkAnalyser, type AnalysedChunk } from './liveChunks.ts';
+
+declare const self: {
+  onmessage: ((event: MessageEvent<AnalysisCommand>) => void) | null;
+  postMessage(message: AnalysisReply, transfer?: Transferable[]): void;
+};
+
+let model: LoadedModel | undefined;
+/** Running jobs: what stops each. */
+const jobs = new Map<number, () => void>();
+
+const post = (reply: AnalysisReply): void => self.postMessage(reply);
+
+function failure(id: number, error: unknown): AnalysisReply {
+  return isSpeechFaceError(error)
+    ? { kind: 'error', id, code: error.code, problem: error.problem }
+    : { kind: 'error', id, code: 'INFERENCE_FAILED', problem: `the analysis worker failed: ${String(error)}` };
+}
+
+self.onmessage = (event) => {
+  const command = event.data;
+  switch (command.kind) {
+    case 'init':
+      void init(command);
+      return;
+    case 'live-start':
+      startLive(command.id, command.port, command.speech);
+      return;
+    case 'analyse':
+      void analyse(command);
+      return;
+    case 'stop':
+      jobs.get(command.id)?.();
+      jobs.delete(command.id);
+      return;
+  }
+};
+
+async function init(command: Extract<AnalysisCommand, { kind: 'init' }>): Promise<void> {
+  try {
+    model = await loadModel(command.model, {
+      ...(command.wasmPaths !== undefined ? { wasmPaths: command.wasmPaths } : {}),
+      ...(command.numThreads !== undefined ? { numThreads: command.numThreads } : {}),
+      timeoutSeconds: command.timeoutSeconds,
+    });
+    post({ kind: 'ready' });
+  } catch (error) {
+    const typed = isSpeechFaceError(error)
+      ? error
+      : new SpeechFaceError('MODEL_LOAD_FAILED', `the analysis worker could not load the model: ${String(error)}`);
+    post({ kind: 'failed', code: typed.code, problem: typed.problem });
+  }
+}
+
+function loaded(): LoadedModel {
+  if (!model) throw new SpeechFaceError('INVALID_STATE', 'the analysis worker got a job before its model loaded');
+  return model;
+}
+
+/** A live capture: each worklet chunk from `port` through the FAP stream, its frames posted as they are ready. */
+function startLive(id: number, port: MessagePort, speech: SpeechActivityOptions): void {
+  let analyse: ReturnType<typeof liveChunkAnalyser>;
+  try {
+    analyse = liveChunkAnalyser(loaded(), speech);
+  } catch (error) {
+    post(failure(id, error));
+    return;
+  }
+  let stopped = false;
+  port.onmessage = (event: MessageEvent<CaptureMessage>) => {
+    const message = event.data;
+    const arrivedAt = performance.now();
+    const postedAtTime = message.kind === 'audio' ? message.postedAtTime : Number.NaN;
+    let chunk: AnalysedChunk;
+    try {
+      chunk = analyse(message, port);
+    } catch (error) {
+      post(failure(id, error));
+      return;
+    }
+    const { speechEvents } = chunk;
+    chunk.frames.then(
+      (frames) => {
+        if (stopped || (frames.length === 0 && speechEvents.length === 0)) return;
+        const processingSeconds = (performance.now() - arrivedAt) / 1000;
+        post({ kind: 'frames', id, frames, speechEvents, processingSeconds, postedAtTime, done: false });
+      },
+      (error: unknown) => {
+        if (!stopped) post(failure(id, error));
+      },
+    );
+  };
+  jobs.set(id, () => {
+    stopped = true;
+    port.onmessage = null;
+    port.close();
+  });
+}
+
+/** A whole recording in blocks: each block's frames and speech events posted as soon as they are ready. */
+async function analyse(command: Extract<AnalysisCommand, { kind: 'analyse' }>): Promise<void> {
+  const { id, samples, sampleRateHz, firstBlockSamples, blockSamples } = command;
+  let stopped = false;
+  jobs.set(id, () => (stopped = true));
+  try {
+    const activity = new SpeechActivityDetector(sampleRateHz, command.speech);
+    const blocks = function* (): Generator<Float32Array> {
+      let start = 0;
+      let size = firstBlockSamples;
+      while (start < samples.length && !stopped) {
+        yield samples.subarray(start, start + size);
+        start += size;
+        size = blockSamples;
+      }
+    };
+    let pendingEvents: SpeechEvent[] = [];
+    let analysedSamples = 0;
+    const speechOf = (upTo: number): void => {
+      if (upTo > analysedSamples) pendingEvents.push(...activity.push(samples.subarray(analysedSamples, upTo), 0));
+      analysedSamples = Math.max(analysedSamples, upTo);
+    };
+    const generator = analyzeRawBlocks(loaded(), blocks(), sampleRateHz, { blockSamples });
+    for await (const frames of generator) {
+      if (stopped) return;
+      // Speech events up to the samples whose frames are out (the frames lag their samples by the look-ahead).
+      const end = frames.length > 0 ? Math.round(frames[frames.length - 1]!.time * sampleRateHz) : 0;
+      speechOf(Math.min(samples.length, end));
+      if (frames.length > 0 || pendingEvents.length > 0) {
+        post({
+          kind: 'frames',
+          id,
+          frames,
+          speechEvents: pendingEvents,
+          processingSeconds: 0,
+          postedAtTime: 0,
+          done: false,
+        });
+        pendingEvents = [];
+      }
+      // Lets a 'stop' in between blocks (and the event loop) run.
+      await new Promise((resolve) => setTimeout(resolve, 0));
+    }
+    if (stopped) return;
+    speechOf(samples.length);
+    pendingEvents.push(...activity.flush(0));
+    post({
+      kind: 'frames',
+      id,
+      frames: [],
+      speechEvents: pendingEvents,
+      processingSeconds: 0,
+      postedAtTime: 0,
+      done: true,
+    });
+  } catch (error) {
+    if (!stopped) post(failure(id, error));
+  } finally {
+    jobs.delete(id);
+  }
+}

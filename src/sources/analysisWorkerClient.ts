@@ -1,0 +1,154 @@
+// The main thread's side of the analysis Worker (analysisWorker.ts): starts it with its own copy of the model and
+// hands it jobs, a live capture (the worklet's port) or a whole recording; replies come back per job.
+import type { SpeechActivityOptions } from '../audio/speechActivity.ts';
+import { SpeechFaceError } from '../errors.ts';
+import { withTimeout } from '../inference/withTimeout.ts';
+import type { AnalysisCommand, AnalysisReply, WorkerModelSource } from './analysisProtocol.ts';
+
+export type AnalysisJobReply = Extract<AnalysisReply, { id: number }>;
+
+/** A running job; `stop()` ends it (its replies stop at once) and may be called more than once. */
+export interface AnalysisJob {
+  stop(): void;
+}
+
+export interface AnalysisWorkerInit {
+  model: WorkerModelSource;
+  wasmPaths: string | { wasm?: string; mjs?: string } | undefined;
+  numThreads: number | undefined;
+  /** Seconds per loading step inside the worker (loadModel's timeoutSeconds). */
+  timeoutSeconds: number;
+}
+
+/**
+ * The worker at `url`, or the library's own: a `new Worker` of a `new URL` literal relative to `import.meta.url`, in one
+ * expression, the pattern Vite, webpack 5 and Parcel recognise and bundle as a worker entry (with its own
+ * onnxruntime-web and wasm); `vite.lib.config.ts` keeps it so in dist/ (docs/packaging.md).
+ */
+function createWorker(url: string | undefined): Worker {
+  if (url !== undefined) return new Worker(url, { type: 'module', name: 'speechface-analysis' });
+  return new Worker(new URL('./analysisWorker.ts', import.meta.url), { type: 'module', name: 'speechface-analysis' });
+}
+
+/** Loading steps the worker goes through (its script, the sidecar, the ONNX file, the wasm runtime, the session). */
+const LOADING_STEPS = 5;
+
+export class AnalysisWorker {
+  private nextId = 1;
+  private readonly replies = new Map<number, (reply: AnalysisJobReply) => void>();
+  private terminated = false;
+
+  private constructor(private readonly worker: Worker) {
+    worker.onmessage = (event: MessageEvent<AnalysisReply>) => {
+      const reply = event.data;
+      if (!('id' in reply)) return;
+      const onReply = this.replies.get(reply.id);
+      if ((reply.kind === 'frames' && reply.done) || reply.kind === 'error') this.replies.delete(reply.id);
+      onReply?.(reply);
+    };
+    worker.onerror = (event) => {
+      event.preventDefault();
+      const problem = `the analysis worker stopped: ${event.message || 'an uncaught error'}`;
+      for (const [id, onReply] of this.replies) onReply({ kind: 'error', id, code: 'INFERENCE_FAILED', problem });
+    };
+  }
+
+  /**
+   * Starts the worker at `url` and loads the model in it. Throws the worker's MODEL_LOAD_FAILED / MODEL_INCOMPATIBLE,
+   * or INVALID_OPTIONS when the script itself does not load (a wrong `workerUrl`, a CSP without `worker-src`).
+   */
+  static async start(url: string | undefined, init: AnalysisWorkerInit): Promise<AnalysisWorker> {
+    const worker = createWorker(url);
+    const where = url ?? 'bundled with the library (analysisWorker.js)';
+    let cleanUp = (): void => undefined;
+    const ready = new Promise<void>((resolve, reject) => {
+      const onMessage = (event: MessageEvent<AnalysisReply>): void => {
+        const reply = event.data;
+        if (reply.kind === 'ready') resolve();
+        else if (reply.kind === 'failed') reject(new SpeechFaceError(reply.code, reply.problem));
+      };
+      const onError = (event: ErrorEvent): void => {
+        event.preventDefault();
+        reject(
+          new SpeechFaceError(
+            'INVALID_OPTIONS',
+            `the analysis worker ${where} failed to start (${event.message || 'its script did not load'}); ` +
+              'check options.workerUrl, or set options.analysisThread to "main"',
+          ),
+        );
+      };
+      worker.addEventListener('message', onMessage);
+      worker.addEventListener('error', onError);
+      cleanUp = () => {
+        worker.removeEventListener('message', onMessage);
+        worker.removeEventListener('error', onError);
+      };
+    });
+    const command: AnalysisCommand = { kind: 'init', ...init };
+    worker.postMessage(command);
+    try {
+      await withTimeout(
+        ready,
+        init.timeoutSeconds * LOADING_STEPS,
+        () =>
+          new SpeechFaceError(
+            'MODEL_LOAD_FAILED',
+            `the analysis worker ${where} did not load the model within ${init.timeoutSeconds * LOADING_STEPS} s`,
+          ),
+      );
+    } catch (error) {
+      worker.terminate();
+      throw error;
+    } finally {
+      cleanUp();
+    }
+    return new AnalysisWorker(worker);
+  }
+
+  /** Analyses what the capture worklet posts on `port` (transferred here: the main thread no longer sees it). */
+  live(port: MessagePort, speech: SpeechActivityOptions, onReply: (reply: AnalysisJobReply) => void): AnalysisJob {
+    const id = this.open(onReply);
+    this.send({ kind: 'live-start', id, port, speech }, [port]);
+    return this.job(id);
+  }
+
+  /** Analyses `samples` (mono at `sampleRateHz`; transferred: the caller keeps no view of them) in blocks. */
+  analyse(
+    samples: Float32Array,
+    sampleRateHz: number,
+    blocks: { firstBlockSamples: number; blockSamples: number },
+    speech: SpeechActivityOptions,
+    onReply: (reply: AnalysisJobReply) => void,
+  ): AnalysisJob {
+    const id = this.open(onReply);
+    this.send({ kind: 'analyse', id, samples, sampleRateHz, ...blocks, speech }, [samples.buffer]);
+    return this.job(id);
+  }
+
+  terminate(): void {
+    this.terminated = true;
+    this.replies.clear();
+    this.worker.terminate();
+  }
+
+  private open(onReply: (reply: AnalysisJobReply) => void): number {
+    if (this.terminated) throw new SpeechFaceError('INVALID_STATE', 'the analysis worker was terminated (disposed)');
+    const id = this.nextId;
+    this.nextId += 1;
+    this.replies.set(id, onReply);
+    return id;
+  }
+
+  private job(id: number): AnalysisJob {
+    return {
+      stop: () => {
+        if (!this.replies.delete(id) || this.terminated) return;
+        this.send({ kind: 'stop', id });
+      },
+    };
+  }
+
+  private send(command: AnalysisCommand, transfer: Transferable[] = []): void {
+    this.worker.postMessage(command, transfer);
+  }
+}

@@ -1,0 +1,41 @@
+// One live capture's analysis, chunk by chunk, as the capture worklet posts them: the FAP stream starts on the
+// capture clock at the first chunk, features are computed at once, inference in order; each buffer goes back to the
+// worklet's pool. The same code runs in the analysis worker and, where there is none, on the main thread.
+import type { CaptureCommand, CaptureMessage } from '../audio/captureProtocol.ts';
+import { SpeechActivityDetector, type SpeechActivityOptions, type SpeechEvent } from '../audio/speechActivity.ts';
+import { createFapStream } from '../inference/analyzeAudio.ts';
+import type { ModelFrame } from '../inference/fapStream.ts';
+import type { LoadedModel } from '../inference/loadModel.ts';
+
+export interface AnalysedChunk {
+  /** The frames this chunk completed, once inference has run. */
+  frames: Promise<ModelFrame[]>;
+  /** Speech transitions in this chunk, on the capture clock. */
+  speechEvents: SpeechEvent[];
+}
+
+/**
+ * The analyser of one live capture: call it with each CaptureMessage in order; `port` is where the worklet takes
+ * its buffers back. Throws what the feature code throws (then the chunk's buffer is not recycled).
+ */
+export function liveChunkAnalyser(
+  model: LoadedModel,
+  speech: SpeechActivityOptions,
+): (message: CaptureMessage, port: MessagePort) => AnalysedChunk {
+  const stream = createFapStream(model);
+  const activity = new SpeechActivityDetector(model.timing.sampleRateHz, speech);
+  let started = false;
+  return (message, port) => {
+    if (!started) {
+      stream.reset(message.captureStartTime);
+      started = true;
+    }
+    const frames = stream.push(message.samples); // features now, synchronously; inference in order
+    const speechEvents = activity.push(message.samples, stream.startTime);
+    if (message.kind === 'audio') {
+      const recycle: CaptureCommand = { kind: 'recycle', buffer: message.samples };
+      port.postMessage(recycle, [message.samples.buffer]);
+    }
+    return { frames, speechEvents };
+  };
+}

@@ -1,0 +1,183 @@
+// The analysis worker in real Chromium: the frames it computes off the main thread equal the main thread's, for a
+// whole recording analysed in blocks (bufferSource's path, and SpeechFace playing it through bufferSource) and for
+// live capture chunks arriving on a MessagePort as the worklet posts them (the microphone's path), with the shipped
+// default model on a speech WAV between silences.
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import type { BrowserContext, Page } from 'playwright-core';
+import type { ViteDevServer } from 'vite';
+import { launchChromium } from './browser.ts';
+import { speechBetweenSilences } from './demoFixtures.ts';
+import { servedPath, startRuntimeServer } from './runtime-server.ts';
+import { openRuntimePage } from './runtimeTestPage.ts';
+
+/**
+ * Largest |worker − main thread| FAP value allowed, FAP units: float32 rounding of different inference batches
+ * (FAP values run to hundreds; measured up to 7e-4).
+ */
+const TOLERANCE = 1e-2;
+
+interface Frames {
+  /** Per frame: index, time (s) and every FAP value. */
+  main: { index: number; time: number; values: number[] }[];
+  worker: { index: number; time: number; values: number[] }[];
+}
+
+describe('the analysis worker in Chromium', () => {
+  let server: ViteDevServer;
+  let browser: BrowserContext;
+  let close: () => Promise<void>;
+  let page: Page;
+  let recording: Frames;
+  let live: Frames;
+  let played: Frames;
+  const warnings: string[] = [];
+  const wav = speechBetweenSilences(0.5);
+
+  beforeAll(async () => {
+    let url: string;
+    ({ server, url } = await startRuntimeServer());
+    ({ browser, close } = await launchChromium());
+    page = await openRuntimePage(browser, url);
+    const errors: string[] = [];
+    page.on('pageerror', (error) => errors.push(String(error)));
+    page.on('console', (message) => {
+      if (message.type() === 'warning') warnings.push(message.text());
+    });
+    ({ recording, live } = await page.evaluate(async (wavUrl) => {
+      const sf = window.speechface;
+      const sidecarUrl = new URL('/public/models/default.json', location.href).href;
+      const model = await sf.loadModel(sidecarUrl, { timeoutSeconds: Infinity });
+      const worker = await sf.AnalysisWorker.start(undefined, {
+        model: { sidecarUrl },
+        wasmPaths: undefined,
+        numThreads: undefined,
+        timeoutSeconds: Infinity,
+      });
+      const plain = (frames: { index: number; time: number; values: Float32Array }[]) =>
+        frames.map(({ index, time, values }) => ({ index, time, values: [...values] }));
+      const bytes = await (await fetch(wavUrl)).arrayBuffer();
+      const fileRate = 44_100;
+      const decoded = await new OfflineAudioContext(1, 1, fileRate).decodeAudioData(bytes.slice(0));
+      const mono = decoded.getChannelData(0).slice();
+
+      // A whole recording: main thread at once, the worker in blocks of 0.5 s then 4 s (bufferSource's blocks).
+      const mainRecording = await sf.analyzeRawAudio(model, mono, fileRate);
+      const workerRecording = await new Promise<typeof mainRecording>((resolve, reject) => {
+        const frames: typeof mainRecording = [];
+        const blocks = { firstBlockSamples: Math.round(0.5 * fileRate), blockSamples: Math.round(4 * fileRate) };
+        worker.analyse(mono.slice(), fileRate, blocks, sf.DEFAULT_SPEECH_ACTIVITY, (reply) => {
+          if (reply.kind === 'error') return reject(new Error(reply.problem));
+          frames.push(...reply.frames);
+          if (reply.done) resolve(frames);
+        });
+      });
+
+      // Live: capture chunks at the model's rate, as the worklet posts them, through a MessagePort to the worker;
+      // the main thread's reference is the FAP stream fed the same chunks (what the main-thread live path does).
+      const modelRate = model.timing.sampleRateHz;
+      const atModelRate = (
+        await new OfflineAudioContext(1, 1, modelRate).decodeAudioData(bytes.slice(0))
+      ).getChannelData(0);
+      const chunkSamples = sf.captureChunkSamples(model);
+      const captureStartTime = 12.5;
+      const reference = sf.createFapStream(model);
+      reference.reset(captureStartTime);
+      const mainLive: typeof mainRecording = [];
+      const channel = new MessageChannel();
+      const workerLive: typeof mainRecording = [];
+      const job = worker.live(channel.port2, sf.DEFAULT_SPEECH_ACTIVITY, (reply) => {
+        if (reply.kind === 'frames') workerLive.push(...reply.frames);
+      });
+      for (let start = 0; start + chunkSamples <= atModelRate.length; start += chunkSamples) {
+        const samples = atModelRate.slice(start, start + chunkSamples);
+        mainLive.push(...(await reference.push(samples.slice())));
+        const message = {
+          kind: 'audio',
+          samples,
+          firstSample: start,
+          captureStartTime,
+          postedAtTime: 0,
+          poolMisses: 0,
+        };
+        channel.port1.postMessage(message, [samples.buffer]);
+      }
+      // Guard: 60 s of page time for the worker's frames to catch up.
+      const giveUp = performance.now() + 60_000;
+      while (workerLive.length < mainLive.length && performance.now() < giveUp)
+        await new Promise((resolve) => setTimeout(resolve, 20));
+      job.stop();
+      worker.terminate();
+      await model.dispose();
+      return {
+        recording: { main: plain(mainRecording), worker: plain(workerRecording) },
+        live: { main: plain(mainLive), worker: plain(workerLive) },
+      };
+    }, servedPath(wav.path)));
+    // The public path: SpeechFace (the default model) playing the WAV through bufferSource, with the worker (the
+    // default) and on the main thread; the 'frame' events of each, times from the first frame.
+    played = await page.evaluate(async (wavUrl) => {
+      const { SpeechFace, bufferSource } = window.speechface;
+      const play = async (analysisThread: 'worker' | 'main') => {
+        const speech = await SpeechFace.create({ analysisThread, loadTimeoutSeconds: Infinity });
+        const frames: { index: number; time: number; values: number[] }[] = [];
+        speech.on('frame', ({ index, time, values }) => frames.push({ index, time, values: [...values] }));
+        let endedAt = Infinity;
+        speech.on('sourceend', () => (endedAt = speech.context.currentTime));
+        await speech.connect(bufferSource(wavUrl));
+        await window.renderUntil(speech, (shown) => shown.time > endedAt);
+        await speech.dispose();
+        return frames.map((frame) => ({ ...frame, time: frame.time - frames[0]!.time }));
+      };
+      return { worker: await play('worker'), main: await play('main') };
+    }, servedPath(wav.path));
+    expect(errors).toEqual([]);
+  });
+
+  afterAll(async () => {
+    await close?.();
+    await server?.close();
+  });
+
+  const largestDifference = ({ main, worker }: Frames): number => {
+    let worst = 0;
+    main.forEach((frame, n) =>
+      frame.values.forEach((value, fap) => (worst = Math.max(worst, Math.abs(value - worker[n]!.values[fap]!)))),
+    );
+    return worst;
+  };
+
+  it('gives a whole recording analysed in blocks the main thread’s frames, with their indices and times', () => {
+    expect(recording.main.length).toBeGreaterThan(50);
+    expect(recording.worker.map((frame) => [frame.index, frame.time])).toEqual(
+      recording.main.map((frame) => [frame.index, frame.time]),
+    );
+    const worst = largestDifference(recording);
+    console.log(
+      `recording, ${recording.main.length} frames: largest |worker − main| ${worst.toExponential(2)} FAP units`,
+    );
+    expect(worst).toBeLessThan(TOLERANCE);
+  });
+
+  it('plays a bufferSource with the worker by default, with the main-thread path’s frame events', () => {
+    expect(warnings.filter((text) => text.includes('main thread'))).toEqual([]);
+    expect(played.main.length).toBeGreaterThan(50);
+    expect(played.worker.map((frame) => [frame.index, frame.time.toFixed(6)])).toEqual(
+      played.main.map((frame) => [frame.index, frame.time.toFixed(6)]),
+    );
+    const worst = largestDifference(played);
+    console.log(
+      `bufferSource, ${played.main.length} frames: largest |worker − main| ${worst.toExponential(2)} FAP units`,
+    );
+    expect(worst).toBeLessThan(TOLERANCE);
+  });
+
+  it('gives live capture chunks from a MessagePort the main thread’s frames, on the capture clock', () => {
+    expect(live.main.length).toBeGreaterThan(50);
+    expect(live.worker.map((frame) => [frame.index, frame.time])).toEqual(
+      live.main.map((frame) => [frame.index, frame.time]),
+    );
+    const worst = largestDifference(live);
+    console.log(`live, ${live.main.length} frames: largest |worker − main| ${worst.toExponential(2)} FAP units`);
+    expect(worst).toBeLessThan(TOLERANCE);
+  });
+});
