@@ -2,23 +2,19 @@
 // a plain HTML page with an import map (README.md "One tag", no bundler), served over the app's node_modules, and a
 // page of the Vite app built from it. One function drives either page and reports what the element did.
 import { createHash } from 'node:crypto';
-import { mkdtempSync, readFileSync, symlinkSync, writeFileSync } from 'node:fs';
+import { mkdtempSync, symlinkSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import type { Page } from 'playwright-core';
-import { REPOSITORY_ROOT, STRICT_CSP } from './browser.ts';
+import { STRICT_CSP } from './browser.ts';
+import { readmeCodeBlock } from './packageApp.ts';
 
 const README_MARKER =
   '<!-- package-install.test.ts serves the next code block as a plain page, with node_modules beside it -->';
 
 /** README.md's one-tag page: the first ```html block after the marker. */
 export function readmeElementPage(): string {
-  const readme = readFileSync(join(REPOSITORY_ROOT, 'README.md'), 'utf8');
-  const start = readme.indexOf(README_MARKER);
-  if (start < 0) throw new Error(`README.md has no "${README_MARKER}"`);
-  const match = /```html\n([\s\S]*?)```/.exec(readme.slice(start));
-  if (!match?.[1]) throw new Error('README.md has no ```html block after the one-tag marker');
-  return match[1];
+  return readmeCodeBlock(README_MARKER, 'html');
 }
 
 /** Files added to the Vite app: a second page whose script imports the element (built by the app's vite.config.js). */

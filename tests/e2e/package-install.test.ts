@@ -24,18 +24,13 @@ import {
   showAvatar,
   type ElementRun,
 } from './elementPages.ts';
-import { createPackageApp, listFiles, type PackageApp } from './packageApp.ts';
+import { createPackageApp, listFiles, readmeCodeBlock, type PackageApp } from './packageApp.ts';
 
 const README_MARKER = "<!-- package-install.test.ts uses the next code block as its app's main.js -->";
 
 /** The README's example app: the first ```js block after the marker. */
 export function readmeExample(): string {
-  const readme = readFileSync(join(REPOSITORY_ROOT, 'README.md'), 'utf8');
-  const start = readme.indexOf(README_MARKER);
-  if (start < 0) throw new Error(`README.md has no "${README_MARKER}"`);
-  const match = /```js\n([\s\S]*?)```/.exec(readme.slice(start));
-  if (!match?.[1]) throw new Error('README.md has no ```js block after the package-install marker');
-  return match[1];
+  return readmeCodeBlock(README_MARKER, 'js');
 }
 
 // The test's only addition to the README's code: a handle on its face, read by the test.

@@ -94,3 +94,13 @@ export function listFiles(dir: string, prefix = ''): string[] {
     entry.isDirectory() ? listFiles(dir, join(prefix, entry.name)) : [join(prefix, entry.name).split('\\').join('/')],
   );
 }
+
+/** The first ```LANGUAGE code block after `marker` (an HTML comment) in README.md: what a test runs of it. */
+export function readmeCodeBlock(marker: string, language: 'js' | 'html'): string {
+  const readme = readFileSync(join(REPOSITORY_ROOT, 'README.md'), 'utf8');
+  const start = readme.indexOf(marker);
+  if (start < 0) throw new Error(`README.md has no "${marker}"`);
+  const match = new RegExp('```' + language + '\\n([\\s\\S]*?)```').exec(readme.slice(start));
+  if (!match?.[1]) throw new Error(`README.md has no \`\`\`${language} block after "${marker}"`);
+  return match[1];
+}
