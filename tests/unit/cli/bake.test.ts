@@ -3,7 +3,15 @@ import { mkdtempSync, readFileSync, existsSync } from 'node:fs';
 import { readFile, writeFile } from 'node:fs/promises';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { BoxGeometry, Mesh, MeshStandardMaterial, Quaternion, type AnimationClip, type Object3D } from 'three';
+import {
+  AnimationMixer,
+  BoxGeometry,
+  Mesh,
+  MeshStandardMaterial,
+  Quaternion,
+  type AnimationClip,
+  type Object3D,
+} from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { createNodeIo } from '../../../bin/nodeIo.mjs';
@@ -100,6 +108,24 @@ describe('speechface bake', () => {
     expect(morphTracks.map((track) => track.name).sort()).toEqual(
       primitives.map((mesh) => `${mesh.name}.morphTargetInfluences`).sort(),
     );
+  });
+
+  it("plays in three.js: an AnimationMixer at frame k's time shows frame k's weights and jaw", () => {
+    const mixer = new AnimationMixer(head.scene);
+    mixer.clipAction(head.animations[0]!).play();
+    const tracks = head.animations[0]!.tracks;
+    const morphs = tracks.find((track) => track.name.endsWith('.morphTargetInfluences'))!;
+    const mesh = head.scene.getObjectByName(morphs.name.slice(0, -'.morphTargetInfluences'.length)) as Mesh;
+    const jawTrack = tracks.find((track) => track.name === 'jaw.quaternion')!;
+    const size = mesh.morphTargetInfluences!.length;
+    for (const k of [10, 40, 60]) {
+      mixer.setTime(k / 25);
+      keyframe(morphs.values, size, k).forEach((weight, i) =>
+        expect(Math.abs(mesh.morphTargetInfluences![i]! - weight)).toBeLessThan(1e-5),
+      );
+      const jaw = head.scene.getObjectByName('jaw')!.quaternion.toArray();
+      keyframe(jawTrack.values, 4, k).forEach((value, i) => expect(Math.abs(jaw[i]! - value)).toBeLessThan(1e-5));
+    }
   });
 
   it("gives the default head's morph weights and jaw and head bones as the face shows the same frames", async () => {
