@@ -2,11 +2,12 @@
 // WebAssembly), driven over WebDriver BiDi, on the same test page and with the same recorders as the Chromium files
 // (runtime-playback, runtime-microphone, runtime-faults). Firefox's fake microphone plays a steady tone, not a file,
 // so the live test checks the capture clock and the face's answer to the tone's level instead of speech and silence
-// (docs/browsers.md says what else differs). One Firefox for the whole file.
+// (docs/browsers.md says what else differs). One Firefox and one tab for the whole file: each scenario makes its own
+// SpeechFace and AudioContext, and disposes them.
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { ViteDevServer } from 'vite';
 import { speechBetweenSilences } from './demoFixtures.ts';
-import { launchFirefox, type Browser, type Page } from './firefox.ts';
+import { launchFirefox, type Page } from './firefox.ts';
 import { ENERGY_JAW_MODEL, servedPath, startRuntimeServer } from './runtime-server.ts';
 import { recordMicrophone, recordPlayback, type LiveRecord, type PlaybackRecord } from './runtimeRecorders.ts';
 
@@ -15,14 +16,21 @@ const mean = (values: number[]): number => values.reduce((sum, value) => sum + v
 describe('the runtime in Firefox', () => {
   let server: ViteDevServer;
   let url: string;
-  let browser: Browser;
   let close: (() => Promise<void>) | undefined;
+  let page: Page;
+  /** The tab's uncaught errors, from the start. */
+  const errors: string[] = [];
   const modelUrl = servedPath(ENERGY_JAW_MODEL);
   const wav = speechBetweenSilences(1.5);
 
   beforeAll(async () => {
     ({ server, url } = await startRuntimeServer());
-    ({ browser, close } = await launchFirefox());
+    const firefox = await launchFirefox();
+    close = firefox.close;
+    page = await firefox.browser.newPage();
+    page.on('pageerror', (error) => errors.push(String(error)));
+    await page.goto(`${url}tests/e2e/runtime-page.html`, { waitUntil: 'domcontentloaded', timeout: 120_000 });
+    await page.waitForFunction(() => window.pageReady === true, { timeout: 120_000 });
   });
 
   afterAll(async () => {
@@ -30,18 +38,7 @@ describe('the runtime in Firefox', () => {
     await server?.close();
   });
 
-  /** A new tab on the runtime test page, once `window.speechface` is there; page errors collected in `errors`. */
-  async function openPage(errors: string[]): Promise<Page> {
-    const page = await browser.newPage();
-    page.on('pageerror', (error) => errors.push(String(error)));
-    await page.goto(`${url}tests/e2e/runtime-page.html`, { waitUntil: 'domcontentloaded', timeout: 120_000 });
-    await page.waitForFunction(() => window.pageReady === true, { timeout: 120_000 });
-    return page;
-  }
-
   it('loads the test page with the runtime, an AudioWorklet and a running AudioContext', async () => {
-    const errors: string[] = [];
-    const page = await openPage(errors);
     const found = await page.evaluate(async () => {
       const context = new AudioContext();
       await context.resume();
@@ -58,7 +55,6 @@ describe('the runtime in Firefox', () => {
     expect(found).toMatchObject({ runtime: 'function', worklet: 'function', state: 'running' });
     expect(found.userAgent).toContain('Firefox/');
     expect(errors).toEqual([]);
-    await page.close();
   });
 
   describe('playing a speech WAV between silences', () => {
@@ -66,11 +62,8 @@ describe('the runtime in Firefox', () => {
     let startTime: number;
 
     beforeAll(async () => {
-      const errors: string[] = [];
-      const page = await openPage(errors);
       record = await recordPlayback(page, modelUrl, servedPath(wav.path));
       startTime = record.scheduledStart.when;
-      await page.close();
       expect(errors).toEqual([]);
     });
 
@@ -120,8 +113,6 @@ describe('the runtime in Firefox', () => {
     const listenSeconds = 3;
 
     beforeAll(async () => {
-      const errors: string[] = [];
-      const page = await openPage(errors);
       toneDbfs = await page.evaluate(async () => {
         const stream = await navigator.mediaDevices.getUserMedia({ audio: true });
         const context = new AudioContext();
@@ -147,7 +138,6 @@ describe('the runtime in Firefox', () => {
         return loudest;
       });
       record = await recordMicrophone(page, modelUrl, listenSeconds);
-      await page.close();
       expect(errors).toEqual([]);
       expect(record.errors).toEqual([]);
     });
@@ -180,8 +170,6 @@ describe('the runtime in Firefox', () => {
   });
 
   it('turns a missing model into MODEL_LOAD_FAILED naming the URL and the fix', async () => {
-    const errors: string[] = [];
-    const page = await openPage(errors);
     const outcome = await page.evaluate(async () => {
       const { SpeechFace } = window.speechface;
       try {
@@ -196,6 +184,5 @@ describe('the runtime in Firefox', () => {
     expect(outcome.message).toContain('/no/such/model.json');
     expect(outcome.message).toMatch(/Fix: /);
     expect(errors).toEqual([]);
-    await page.close();
   });
 });
