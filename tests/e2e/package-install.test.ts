@@ -110,6 +110,11 @@ describe('the packed package in a fresh Vite + three.js app', () => {
   it("speaks and listens through README's one-tag page: an import map over node_modules, no bundler, a strict CSP", async () => {
     const page = await browser.newPage();
     const problems = watchPage(page, plainServer.url);
+    const libraryWarnings: string[] = [];
+    page.on('console', (message) => {
+      if (message.type() === 'warning' && message.text().startsWith('speechface:'))
+        libraryWarnings.push(message.text());
+    });
     await page.goto(plainServer.url);
     const run = await runSpeakingElement(page, { clickSelector: '#speak' });
     expectSpeakingElement(run, 'A talking face');
@@ -119,6 +124,7 @@ describe('the packed package in a fresh Vite + three.js app', () => {
     expect(listened.widestMouth, 'widest mouth opening from the microphone, MNS/1024').toBeGreaterThan(40);
     expect(await removeElement(page)).toEqual(RELEASED);
     expect(problems.errors, `not found: ${plainServer.notFound.join(', ')}`).toEqual([]);
+    expect(libraryWarnings).toEqual([]);
     expect(problems.foreignRequests).toEqual([]);
     await page.close();
   });
