@@ -4,7 +4,15 @@
 // build. Node's files and processes (ffmpeg) come from ./nodeIo.mjs.
 import { existsSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
+import { setFlagsFromString } from 'node:v8';
 import { createNodeIo } from './nodeIo.mjs';
+
+// onnxruntime-web is a 15 MB WebAssembly module, of which a model this size runs a few kernels. V8's optimising
+// tier would compile what it runs again (in the background, but on the same cores) and keeps the process busy for
+// most of a second after start; its baseline compiler alone (Liftoff) halves the start-up CPU and memory of a short
+// clip (scripts/bench-offline.mjs), and the sequence model's inference is a small share of a long file's time. Set
+// before onnxruntime-web loads (loadCli imports it).
+setFlagsFromString('--liftoff-only');
 
 async function loadCli() {
   const source = fileURLToPath(new URL('../src/cli/index.ts', import.meta.url));

@@ -1,7 +1,7 @@
 // Benchmark of the offline CLI as a user installs it: `speechface analyze` from the packed package's files (dist/ and
 // bin/, no src/) in a fresh folder, on long files built from the committed samples (public/samples/*.wav, repeated;
 // no network). Prints, per input, the real-time factor (audio seconds per wall second, and per CPU second: the machine
-// is shared), the CLI process's peak RSS, and the start-up: the whole run on a 3 s clip, `--version` (module loading
+// is shared), the CLI process's peak RSS, and the start-up: the whole run on a 4 s clip (GRID bbaf3s), `--version` (module loading
 // alone), and Node's own start. Prints, never fails on a figure.
 //
 //   node scripts/bench-offline.mjs [minutes,...] [--package DIR] [--model SIDECAR] [--runs N]
@@ -26,7 +26,7 @@ import { fileURLToPath } from 'node:url';
 
 const ROOT = fileURLToPath(new URL('..', import.meta.url));
 const SAMPLES = join(ROOT, 'public/samples');
-const STARTUP_CLIP = join(ROOT, 'public/samples/grid-bbaf3s.wav'); // 4.0 s, 16 kHz mono
+const STARTUP_CLIP = join(ROOT, 'public/samples/grid-bbaf3s.wav'); // 4.0 s, 16 kHz mono 16-bit
 
 /** Printed by the CLI's process as it exits (preloaded with --import): its peak RSS (KiB) and CPU time (µs). */
 const REPORT_USAGE =
@@ -138,6 +138,7 @@ export async function benchOffline({ minutes = [10, 60], packageDir = ROOT, mode
       node: medianRun(runs, () => measure(['-e', '0'], { usage: false })),
       version: medianRun(runs, () => measure([cli, '--version'])),
       clip: medianRun(runs, () => measure(analyze(STARTUP_CLIP))),
+      clipSeconds: readPcm16(STARTUP_CLIP).pcm.length / 2 / 16000,
     };
     const files = [];
     for (const length of minutes) {
@@ -169,11 +170,11 @@ export async function benchOffline({ minutes = [10, 60], packageDir = ROOT, mode
 /** The figures as Markdown lines. */
 export function formatOfflineReport(result) {
   const s = (value) => `${value.toFixed(2)} s`;
-  const { node, version, clip } = result.startup;
+  const { node, version, clip, clipSeconds } = result.startup;
   return [
     `speechface analyze, installed from ${result.package} (dist/, no src/): ${result.machine}, ` +
       `load average ${result.loadAverage.toFixed(2)} at the end`,
-    `start-up: 3 s clip ${s(clip.wallSeconds)} wall / ${s(clip.cpuSeconds)} CPU (peak RSS ${clip.peakRssMiB.toFixed(0)} MiB); ` +
+    `start-up: ${clipSeconds.toFixed(1)} s clip ${s(clip.wallSeconds)} wall / ${s(clip.cpuSeconds)} CPU (peak RSS ${clip.peakRssMiB.toFixed(0)} MiB); ` +
       `\`--version\` ${s(version.wallSeconds)} wall / ${s(version.cpuSeconds)} CPU; Node alone ${s(node.wallSeconds)}`,
     '',
     '| audio | WAV | wall | CPU | real time (wall) | real time (CPU) | peak RSS |',
