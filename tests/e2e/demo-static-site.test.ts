@@ -3,7 +3,7 @@
 // its worklet: every file it asks for is in the build (no 404), under the sub-path, and on 127.0.0.1. With the
 // COOP/COEP headers the README gives, the page is cross-origin isolated, onnxruntime-web runs worker threads, and the
 // page still speaks.
-import { mkdtempSync } from 'node:fs';
+import { mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
@@ -30,6 +30,7 @@ describe('the built demo on a plain static file server', () => {
   afterAll(async () => {
     await close?.();
     await Promise.all(servers.map((server) => server.close()));
+    if (outDir) rmSync(outDir, { recursive: true, force: true }); // 19 MB of build
   });
 
   /**
