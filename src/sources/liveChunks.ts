@@ -27,7 +27,9 @@ export function liveChunkAnalyser(
   let started = false;
   return (message, port) => {
     if (!started) {
-      stream.reset(message.captureStartTime);
+      // Sample 0 of the stream is this message's first sample: chunks posted before the port reached its reader
+      // (a worker) may not have arrived, and the clock must not shift by what was missed.
+      stream.reset(message.captureStartTime + message.firstSample / model.timing.sampleRateHz);
       started = true;
     }
     const frames = stream.push(message.samples); // features now, synchronously; inference in order
