@@ -7,7 +7,7 @@ import { SpeechFaceError } from '../errors.ts';
 import { checkOneOf, type ComposedFaps, type FaceTarget } from '../fap/faceDriver.ts';
 import { FAP_ANGLE_UNIT_RAD } from '../fap/fapFrame.ts';
 import type { LipClearance } from '../fap/fapLimits.ts';
-import { ARKIT_BLENDSHAPES, type ArkitBlendshape } from './arkitShapes.ts';
+import { ARKIT_BLENDSHAPES } from './arkitShapes.ts';
 import { ARKIT_REGIONS, FapToArkit } from './fapToArkit.ts';
 import { FapToVisemes } from './fapToVisemes.ts';
 import { VrmPresetSolver } from './vrmPresets.ts';
@@ -82,22 +82,11 @@ const BONE_PATTERNS: Record<BoneName, RegExp> = {
 
 const FACINGS = ['+z', '-z'] as const;
 const MOUTHS = ['auto', 'arkit', 'visemes'] as const;
-/** The ARKit mouth shapes an expression shapes (corners, sideways): the rest of the mouth region articulates speech. */
-const EXPRESSIVE_MOUTH: ReadonlySet<string> = new Set<ArkitBlendshape>([
-  'mouthSmileLeft',
-  'mouthSmileRight',
-  'mouthFrownLeft',
-  'mouthFrownRight',
-  'mouthDimpleLeft',
-  'mouthDimpleRight',
-  'mouthStretchLeft',
-  'mouthStretchRight',
-  'mouthLeft',
-  'mouthRight',
-]);
+/** The ARKit mouth shapes an expression shapes: corners (smile, frown, dimple, stretch) and sideways. */
+const EXPRESSIVE_MOUTH = /^mouth(Smile|Frown|Dimple|Stretch|Left$|Right$)/;
 /** The ARKit shapes that articulate speech (jaw, lip closure and rounding, tongue): held at 0 when visemes speak. */
 const ARTICULATION_SHAPES: ReadonlySet<string> = new Set([
-  ...ARKIT_REGIONS.mouth!.shapes.filter((shape) => !EXPRESSIVE_MOUTH.has(shape)),
+  ...ARKIT_REGIONS.mouth!.shapes.filter((shape) => !EXPRESSIVE_MOUTH.test(shape)),
   'tongueOut',
 ]);
 /** Eye rotation (1e-5 rad) at which a VRM look preset is full. */
