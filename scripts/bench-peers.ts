@@ -24,6 +24,7 @@ import { execFileSync, spawnSync } from 'node:child_process';
 import { existsSync, mkdirSync, readFileSync, readdirSync, writeFileSync } from 'node:fs';
 import os from 'node:os';
 import { join } from 'node:path';
+import * as prettier from 'prettier';
 import { createServer } from 'vite';
 import { REPOSITORY_ROOT, chromiumPath, launchChromium } from '../tests/e2e/browser.ts';
 import { servedPath } from '../tests/e2e/runtime-server.ts';
@@ -345,7 +346,9 @@ export async function main(argv: readonly string[]): Promise<number> {
       size,
     };
     mkdirSync(join(REPOSITORY_ROOT, 'bench'), { recursive: true });
-    writeFileSync(RESULTS, `${JSON.stringify(results, null, 2)}\n`);
+    // Formatted as the repository's Prettier would, so that a run leaves `prettier --check` clean.
+    const style = (await prettier.resolveConfig(RESULTS)) ?? {};
+    writeFileSync(RESULTS, await prettier.format(JSON.stringify(results), { ...style, parser: 'json' }));
     const date = results.date.slice(0, 16).replace('T', ' ');
     console.log(
       `\n${results.machine.cores} × ${results.machine.cpu}, load average ${loadStart.toFixed(1)} → ` +
