@@ -21,7 +21,7 @@
 // Then the sizes of the package's assets and the time from page load to the first animated frame
 // (scripts/bench-peers-size.ts).
 import { execFileSync, spawnSync } from 'node:child_process';
-import { existsSync, mkdirSync, readFileSync, readdirSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdirSync, readFileSync, readdirSync, readlinkSync, writeFileSync } from 'node:fs';
 import os from 'node:os';
 import { join } from 'node:path';
 import * as prettier from 'prettier';
@@ -97,6 +97,15 @@ function descendants(root: number): number[] {
     queue.push(...(children.get(pid) ?? []));
   }
   return found;
+}
+
+/** Whether `pid` runs Chromium's binary (its browser, renderer, GPU and utility processes all do). */
+function isChromium(pid: number): boolean {
+  try {
+    return /chrom/i.test(readlinkSync(`/proc/${pid}/exe`));
+  } catch {
+    return false;
+  }
 }
 
 /** user + system clock ticks of each process (all its threads), by pid. */
@@ -254,7 +263,8 @@ export async function main(argv: readonly string[]): Promise<number> {
         await page.goto(`${url}scripts/bench-peers-page.html`, { waitUntil: 'domcontentloaded', timeout: 300_000 });
         await page.waitForFunction(() => window.benchReady === true, undefined, { timeout: 300_000 });
         await page.evaluate(({ name, clips }) => window.bench.setUp(name, clips), { name: method.name, clips });
-        const pids = descendants(process.pid);
+        const pids = descendants(process.pid).filter(isChromium);
+        if (pids.length === 0) throw new BenchError('found no Chromium process under this one to measure');
         const before = cpuTicks(pids);
         const started = performance.now();
         const tracks = await page.evaluate((gap) => window.bench.play(gap), GAP_SECONDS);
