@@ -8,7 +8,8 @@
 // - main thread: the page's main-thread task time (DevTools `Performance.getMetrics` TaskDuration, µs resolution),
 //   minus the harness's, per second of audio, ms/s;
 // - all threads: CPU time (utime + stime, /proc, 10 ms ticks) of the whole Chromium process tree, minus the
-//   harness's, as % of one core; and per renderer thread name (main, worker, audio worklet), % of one core.
+//   harness's, as % of one core; and per process type and thread name (the renderer's main thread, the worker, the
+//   audio worklet's thread), % of one core.
 import { readdirSync, readFileSync } from 'node:fs';
 import os from 'node:os';
 import type { Page } from 'playwright-core';
@@ -26,7 +27,10 @@ export interface ThreadCostRun {
   mainThreadMsPerSecond: number;
   /** CPU of the whole Chromium process tree, % of one core (harness included). */
   totalCpuPercent: number;
-  /** CPU per thread name of all Chromium processes (e.g. CrRendererMain, DedicatedWorker, AudioWorklet), % of one core. */
+  /**
+   * CPU per `process type/thread name` of all Chromium processes (`renderer/chromium`: the page's main thread,
+   * `renderer/DedicatedWorker`, `renderer/Realtime AudioW`: the audio worklet's), % of one core.
+   */
   threads: Record<string, number>;
   /** Model frames delivered per second of audio (25 when the live path keeps up). */
   framesPerSecond: number;
@@ -38,7 +42,10 @@ export interface ThreadCostFigures {
   cores: number;
   runs: ThreadCostRun[];
   /** Per speechface mode, minus the harness: main-thread ms per second of audio and total CPU % of one core. */
-  net: Record<'main' | 'worker', { mainThreadMsPerSecond: number; totalCpuPercent: number }>;
+  net: Record<
+    'main' | 'worker',
+    { mainThreadMsPerSecond: number; rendererMainCpuMsPerSecond: number; totalCpuPercent: number }
+  >;
 }
 
 const TICKS_PER_SECOND = 100; // USER_HZ on Linux
@@ -74,13 +81,15 @@ function processTree(token: string): number[] {
   return tree;
 }
 
-/** CPU ticks (utime + stime) per thread name, summed over `pids`' threads. */
+/** CPU ticks (utime + stime) per `process type/thread name` (e.g. `renderer/chromium`: a renderer's main thread). */
 function threadTicks(pids: readonly number[]): Map<string, number> {
   const ticks = new Map<string, number>();
   for (const pid of pids) {
     let tasks: string[];
+    let type: string;
     try {
       tasks = readdirSync(`/proc/${pid}/task`);
+      type = /--type=([a-z-]+)/.exec(readFileSync(`/proc/${pid}/cmdline`, 'utf8'))?.[1] ?? 'browser';
     } catch {
       continue;
     }
@@ -90,7 +99,8 @@ function threadTicks(pids: readonly number[]): Map<string, number> {
         const name = stat.slice(stat.indexOf('(') + 1, stat.lastIndexOf(')'));
         const fields = stat.slice(stat.lastIndexOf(')') + 2).split(' ');
         const used = Number(fields[11]) + Number(fields[12]);
-        ticks.set(name, (ticks.get(name) ?? 0) + used);
+        const key = `${type}/${name}`;
+        ticks.set(key, (ticks.get(key) ?? 0) + used);
       } catch {
         // the thread ended meanwhile
       }
@@ -99,12 +109,14 @@ function threadTicks(pids: readonly number[]): Map<string, number> {
   return ticks;
 }
 
-async function mainThreadSeconds(page: Page): Promise<number> {
+/** The page's main-thread task time so far, s, read through one DevTools session kept for the whole run. */
+async function mainThreadClock(page: Page): Promise<() => Promise<number>> {
   const cdp = await page.context().newCDPSession(page);
   await cdp.send('Performance.enable');
-  const { metrics } = await cdp.send('Performance.getMetrics');
-  await cdp.detach();
-  return metrics.find((metric) => metric.name === 'TaskDuration')?.value ?? Number.NaN;
+  return async () => {
+    const { metrics } = await cdp.send('Performance.getMetrics');
+    return metrics.find((metric) => metric.name === 'TaskDuration')?.value ?? Number.NaN;
+  };
 }
 
 async function measureMode(
@@ -146,22 +158,13 @@ async function measureMode(
       };
       requestAnimationFrame(tick);
     }, mode);
+    const mainThreadSeconds = await mainThreadClock(page);
     await new Promise((resolve) => setTimeout(resolve, warmUpSeconds * 1000));
     const pids = processTree(token);
     const frames = () => page.evaluate(() => (window as unknown as { benchFrames: number }).benchFrames);
-    const [task0, ticks0, frames0, wall0] = [
-      await mainThreadSeconds(page),
-      threadTicks(pids),
-      await frames(),
-      Date.now(),
-    ];
+    const [task0, ticks0, frames0, wall0] = [await mainThreadSeconds(), threadTicks(pids), await frames(), Date.now()];
     await new Promise((resolve) => setTimeout(resolve, measureSeconds * 1000));
-    const [task1, ticks1, frames1, wall1] = [
-      await mainThreadSeconds(page),
-      threadTicks(pids),
-      await frames(),
-      Date.now(),
-    ];
+    const [task1, ticks1, frames1, wall1] = [await mainThreadSeconds(), threadTicks(pids), await frames(), Date.now()];
     const audioSeconds = (wall1 - wall0) / 1000;
     const threads: Record<string, number> = {};
     let total = 0;
@@ -201,8 +204,10 @@ export async function measureThreadCost(
     const harness = runs[0]!;
     const net = (mode: 'main' | 'worker') => {
       const run = runs.find((item) => item.mode === mode)!;
+      const rendererMain = (item: ThreadCostRun): number => item.threads['renderer/chromium'] ?? 0;
       return {
         mainThreadMsPerSecond: run.mainThreadMsPerSecond - harness.mainThreadMsPerSecond,
+        rendererMainCpuMsPerSecond: (rendererMain(run) - rendererMain(harness)) * 10,
         totalCpuPercent: run.totalCpuPercent - harness.totalCpuPercent,
       };
     };
@@ -221,7 +226,7 @@ export function formatThreadCost(figures: ThreadCostFigures): string[] {
   for (const run of figures.runs) {
     const threads = Object.entries(run.threads)
       .sort((a, b) => b[1] - a[1])
-      .slice(0, 6)
+      .slice(0, 8)
       .map(([name, percent]) => `${name} ${percent.toFixed(1)}`)
       .join(', ');
     lines.push(
@@ -231,10 +236,11 @@ export function formatThreadCost(figures: ThreadCostFigures): string[] {
     );
   }
   for (const mode of ['main', 'worker'] as const) {
-    const { mainThreadMsPerSecond, totalCpuPercent } = figures.net[mode];
+    const { mainThreadMsPerSecond, rendererMainCpuMsPerSecond, totalCpuPercent } = figures.net[mode];
     lines.push(
-      `  ${mode} − harness: main thread ${mainThreadMsPerSecond.toFixed(2)} ms per second of audio ` +
-        `(goal ≤ 0.2), all threads ${totalCpuPercent.toFixed(1)} % of one core (goal ≤ 1)`,
+      `  ${mode} − harness: main thread ${mainThreadMsPerSecond.toFixed(2)} ms of tasks per second of audio ` +
+        `(${rendererMainCpuMsPerSecond.toFixed(1)} ms of CPU by /proc; goal ≤ 0.2), all threads ` +
+        `${totalCpuPercent.toFixed(1)} % of one core (goal ≤ 1)`,
     );
   }
   return lines;
