@@ -21,7 +21,7 @@ import {
   writeFileSync,
 } from 'node:fs';
 import os from 'node:os';
-import { join, resolve } from 'node:path';
+import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 
 const ROOT = fileURLToPath(new URL('..', import.meta.url));
@@ -100,7 +100,14 @@ export function installPackage(packageDir, folder) {
   mkdirSync(installed, { recursive: true });
   for (const item of ['package.json', 'dist', 'bin'])
     cpSync(join(packageDir, item), join(installed, item), { recursive: true });
-  symlinkSync(join(packageDir, 'node_modules/onnxruntime-web'), join(folder, 'node_modules/onnxruntime-web'), 'dir');
+  // Its peer dependencies, as a user's app has them (README: npm install speechface three onnxruntime-web).
+  const { peerDependencies = {} } = JSON.parse(readFileSync(join(packageDir, 'package.json'), 'utf8'));
+  for (const name of Object.keys(peerDependencies)) {
+    const source = join(packageDir, 'node_modules', name);
+    if (!existsSync(source)) continue; // an optional peer this checkout lacks
+    mkdirSync(dirname(join(folder, 'node_modules', name)), { recursive: true });
+    symlinkSync(source, join(folder, 'node_modules', name), 'dir');
+  }
   return join(installed, 'bin/speechface.mjs');
 }
 

@@ -36,7 +36,9 @@ async function medianMsPerFrame(
   frames: number,
   budgetMs: number,
 ): Promise<[number, number, number]> {
-  for (let i = 0; i < 20; i += 1) await run(); // warm-up: the wasm code and the session's buffers
+  // Warm-up: the session's buffers, and the engine's optimised wasm code (tiered up in the background while it runs).
+  const warming = performance.now();
+  for (let i = 0; i < 20 || performance.now() - warming < budgetMs / 2; i += 1) await run();
   const times: number[] = [];
   const started = performance.now();
   while (times.length < 15 || (performance.now() - started < budgetMs && times.length < 1000)) {
