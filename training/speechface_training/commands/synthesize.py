@@ -31,6 +31,21 @@ def _add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--voices", nargs="+", default=["held-out"], help="voice names, or held-out / train")
     parser.add_argument("--sentences", type=Path, default=DEFAULT_SENTENCES, help="ID<TAB>text file")
     parser.add_argument("--out", type=Path, default=DEFAULT_VOICES_DIR, help="cache folder (default work/voices)")
+    parser.add_argument("--grid-sentences", type=Path, default=None, metavar="GRID_DIR",
+                        help="instead of --sentences: the words of every other GRID `train` clip (split.tsv, align/), "
+                             "ids grid-CLIP: the train voices' text for the `phonetic` models")  # fmt: skip
+
+
+def grid_train_sentences(grid_dir: Path):
+    """Sentences of every other `train` clip of GRID_DIR/split.tsv, by name: (ID grid-CLIP, the words of its .align)."""
+    import csv
+
+    from speechface_training.phones.corpora import grid_words
+    from speechface_training.phones.festival import Sentence
+
+    with open(grid_dir / "split.tsv", encoding="utf-8", newline="") as handle:
+        train = sorted(row["clip"] for row in csv.DictReader(handle, delimiter="\t") if row["split"] == "train")
+    return [Sentence(f"grid-{clip}", " ".join(grid_words(grid_dir / "align" / f"{clip}.align"))) for clip in train[::2]]
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -39,7 +54,7 @@ def _run(args: argparse.Namespace) -> int:
     from speechface_training.phones.sphinx import AlignmentError
 
     try:
-        sentences = read_sentences(args.sentences)
+        sentences = grid_train_sentences(args.grid_sentences) if args.grid_sentences else read_sentences(args.sentences)
         for voice in resolve_festival_voices(args.voices, args.engine):
             if args.engine == "festival":
                 synthesize_corpus(sentences, voice, args.out)
