@@ -15,7 +15,7 @@ import { launchChromium } from '../tests/e2e/browser.ts';
 import { speechBetweenSilences } from '../tests/e2e/demoFixtures.ts';
 import { ENERGY_JAW_MODEL, servedPath, startRuntimeServer } from '../tests/e2e/runtime-server.ts';
 import { recordMicrophone, recordPlayback, type PlaybackRecord } from '../tests/e2e/runtimeRecorders.ts';
-import { formatThreadCost, measureThreadCost } from './bench-thread-cost.ts';
+import { formatThreadCost, measurePlaybackStart, measureThreadCost } from './bench-thread-cost.ts';
 
 /** Face onset − heard onset, ms, and the mean render tick, ms. */
 function playbackSync(record: PlaybackRecord): { errorMs: number; tickMs: number } {
@@ -36,6 +36,11 @@ function percentile(sorted: readonly number[], fraction: number): number {
 export async function main(runs = 3, options: { threadCostOnly?: boolean } = {}): Promise<void> {
   if (!options.threadCostOnly) await latencyFigures(runs);
   for (const line of formatThreadCost(await measureThreadCost())) console.log(line);
+  const start = await measurePlaybackStart();
+  console.log(
+    `bufferSource of a ${start.fileSeconds} s file, connect() to its first sample played: with the worker ` +
+      `${start.startMs.worker.toFixed(0)} ms, on the main thread ${start.startMs.main.toFixed(0)} ms (goal ≤ 100)`,
+  );
 }
 
 async function latencyFigures(runs: number): Promise<void> {

@@ -2,8 +2,8 @@
 // SpeechFace with the shipped default model and a render loop calling `update`, with features and inference in the
 // analysis worker ('worker', the default) or on the main thread ('main', the path before the worker), each against
 // a harness page that captures the same microphone and runs the same empty render loop without speechface.
-// Figures only, never a pass/fail: `measureThreadCost()` returns them, `node scripts/bench-runtime.mjs --thread-cost`
-// prints them.
+// Figures only, never a pass/fail: `measureThreadCost()` and `measurePlaybackStart()` return them,
+// `node scripts/bench-runtime.mjs --thread-cost` prints them.
 //
 // - main thread: the page's main-thread task time (DevTools `Performance.getMetrics` TaskDuration, µs resolution),
 //   minus the harness's, per second of audio, ms/s;
@@ -15,7 +15,7 @@ import os from 'node:os';
 import type { Page } from 'playwright-core';
 import { launchChromium } from '../tests/e2e/browser.ts';
 import { speechBetweenSilences } from '../tests/e2e/demoFixtures.ts';
-import { startRuntimeServer } from '../tests/e2e/runtime-server.ts';
+import { servedPath, startRuntimeServer } from '../tests/e2e/runtime-server.ts';
 
 export type ThreadCostMode = 'harness' | 'main' | 'worker';
 
@@ -244,4 +244,53 @@ export function formatThreadCost(figures: ThreadCostFigures): string[] {
     );
   }
   return lines;
+}
+
+export interface PlaybackStartFigures {
+  /** Length of the file played, s. */
+  fileSeconds: number;
+  /** Per analysis thread: from calling `connect(bufferSource(file))` to its first sample's scheduled play time, ms. */
+  startMs: Record<'main' | 'worker', number>;
+}
+
+/**
+ * How long a long file (the speech WAV repeated to `fileSeconds`, as an AudioBuffer) takes to start playing after
+ * `connect()`, with the analysis worker and on the main thread, in one headless Chromium.
+ */
+export async function measurePlaybackStart(fileSeconds = 300): Promise<PlaybackStartFigures> {
+  const wav = speechBetweenSilences(0.5);
+  const { server, url } = await startRuntimeServer();
+  const { browser, close } = await launchChromium();
+  try {
+    const page = await browser.newPage();
+    await page.goto(`${url}tests/e2e/runtime-page.html`, { waitUntil: 'domcontentloaded', timeout: 180_000 });
+    await page.waitForFunction(() => window.pageReady === true, undefined, { timeout: 180_000 });
+    const startMs = await page.evaluate(
+      async ({ wavUrl, fileSeconds }) => {
+        const { SpeechFace, bufferSource } = window.speechface;
+        const result: Record<string, number> = {};
+        for (const analysisThread of ['worker', 'main'] as const) {
+          const speech = await SpeechFace.create({ analysisThread, loadTimeoutSeconds: Infinity });
+          const context = speech.context;
+          const clip = await context.decodeAudioData(await (await fetch(wavUrl)).arrayBuffer());
+          const file = context.createBuffer(1, Math.round(fileSeconds * context.sampleRate), context.sampleRate);
+          const samples = file.getChannelData(0);
+          const source = clip.getChannelData(0);
+          for (let offset = 0; offset < samples.length; offset += source.length)
+            samples.set(source.subarray(0, Math.min(source.length, samples.length - offset)), offset);
+          const before = window.scheduledStarts.length;
+          const calledAt = context.currentTime;
+          await speech.connect(bufferSource(file));
+          result[analysisThread] = ((window.scheduledStarts[before]?.when ?? NaN) - calledAt) * 1000;
+          await speech.dispose();
+        }
+        return result as Record<'main' | 'worker', number>;
+      },
+      { wavUrl: servedPath(wav.path), fileSeconds },
+    );
+    return { fileSeconds, startMs };
+  } finally {
+    await close();
+    await server.close();
+  }
 }

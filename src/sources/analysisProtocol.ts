@@ -25,13 +25,14 @@ export type AnalysisCommand =
    */
   | { kind: 'live-start'; id: number; port: MessagePort; speech: SpeechActivityOptions }
   /**
-   * A whole recording `id`, mono at `sampleRateHz`: analysed in blocks (the first `firstBlockSamples`, then
+   * A whole recording `id`, its `channels` (`[channels][samples]` at `sampleRateHz`, mixed to mono and clipped to
+   * ±1 there, block by block, as `monoSamples` does): analysed in blocks (the first `firstBlockSamples`, then
    * `blockSamples` at a time), each block's frames posted as soon as they are ready, times from sample 0.
    */
   | {
       kind: 'analyse';
       id: number;
-      samples: Float32Array;
+      channels: Float32Array[];
       sampleRateHz: number;
       firstBlockSamples: number;
       blockSamples: number;

@@ -53,6 +53,7 @@ async function init(command: Extract<AnalysisCommand, { kind: 'init' }>): Promis
       ...(command.numThreads !== undefined ? { numThreads: command.numThreads } : {}),
       timeoutSeconds: command.timeoutSeconds,
     });
+    await warmUp(model);
     post({ kind: 'ready' });
   } catch (error) {
     const typed = isSpeechFaceError(error)
@@ -60,6 +61,15 @@ async function init(command: Extract<AnalysisCommand, { kind: 'init' }>): Promis
       : new SpeechFaceError('MODEL_LOAD_FAILED', `the analysis worker could not load the model: ${String(error)}`);
     post({ kind: 'failed', code: typed.code, problem: typed.problem });
   }
+}
+
+/** Seconds of silence analysed once at start: the first inference and the feature code's first run are slow. */
+const WARM_UP_SECONDS = 0.2;
+
+/** Runs the model and the feature code once, so that the first job (a playback's first block) starts at full speed. */
+async function warmUp(warming: LoadedModel): Promise<void> {
+  const silence = new Float32Array(Math.round(WARM_UP_SECONDS * warming.timing.sampleRateHz));
+  for await (const frames of analyzeRawBlocks(warming, [silence], warming.timing.sampleRateHz)) void frames;
 }
 
 function loaded(): LoadedModel {
@@ -109,16 +119,33 @@ function startLive(id: number, port: MessagePort, speech: SpeechActivityOptions)
 
 /** A whole recording in blocks: each block's frames and speech events posted as soon as they are ready. */
 async function analyse(command: Extract<AnalysisCommand, { kind: 'analyse' }>): Promise<void> {
-  const { id, samples, sampleRateHz, firstBlockSamples, blockSamples } = command;
+  const { id, channels, sampleRateHz, firstBlockSamples, blockSamples } = command;
+  const length = channels[0]?.length ?? 0;
   let stopped = false;
   jobs.set(id, () => (stopped = true));
   try {
     const activity = new SpeechActivityDetector(sampleRateHz, command.speech);
+    // The recording mixed to mono block by block (audio/decodeAudio.ts monoSamples, in place in channel 0).
+    const samples = channels[0] ?? new Float32Array(0);
+    const mixed = (start: number, end: number): Float32Array => {
+      const block = samples.subarray(start, end);
+      if (channels.length === 1) {
+        for (let i = 0; i < block.length; i += 1) block[i] = Math.max(-1, Math.min(1, block[i]!));
+        return block;
+      }
+      for (let c = 1; c < channels.length; c += 1) {
+        const channel = channels[c]!;
+        for (let i = 0; i < block.length; i += 1) block[i]! += channel[start + i]!;
+      }
+      const scale = 1 / channels.length;
+      for (let i = 0; i < block.length; i += 1) block[i] = Math.max(-1, Math.min(1, block[i]! * scale));
+      return block;
+    };
     const blocks = function* (): Generator<Float32Array> {
       let start = 0;
       let size = firstBlockSamples;
-      while (start < samples.length && !stopped) {
-        yield samples.subarray(start, start + size);
+      while (start < length && !stopped) {
+        yield mixed(start, Math.min(length, start + size));
         start += size;
         size = blockSamples;
       }
@@ -134,7 +161,7 @@ async function analyse(command: Extract<AnalysisCommand, { kind: 'analyse' }>): 
       if (stopped) return;
       // Speech events up to the samples whose frames are out (the frames lag their samples by the look-ahead).
       const end = frames.length > 0 ? Math.round(frames[frames.length - 1]!.time * sampleRateHz) : 0;
-      speechOf(Math.min(samples.length, end));
+      speechOf(Math.min(length, end));
       if (frames.length > 0 || pendingEvents.length > 0) {
         post({
           kind: 'frames',
@@ -151,7 +178,7 @@ async function analyse(command: Extract<AnalysisCommand, { kind: 'analyse' }>): 
       await new Promise((resolve) => setTimeout(resolve, 0));
     }
     if (stopped) return;
-    speechOf(samples.length);
+    speechOf(length);
     pendingEvents.push(...activity.flush(0));
     post({
       kind: 'frames',

@@ -112,16 +112,17 @@ export class AnalysisWorker {
     return this.job(id);
   }
 
-  /** Analyses `samples` (mono at `sampleRateHz`; transferred: the caller keeps no view of them) in blocks. */
+  /** Analyses a recording's `channels` (transferred: the caller keeps no view of them) in blocks. */
   analyse(
-    samples: Float32Array,
+    channels: Float32Array[],
     sampleRateHz: number,
     blocks: { firstBlockSamples: number; blockSamples: number },
     speech: SpeechActivityOptions,
     onReply: (reply: AnalysisJobReply) => void,
   ): AnalysisJob {
     const id = this.open(onReply);
-    this.send({ kind: 'analyse', id, samples, sampleRateHz, ...blocks, speech }, [samples.buffer]);
+    const transfer = channels.map((channel) => channel.buffer);
+    this.send({ kind: 'analyse', id, channels, sampleRateHz, ...blocks, speech }, transfer);
     return this.job(id);
   }
 

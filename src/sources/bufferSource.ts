@@ -23,7 +23,7 @@ const DEFAULT_START_DELAY_SECONDS = 0.05;
  * Audio analysed before playback starts (worker path), seconds: short, so that a file of any length starts at once,
  * and long enough that the next block is analysed before the playhead reaches its frames.
  */
-export const FIRST_BLOCK_SECONDS = 1;
+export const FIRST_BLOCK_SECONDS = 0.5;
 /** Audio per analysis block after the first (worker path), seconds: each analysed at tens of times real time. */
 export const LATER_BLOCK_SECONDS = 2;
 
@@ -100,7 +100,9 @@ function playAnalysingAhead(
       firstBlockSamples: Math.max(1, Math.round(FIRST_BLOCK_SECONDS * rate)),
       blockSamples: Math.round(LATER_BLOCK_SECONDS * rate),
     };
-    job = analysis.analyse(monoSamples(buffer), rate, blocks, wiring.speech, onReply);
+    // Copies of the channels (a memcpy each; the mixdown is the worker's): the AudioBuffer keeps playing its own.
+    const channels = Array.from({ length: buffer.numberOfChannels }, (_, c) => buffer.getChannelData(c).slice());
+    job = analysis.analyse(channels, rate, blocks, wiring.speech, onReply);
   });
 }
 

@@ -65,7 +65,7 @@ describe('the analysis worker in Chromium', () => {
       const workerRecording = await new Promise<typeof mainRecording>((resolve, reject) => {
         const frames: typeof mainRecording = [];
         const blocks = { firstBlockSamples: Math.round(0.5 * fileRate), blockSamples: Math.round(4 * fileRate) };
-        worker.analyse(mono.slice(), fileRate, blocks, sf.DEFAULT_SPEECH_ACTIVITY, (reply) => {
+        worker.analyse([mono.slice()], fileRate, blocks, sf.DEFAULT_SPEECH_ACTIVITY, (reply) => {
           if (reply.kind === 'error') return reject(new Error(reply.problem));
           frames.push(...reply.frames);
           if (reply.done) resolve(frames);
