@@ -105,8 +105,10 @@ const DELAY_DECAY_WEIGHT = 0.01;
 export class SpeechFace {
   readonly context: AudioContext;
   readonly model: LoadedModel;
-  /** The worker that runs features and inference, or undefined where they run on the main thread. */
-  private readonly analysis: AnalysisWorker | undefined;
+  /** Starts the worker that runs features and inference, or undefined: they run on the main thread. */
+  private readonly startWorker: (() => Promise<AnalysisWorker | undefined>) | undefined;
+  /** The worker once asked for (undefined inside: it failed to start, the main thread analyses). */
+  private analysisWorker: Promise<AnalysisWorker | undefined> | undefined;
   private currentState: SpeechFaceState = 'idle';
   private connection: Connection | undefined;
   private readonly timeline: FapTimeline;
@@ -129,13 +131,13 @@ export class SpeechFace {
 
   private constructor(
     model: LoadedModel,
-    analysis: AnalysisWorker | undefined,
+    startWorker: (() => Promise<AnalysisWorker | undefined>) | undefined,
     context: AudioContext,
     ownsContext: boolean,
     options: ValidOptions,
   ) {
     this.model = model;
-    this.analysis = analysis;
+    this.startWorker = startWorker;
     this.context = context;
     this.ownsContext = ownsContext;
     this.output = new SpeechOutputFrame(model.sidecar.output.faps, options.restSeconds);
@@ -163,35 +165,20 @@ export class SpeechFace {
       ...(options.numThreads !== undefined ? { numThreads: options.numThreads } : {}),
       timeoutSeconds: valid.loadTimeoutSeconds,
     });
-    // The worker loads its own copy at the same time; the main thread's load is the one whose errors are thrown.
-    const starting = valid.analysisThread === 'worker' ? startAnalysisWorker(valid, options) : undefined;
-    let model: LoadedModel;
+    const model = await untilAborted(loading, signal);
     try {
-      model = await untilAborted(loading, signal);
-    } catch (error) {
-      starting?.then(
-        (worker) => worker?.terminate(),
-        () => undefined,
-      );
-      throw error;
-    }
-    let analysis: AnalysisWorker | undefined;
-    try {
-      analysis = await untilAborted(starting ?? Promise.resolve(undefined), signal);
       checkAborted();
       if (!options.audioContext && typeof AudioContext === 'undefined')
         throw new SpeechFaceError('UNSUPPORTED_INPUT', 'this environment has no Web Audio API (AudioContext)');
     } catch (error) {
-      analysis?.terminate();
-      starting?.then(
-        (worker) => worker?.terminate(),
-        () => undefined,
-      );
       await model.dispose();
       throw error;
     }
+    // The worker loads its own copy of the model at the first connect that needs it (a live or buffer source): a
+    // SpeechFace that only plays TTS chunks, or is made and disposed, starts none.
+    const startWorker = valid.analysisThread === 'worker' ? () => startAnalysisWorker(valid, options) : undefined;
     const context = options.audioContext ?? new AudioContext({ latencyHint: 'interactive' });
-    return new SpeechFace(model, analysis, context, !options.audioContext, valid);
+    return new SpeechFace(model, startWorker, context, !options.audioContext, valid);
   }
 
   get state(): SpeechFaceState {
@@ -310,7 +297,7 @@ export class SpeechFace {
     this.context.removeEventListener('statechange', this.onContextStateChange);
     this.setState('disposed');
     await this.disconnect();
-    this.analysis?.terminate();
+    void this.analysisWorker?.then((worker) => worker?.terminate());
     await this.model.dispose();
     if (this.ownsContext) await this.context.close().catch(() => undefined);
     this.listeners.clear();
@@ -358,7 +345,12 @@ export class SpeechFace {
       context: this.context,
       model: this.model,
       workletUrl: this.workletUrl,
-      analysis: this.analysis,
+      analysis:
+        this.startWorker &&
+        (() =>
+          this.currentState === 'disposed'
+            ? Promise.resolve(undefined)
+            : (this.analysisWorker ??= this.startWorker!())),
       loadTimeoutSeconds: this.loadTimeoutSeconds,
       speech: this.speechOptions,
       liveAlgorithmicSeconds: () => this.liveAlgorithmicSeconds(),
@@ -493,22 +485,16 @@ function createAborted(): SpeechFaceError {
 }
 
 /**
- * `loading`, or INVALID_STATE as soon as `signal` aborts, whatever the download is doing; what arrives after the
- * abort is released.
+ * `loading`, or INVALID_STATE as soon as `signal` aborts, whatever the download is doing; a model that arrives after
+ * the abort is released.
  */
-function untilAborted<T extends { dispose(): unknown } | { terminate(): unknown } | undefined>(
-  loading: Promise<T>,
-  signal: AbortSignal | undefined,
-): Promise<T> {
+function untilAborted(loading: Promise<LoadedModel>, signal: AbortSignal | undefined): Promise<LoadedModel> {
   if (!signal) return loading;
   return new Promise((resolve, reject) => {
     const onAbort = (): void => {
       reject(createAborted());
       loading.then(
-        (value) => {
-          if (value && 'dispose' in value) void value.dispose();
-          else if (value && 'terminate' in value) value.terminate();
-        },
+        (model) => model.dispose(),
         () => undefined,
       );
     };
@@ -521,8 +507,8 @@ function untilAborted<T extends { dispose(): unknown } | { terminate(): unknown 
 /**
  * The analysis worker with its own copy of the model, or undefined (features and inference then run on the main
  * thread) where there is no Worker or it failed to start: a bundler that did not emit its script, a CSP without
- * `worker-src 'self'`. The failure is logged once with its fix; the main thread's load, done at the same time, is
- * the one whose errors `create()` throws.
+ * `worker-src 'self'`. The failure is logged with its fix; the main thread's own load, in `create()`, is the one whose
+ * errors are thrown.
  */
 async function startAnalysisWorker(
   valid: ValidOptions,

@@ -37,7 +37,8 @@ export function bufferSource(audio: BufferAudio, options: { startDelaySeconds?: 
 export async function openBufferSource(source: SoundBufferSource, wiring: SourceWiring): Promise<Connection> {
   const { context, sink } = wiring;
   const buffer = await decodeBufferAudio(context, source.audio);
-  if (wiring.analysis) return playAnalysingAhead(buffer, source, wiring, wiring.analysis);
+  const analysis = await wiring.analysis?.();
+  if (analysis) return playAnalysingAhead(buffer, source, wiring, analysis);
   const mono = monoSamples(buffer);
   const frames = await analyzeAudio(wiring.model, mono, buffer.sampleRate);
   const activity = new SpeechActivityDetector(buffer.sampleRate, wiring.speech);

@@ -16,8 +16,11 @@ export interface SourceWiring {
   /** Where frames, speech events, timings and errors go. */
   readonly sink: FrameSink;
   readonly speech: SpeechActivityOptions;
-  /** The worker that runs features and inference off the main thread, or undefined: they run on the main thread. */
-  readonly analysis?: AnalysisWorker | undefined;
+  /**
+   * The worker that runs features and inference off the main thread (started at the first call; undefined inside
+   * where it failed to start), or undefined: they run on the main thread.
+   */
+  readonly analysis?: (() => Promise<AnalysisWorker | undefined>) | undefined;
   /** The live path's algorithmic latency at this context's rate, seconds. */
   liveAlgorithmicSeconds(): number;
 }

@@ -77,6 +77,7 @@ export class LiveCapture {
     // input to it): refuse a rate it cannot take here, where the error reaches the caller, not inside the worklet.
     checkResamplerRate('the AudioContext sample rate', context.sampleRate);
     await loadCaptureWorklet(context, wiring.workletUrl, wiring.loadTimeoutSeconds);
+    const analysis = await wiring.analysis?.();
     const processorOptions: CaptureProcessorOptions = {
       targetRateHz: model.timing.sampleRateHz,
       chunkSamples: captureChunkSamples(model),
@@ -92,9 +93,7 @@ export class LiveCapture {
     const keepAlive = context.createGain();
     keepAlive.gain.value = 0;
     node.connect(keepAlive).connect(context.destination);
-    const stopAnalysis = wiring.analysis
-      ? analyseInWorker(node, wiring.analysis, wiring)
-      : analyseOnMainThread(node, wiring);
+    const stopAnalysis = analysis ? analyseInWorker(node, analysis, wiring) : analyseOnMainThread(node, wiring);
     input.connect(node);
     return new LiveCapture(node, keepAlive, input, stopAnalysis);
   }
