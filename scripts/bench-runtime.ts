@@ -39,7 +39,8 @@ export async function main(runs = 3, options: { threadCostOnly?: boolean } = {})
   const start = await measurePlaybackStart();
   console.log(
     `bufferSource of a ${start.fileSeconds} s file, connect() to its first sample played: with the worker ` +
-      `${start.startMs.worker.toFixed(0)} ms, on the main thread ${start.startMs.main.toFixed(0)} ms (goal ≤ 100)`,
+      `${start.startMs.worker.toFixed(0)} ms (${start.startMs.workerFirst.toFixed(0)} ms at the first connect, ` +
+      `which starts the worker), on the main thread ${start.startMs.main.toFixed(0)} ms (goal ≤ 100)`,
   );
 }
 

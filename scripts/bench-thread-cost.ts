@@ -249,8 +249,11 @@ export function formatThreadCost(figures: ThreadCostFigures): string[] {
 export interface PlaybackStartFigures {
   /** Length of the file played, s. */
   fileSeconds: number;
-  /** Per analysis thread: from calling `connect(bufferSource(file))` to its first sample's scheduled play time, ms. */
-  startMs: Record<'main' | 'worker', number>;
+  /**
+   * From calling `connect(bufferSource(file))` to its first sample's scheduled play time, ms: on the main thread, and
+   * with the worker at the first connect (which starts the worker) and at the next.
+   */
+  startMs: Record<'main' | 'worker' | 'workerFirst', number>;
 }
 
 /**
@@ -278,13 +281,16 @@ export async function measurePlaybackStart(fileSeconds = 300): Promise<PlaybackS
           const source = clip.getChannelData(0);
           for (let offset = 0; offset < samples.length; offset += source.length)
             samples.set(source.subarray(0, Math.min(source.length, samples.length - offset)), offset);
-          const before = window.scheduledStarts.length;
-          const calledAt = context.currentTime;
-          await speech.connect(bufferSource(file));
-          result[analysisThread] = ((window.scheduledStarts[before]?.when ?? NaN) - calledAt) * 1000;
+          const connects = analysisThread === 'worker' ? ['workerFirst', 'worker'] : ['main'];
+          for (const name of connects) {
+            const before = window.scheduledStarts.length;
+            const calledAt = context.currentTime;
+            await speech.connect(bufferSource(file));
+            result[name] = ((window.scheduledStarts[before]?.when ?? NaN) - calledAt) * 1000;
+          }
           await speech.dispose();
         }
-        return result as Record<'main' | 'worker', number>;
+        return result as Record<'main' | 'worker' | 'workerFirst', number>;
       },
       { wavUrl: servedPath(wav.path), fileSeconds },
     );
