@@ -8,7 +8,8 @@ import type { ModelSource } from '../inference/loadModel.ts';
 
 /** The model as the worker loads it: absolute URLs (the worker's own URL is not the page's) or the bytes. */
 export type WorkerModelSource =
-  { sidecarUrl: string; onnxUrl?: string } | { sidecar: unknown; onnx: ArrayBuffer | Uint8Array; label?: string };
+  | { sidecarUrl: string; onnxUrl?: string; sequenceOnnxUrl?: string }
+  | { sidecar: unknown; onnx: ArrayBuffer | Uint8Array; sequenceOnnx?: ArrayBuffer | Uint8Array; label?: string };
 
 export type AnalysisCommand =
   | {

@@ -66,8 +66,9 @@ export async function launchChromium(
 export async function startDemoServer(): Promise<{ url: string; server: ViteDevServer }> {
   const server = await createServer({
     configFile: new URL('../../vite.config.ts', import.meta.url).pathname,
-    // No HMR: an edit to a source file while a test runs must not reload the page under it.
-    server: { port: 0, host: '127.0.0.1', hmr: false },
+    // No HMR and no file watcher: an edit to a source file while a test runs must not reload the page under it, and
+    // watching the tree (training/.venv holds tens of thousands of files) costs seconds and can exhaust inotify.
+    server: { port: 0, host: '127.0.0.1', hmr: false, watch: null },
     logLevel: 'error',
   });
   await server.listen();

@@ -10,8 +10,9 @@ export async function startRuntimeServer(): Promise<{ url: string; server: ViteD
     configFile: false,
     root: REPOSITORY_ROOT,
     logLevel: 'error',
-    // No HMR: an edit to a source file while a test runs must not reload the page under it.
-    server: { port: 0, host: '127.0.0.1', hmr: false, fs: { allow: [REPOSITORY_ROOT, tmpdir()] } },
+    // No HMR and no file watcher: an edit to a source file while a test runs must not reload the page under it, and
+    // watching the repository root (training/.venv: tens of thousands of files) costs seconds and can exhaust inotify.
+    server: { port: 0, host: '127.0.0.1', hmr: false, watch: null, fs: { allow: [REPOSITORY_ROOT, tmpdir()] } },
     // Pre-bundled at start, so the first page load does not discover it and reload.
     optimizeDeps: { include: ['onnxruntime-web/wasm'], entries: ['tests/e2e/runtime-page.html'] },
   });
