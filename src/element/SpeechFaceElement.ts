@@ -18,6 +18,7 @@ import {
   type ExpressionSetting,
 } from './attributes.ts';
 import { createElementAudio, type ElementAudio } from './audioOutput.ts';
+import type { GltfLoaderPluginFactory } from './avatarGltf.ts';
 import { loadElementFace, type ElementFace } from './elementFace.ts';
 import { FaceView } from './faceView.ts';
 import { FrameLoop } from './frameLoop.ts';
@@ -33,8 +34,17 @@ import { watchReducedMotion, watchSize, watchVisibility } from './visibility.ts'
 export const SPEECH_FACE_ELEMENT_STATES = ['detached', 'loading', 'ready', 'speaking', 'listening'] as const;
 export type SpeechFaceElementState = (typeof SPEECH_FACE_ELEMENT_STATES)[number];
 
-/** What `configure()` takes: SpeechFace's options, less the AudioContext (the element owns one) and the signal. */
-export type SpeechFaceElementOptions = Omit<SpeechFaceOptions, 'audioContext' | 'signal'>;
+/**
+ * What `configure()` takes: SpeechFace's options, less the AudioContext (the element owns one) and the signal, plus
+ * the avatar's glTF loader plugins.
+ */
+export interface SpeechFaceElementOptions extends Omit<SpeechFaceOptions, 'audioContext' | 'signal'> {
+  /**
+   * Registered on the avatar's GLTFLoader, e.g. `[(parser) => new VRMLoaderPlugin(parser)]` from @pixiv/three-vrm:
+   * a VRM it reads (`gltf.userData.vrm`) is then driven through its expression manager (`AvatarBinding.fromVrm`).
+   */
+  gltfLoaderPlugins?: readonly GltfLoaderPluginFactory[];
+}
 
 /** The element's events (all `CustomEvent`s) and their `detail`. */
 export interface SpeechFaceElementEventMap {
@@ -152,8 +162,9 @@ export class SpeechFaceElement extends ElementBase {
   }
 
   /**
-   * Runtime options, e.g. asset URLs on your own paths: `{ model, wasmPaths, workletUrl, numThreads, … }` (the
-   * `model`, `wasm-paths` and `worklet-url` attributes win over these). Stops what plays; the next use loads anew.
+   * Runtime options, e.g. asset URLs on your own paths: `{ model, wasmPaths, workletUrl, workerUrl, numThreads, … }`
+   * (the `model`, `wasm-paths`, `worklet-url` and `worker-url` attributes win over these), and the avatar's
+   * `gltfLoaderPlugins`. Stops what plays; the next use loads anew; new plugins rebuild the avatar.
    */
   configure(options: SpeechFaceElementOptions): void {
     if (typeof options !== 'object' || options === null)
@@ -163,8 +174,16 @@ export class SpeechFaceElement extends ElementBase {
         'INVALID_OPTIONS',
         'configure() takes no audioContext or signal: the element owns both',
       );
+    const plugins = options.gltfLoaderPlugins;
+    if (plugins !== undefined && !(Array.isArray(plugins) && plugins.every((plugin) => typeof plugin === 'function')))
+      throw new SpeechFaceError(
+        'INVALID_OPTIONS',
+        'configure({ gltfLoaderPlugins }) takes an array of functions (parser) => plugin, e.g. [(parser) => new VRMLoaderPlugin(parser)]',
+      );
+    const pluginsChanged = plugins !== this.options.gltfLoaderPlugins;
     this.options = { ...options };
     this.resetRuntime();
+    if (pluginsChanged && this.currentState !== 'detached' && this.hasAttribute('avatar')) void this.buildFace();
   }
 
   // Speech.
@@ -257,7 +276,7 @@ export class SpeechFaceElement extends ElementBase {
       else if (name === 'avatar' || name === 'idle') {
         if (name === 'idle') parseIdleAttribute(newValue);
         if (this.currentState !== 'detached') void this.buildFace();
-      } else this.resetRuntime(); // model, wasm-paths, worklet-url
+      } else this.resetRuntime(); // model, wasm-paths, worklet-url, worker-url
     } catch (error) {
       this.report(error);
     }
@@ -270,7 +289,7 @@ export class SpeechFaceElement extends ElementBase {
     const driver = this.face?.driver;
     if (driver && frame) driver.applyFaps(frame);
     if (!render) return;
-    driver?.update(deltaTime);
+    this.face?.update(deltaTime); // the driver, then a VRM's own update
     this.view?.render();
   };
 
@@ -280,7 +299,7 @@ export class SpeechFaceElement extends ElementBase {
     let face: ElementFace;
     try {
       const avatar = parseUrlAttribute(this.getAttribute('avatar'));
-      face = await loadElementFace(avatar, this.idle && !this.reducedMotion);
+      face = await loadElementFace(avatar, this.idle && !this.reducedMotion, this.options.gltfLoaderPlugins);
     } catch (error) {
       if (generation === this.faceGeneration) {
         this.report(error);
@@ -356,13 +375,15 @@ export class SpeechFaceElement extends ElementBase {
   }
 
   private runtimeOptions(): SpeechFaceOptions {
-    const options: SpeechFaceOptions = { ...this.options };
+    const { gltfLoaderPlugins: _plugins, ...options }: SpeechFaceElementOptions = this.options;
     const model = parseUrlAttribute(this.getAttribute('model'));
     const wasmPaths = parseUrlAttribute(this.getAttribute('wasm-paths'));
     const workletUrl = parseUrlAttribute(this.getAttribute('worklet-url'));
+    const workerUrl = parseUrlAttribute(this.getAttribute('worker-url'));
     if (model !== undefined) options.model = model;
     if (wasmPaths !== undefined) options.wasmPaths = wasmPaths;
     if (workletUrl !== undefined) options.workletUrl = workletUrl;
+    if (workerUrl !== undefined) options.workerUrl = workerUrl;
     return options;
   }
 

@@ -13,6 +13,7 @@ export const SPEECH_FACE_ATTRIBUTES = [
   'label',
   'wasm-paths',
   'worklet-url',
+  'worker-url',
 ] as const;
 
 export type SpeechFaceAttribute = (typeof SPEECH_FACE_ATTRIBUTES)[number];
@@ -60,7 +61,7 @@ export function parseExpressionAttribute(value: string | null): ExpressionSettin
   return { name: name!.toLowerCase() as ExpressionName, intensity };
 }
 
-/** A URL attribute (`model`, `avatar`, `worklet-url`, `wasm-paths`): absent or blank → undefined, else trimmed. */
+/** A URL attribute (`model`, `avatar`, `worklet-url`, `worker-url`, `wasm-paths`): absent or blank → undefined, else trimmed. */
 export function parseUrlAttribute(value: string | null): string | undefined {
   const url = value?.trim();
   return url ? url : undefined;

@@ -4,13 +4,15 @@ import { Box3, MathUtils, Vector3, type Material, type Mesh, type Object3D, type
 import { SpeechFaceError } from '../errors.ts';
 import type { FaceDriver } from '../fap/faceDriver.ts';
 import { Mpeg4Face } from '../face/Mpeg4Face.ts';
-import { AvatarBinding } from '../retarget/AvatarBinding.ts';
+import { bindGltfAvatar, type GltfLoaderPluginFactory } from './avatarGltf.ts';
 
 export interface ElementFace {
   /** What goes into the scene. */
   readonly object: Object3D;
   /** The core that takes speech frames and expressions (`applyFaps`, `setExpression`, `update`, `faps`). */
   readonly driver: FaceDriver;
+  /** One drawn frame, `deltaTime` in seconds: the driver's update (then a VRM's own `vrm.update`). */
+  update(deltaTime: number): void;
   /** Points `camera` (its aspect already set) at the face so that the whole head fits. */
   frame(camera: PerspectiveCamera): void;
   /** Frees geometries, materials and textures and takes the object out of the scene. */
@@ -22,9 +24,16 @@ const DEFAULT_FACE_DISTANCE_METRES = 0.8;
 /** Room around an avatar's bounding box. */
 const AVATAR_MARGIN = 1.25;
 
-/** Builds the face: `avatarUrl` undefined → the default head; else the glTF at that URL. */
-export async function loadElementFace(avatarUrl: string | undefined, idle: boolean): Promise<ElementFace> {
-  return avatarUrl === undefined ? defaultFace(idle) : avatarFace(avatarUrl, idle);
+/**
+ * Builds the face: `avatarUrl` undefined → the default head; else the glTF at that URL, loaded with `plugins`
+ * registered (e.g. three-vrm's VRMLoaderPlugin).
+ */
+export async function loadElementFace(
+  avatarUrl: string | undefined,
+  idle: boolean,
+  plugins: readonly GltfLoaderPluginFactory[] = [],
+): Promise<ElementFace> {
+  return avatarUrl === undefined ? defaultFace(idle) : avatarFace(avatarUrl, idle, plugins);
 }
 
 async function defaultFace(idle: boolean): Promise<ElementFace> {
@@ -32,28 +41,36 @@ async function defaultFace(idle: boolean): Promise<ElementFace> {
   return {
     object: face,
     driver: face.driver,
+    update: (deltaTime) => face.driver.update(deltaTime),
     // A narrow canvas (aspect < 1) moves back so that the head's width still fits.
     frame: (camera) => face.frameCamera(camera, DEFAULT_FACE_DISTANCE_METRES / Math.min(1, camera.aspect)),
     dispose: () => face.dispose(),
   };
 }
 
-async function avatarFace(url: string, idle: boolean): Promise<ElementFace> {
+async function avatarFace(
+  url: string,
+  idle: boolean,
+  plugins: readonly GltfLoaderPluginFactory[],
+): Promise<ElementFace> {
   // Loaded only for avatars: a page showing the default head needs no three/addons.
   const { GLTFLoader } = await import('three/addons/loaders/GLTFLoader.js');
-  let root: Object3D;
+  const loader = new GLTFLoader();
+  for (const plugin of plugins) loader.register(plugin);
+  let gltf: Awaited<ReturnType<typeof loader.loadAsync>>;
   try {
-    root = (await new GLTFLoader().loadAsync(url)).scene;
+    gltf = await loader.loadAsync(url);
   } catch (error) {
     throw new SpeechFaceError('UNSUPPORTED_INPUT', `the avatar ${url} could not be loaded as glTF (${String(error)})`, {
       cause: error,
     });
   }
-  const binding = AvatarBinding.fromObject(root, { idle });
+  const { root, binding, update } = bindGltfAvatar(gltf, url, idle);
   const facing = binding.convention === 'vrm0' ? -1 : 1; // VRM 0.x models face -z
   return {
     object: root,
     driver: binding,
+    update,
     frame: (camera) => frameBox(camera, faceBox(root), facing),
     dispose: () => {
       binding.dispose();

@@ -12,6 +12,7 @@ export {
 export { SPEECH_FACE_TAG, defineSpeechFaceElement } from './defineElement.ts';
 export { DEFAULT_LABEL, SPEECH_FACE_ATTRIBUTES } from './attributes.ts';
 export type { ElementTts } from './ttsQueue.ts';
+export type { GltfLoaderPluginFactory } from './avatarGltf.ts';
 export { SpeechFaceError, isSpeechFaceError, type SpeechFaceErrorCode } from '../errors.ts';
 
 defineSpeechFaceElement();
