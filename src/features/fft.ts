@@ -1,24 +1,34 @@
 /**
- * A radix-2 FFT of a real frame, preallocated for one size: `powerSpectrum` zero-pads a frame to `size`
- * samples and returns |X[k]|² for k = 0..size/2 (numpy: `np.abs(np.fft.rfft(frame, size)) ** 2`).
+ * Radix-2 FFTs preallocated for one size. `ComplexFft` transforms `real` / `imaginary` [size] in place;
+ * `RealFft` zero-pads a real frame to `size` samples and returns |X[k]|² for k = 0..size/2 (numpy:
+ * `np.abs(np.fft.rfft(frame, size)) ** 2`), computed with one complex FFT of size/2 (even samples as the real
+ * part, odd as the imaginary, then split). Neither allocates per call.
  */
-export class RealFft {
+
+function checkPowerOfTwo(size: number, smallest: number): void {
+  if (!Number.isInteger(size) || size < smallest || (size & (size - 1)) !== 0) {
+    throw new RangeError(`FFT size ${size} is not a power of two ≥ ${smallest}: choose e.g. 256 or 512`);
+  }
+}
+
+/** An in-place complex FFT, X[k] = Σ_n x[n]·e^{−2πikn/size} (`forward`) and its unscaled inverse (`inverse`). */
+export class ComplexFft {
   readonly size: number;
-  private readonly real: Float64Array;
-  private readonly imaginary: Float64Array;
+  /** The complex signal, transformed in place: [size] each. */
+  readonly real: Float64Array;
+  readonly imaginary: Float64Array;
+  /** cos / sin(2πk / size), k = 0..size/2 − 1. */
   private readonly cosTable: Float64Array;
   private readonly sinTable: Float64Array;
   private readonly bitReversed: Uint32Array;
 
   constructor(size: number) {
-    if (!Number.isInteger(size) || size < 2 || (size & (size - 1)) !== 0) {
-      throw new RangeError(`FFT size ${size} is not a power of two ≥ 2: choose e.g. 256 or 512`);
-    }
+    checkPowerOfTwo(size, 1);
     this.size = size;
     this.real = new Float64Array(size);
     this.imaginary = new Float64Array(size);
-    this.cosTable = new Float64Array(size / 2);
-    this.sinTable = new Float64Array(size / 2);
+    this.cosTable = new Float64Array(Math.max(1, size / 2));
+    this.sinTable = new Float64Array(Math.max(1, size / 2));
     for (let k = 0; k < size / 2; k++) {
       this.cosTable[k] = Math.cos((2 * Math.PI * k) / size);
       this.sinTable[k] = Math.sin((2 * Math.PI * k) / size);
@@ -32,43 +42,105 @@ export class RealFft {
     }
   }
 
-  /** |rfft(frame, size)|² into `out` [size / 2 + 1]; `frame` longer than `size` is truncated as numpy does. */
-  powerSpectrum(frame: Float64Array, out: Float64Array = new Float64Array(this.size / 2 + 1)): Float64Array {
-    this.transform(frame);
-    for (let k = 0; k <= this.size / 2; k++) {
-      const re = this.real[k] ?? 0;
-      const im = this.imaginary[k] ?? 0;
-      out[k] = re * re + im * im;
-    }
-    return out;
+  /** X = DFT(x) in place. */
+  forward(): void {
+    this.transform(-1);
   }
 
-  /** The complex spectrum of `frame` (zero-padded) left in `real` / `imaginary` [size]. */
-  private transform(frame: Float64Array): void {
+  /** x = Σ_k X[k]·e^{+2πikn/size} in place (not divided by size). */
+  inverse(): void {
+    this.transform(1);
+  }
+
+  private transform(sign: number): void {
     const { size, real, imaginary, bitReversed, cosTable, sinTable } = this;
+    // Hot loops: every index is in range by construction.
     for (let i = 0; i < size; i++) {
-      real[bitReversed[i] ?? 0] = i < frame.length ? (frame[i] ?? 0) : 0;
-      imaginary[i] = 0;
+      const j = bitReversed[i]!;
+      if (j > i) {
+        const re = real[i]!;
+        const im = imaginary[i]!;
+        real[i] = real[j]!;
+        imaginary[i] = imaginary[j]!;
+        real[j] = re;
+        imaginary[j] = im;
+      }
     }
     for (let span = 2; span <= size; span *= 2) {
       const half = span / 2;
       const tableStep = size / span;
-      for (let start = 0; start < size; start += span) {
-        for (let k = 0; k < half; k++) {
-          const wr = cosTable[k * tableStep] ?? 0;
-          const wi = -(sinTable[k * tableStep] ?? 0); // e^{−2πik/span}
-          const a = start + k;
+      for (let k = 0; k < half; k++) {
+        const wr = cosTable[k * tableStep]!;
+        const wi = sign * sinTable[k * tableStep]!; // e^{±2πik/span}
+        for (let a = k; a < size; a += span) {
           const b = a + half;
-          const br = real[b] ?? 0;
-          const bi = imaginary[b] ?? 0;
+          const br = real[b]!;
+          const bi = imaginary[b]!;
           const tr = wr * br - wi * bi;
           const ti = wr * bi + wi * br;
-          real[b] = (real[a] ?? 0) - tr;
-          imaginary[b] = (imaginary[a] ?? 0) - ti;
-          real[a] = (real[a] ?? 0) + tr;
-          imaginary[a] = (imaginary[a] ?? 0) + ti;
+          const ar = real[a]!;
+          const ai = imaginary[a]!;
+          real[b] = ar - tr;
+          imaginary[b] = ai - ti;
+          real[a] = ar + tr;
+          imaginary[a] = ai + ti;
         }
       }
     }
+  }
+}
+
+export class RealFft {
+  readonly size: number;
+  private readonly half: ComplexFft;
+  /** cos / sin(2πk / size), k = 0..size/2: the split's twiddles. */
+  private readonly cosTable: Float64Array;
+  private readonly sinTable: Float64Array;
+
+  constructor(size: number) {
+    checkPowerOfTwo(size, 2);
+    this.size = size;
+    this.half = new ComplexFft(size / 2);
+    this.cosTable = new Float64Array(size / 2 + 1);
+    this.sinTable = new Float64Array(size / 2 + 1);
+    for (let k = 0; k <= size / 2; k++) {
+      this.cosTable[k] = Math.cos((2 * Math.PI * k) / size);
+      this.sinTable[k] = Math.sin((2 * Math.PI * k) / size);
+    }
+  }
+
+  /** |rfft(frame, size)|² into `out` [size / 2 + 1]; `frame` longer than `size` is truncated as numpy does. */
+  powerSpectrum(frame: Float64Array, out: Float64Array = new Float64Array(this.size / 2 + 1)): Float64Array {
+    const { half, cosTable, sinTable } = this;
+    const m = this.size / 2;
+    const { real, imaginary } = half;
+    const length = Math.min(frame.length, this.size);
+    // z[n] = x[2n] + i·x[2n+1], zero-padded.
+    for (let n = 0; n < m; n++) {
+      real[n] = 2 * n < length ? frame[2 * n]! : 0;
+      imaginary[n] = 2 * n + 1 < length ? frame[2 * n + 1]! : 0;
+    }
+    half.forward();
+    // With Z = DFT_m(z): E[k] = (Z[k] + conj Z[m−k]) / 2 (the even samples' DFT), O[k] = (Z[k] − conj Z[m−k]) / 2i
+    // (the odd samples'), X[k] = E[k] + e^{−2πik/size}·O[k], k = 0..m (Z[m] = Z[0]).
+    for (let k = 0; k <= m; k++) {
+      const kk = k === m ? 0 : k;
+      const mk = k === 0 ? 0 : m - k;
+      const zr = real[kk]!;
+      const zi = imaginary[kk]!;
+      const cr = real[mk]!;
+      const ci = -imaginary[mk]!; // conj Z[m − k]
+      const er = 0.5 * (zr + cr);
+      const ei = 0.5 * (zi + ci);
+      // (Z − conj Z[m−k]) / 2i = (dr + i·di) / 2i = (di − i·dr) / 2
+      const or = 0.5 * (zi - ci);
+      const oi = -0.5 * (zr - cr);
+      const wr = cosTable[k]!;
+      const wi = -sinTable[k]!;
+      const xr = er + wr * or - wi * oi;
+      const xi = ei + wr * oi + wi * or;
+      out[k] = xr * xr + xi * xi;
+    }
+    return out;
   }
 }

@@ -19,7 +19,7 @@ import { logMelDb, melFilterbank } from './melBands.ts';
 import { powerSpectrum, windowEnergy } from './powerSpectrum.ts';
 import { type RastaState, RastaPlpAnalyzer } from './rastaPlp.ts';
 import { hammingWindow } from './windows.ts';
-import { f0Feature, yinNormalizedDifference, yinPick } from './yinPitch.ts';
+import { f0Feature, YinDifference, yinPick } from './yinPitch.ts';
 
 export class FrameAnalyzer {
   readonly config: FeatureConfig;
@@ -33,6 +33,7 @@ export class FrameAnalyzer {
   private readonly melWeights: Float64Array | null;
   private readonly minLag: number;
   private readonly maxLag: number;
+  private readonly yinDifference: YinDifference;
   // Scratch, [window], [fftSize/2 + 1], [order + 1], [maxLag + 2], [count].
   private readonly emphasized: Float64Array;
   private readonly windowed: Float64Array;
@@ -55,6 +56,7 @@ export class FrameAnalyzer {
     this.melWeights = config.mel ? melFilterbank(config.mel, config.fftSize, config.sampleRateHz) : null;
     this.minLag = minYinLag(config);
     this.maxLag = maxYinLag(config);
+    this.yinDifference = new YinDifference(windowLength, this.maxLag);
     const lpcOrder = config.lpc?.order ?? 0;
     this.emphasized = new Float64Array(windowLength);
     this.windowed = new Float64Array(windowLength);
@@ -104,7 +106,7 @@ export class FrameAnalyzer {
       this.rastaPlp.cepstra(this.power, rasta, this.cepstra);
       for (let n = 0; n < config.rastaPlp.cepstrumCount; n++) out[column++] = this.cepstra[n] ?? 0;
     }
-    yinNormalizedDifference(historyFrame, windowLength, this.maxLag, this.yin);
+    this.yinDifference.normalizedDifference(historyFrame, this.yin);
     const estimate = yinPick(this.yin, energyDb, config.pitch, config.sampleRateHz, this.minLag, this.maxLag);
     out[column++] = f0Feature(estimate, config.pitch);
     if (config.pitch.includeVoicing) out[column++] = estimate.periodicity;

@@ -7,6 +7,7 @@
  *   parabolic refinement δ ∈ [−½, ½];  F0 = fs / (τ* + δ);  voiced ⇔ d'(τ*) < threshold and energy ≥ minEnergyDb.
  * Raw samples (no window, no pre-emphasis); zeros before the signal start.
  */
+import { ComplexFft } from './fft.ts';
 import type { PitchConfig } from './featureConfig.ts';
 
 export interface YinEstimate {
@@ -19,7 +20,8 @@ export interface YinEstimate {
 
 /**
  * Steps 1–2 on `historyFrame` [history + W] (sample j of the frame at index history + j, history ≥ maxLag + 1):
- * writes d'(τ) for τ = 0..maxLag+1 into `normalized` [maxLag + 2].
+ * writes d'(τ) for τ = 0..maxLag+1 into `normalized` [maxLag + 2]. The direct sums, O(W·maxLag): the reference that
+ * `YinDifference` (used by the feature extractor) is checked against.
  */
 export function yinNormalizedDifference(
   historyFrame: Float64Array,
@@ -28,19 +30,118 @@ export function yinNormalizedDifference(
   normalized: Float64Array,
 ): Float64Array {
   const history = historyFrame.length - windowLength;
+  for (let lag = 1; lag <= maxLag + 1; lag++) {
+    normalized[lag] = directDifference(historyFrame, history, windowLength, lag);
+  }
+  cumulativeMeanNormalize(normalized, maxLag);
+  return normalized;
+}
+
+/** d(τ) = Σ_{j=start}^{start+W−1} (x[j] − x[j−τ])², summed directly (start ≥ τ). */
+function directDifference(historyFrame: Float64Array, start: number, windowLength: number, lag: number): number {
+  let difference = 0;
+  // Hot loop (W multiply-adds a lag): indices are in range by construction.
+  for (let j = start; j < start + windowLength; j++) {
+    const delta = historyFrame[j]! - historyFrame[j - lag]!;
+    difference += delta * delta;
+  }
+  return difference;
+}
+
+/** d'(τ) for τ = 0..maxLag+1 into `normalized` from d(τ) in `normalized[1 ..]` (step 2, in place). */
+function cumulativeMeanNormalize(normalized: Float64Array, maxLag: number): void {
   let cumulative = 0;
   normalized[0] = 1;
   for (let lag = 1; lag <= maxLag + 1; lag++) {
-    let difference = 0;
-    // Hot loop (≈ 100k multiply-adds a frame at 16 kHz): indices are in range by construction.
-    for (let j = history; j < history + windowLength; j++) {
-      const delta = historyFrame[j]! - historyFrame[j - lag]!;
-      difference += delta * delta;
-    }
+    const difference = normalized[lag]!;
     cumulative += difference;
     normalized[lag] = cumulative > 0 ? (difference * lag) / cumulative : 1;
   }
-  return normalized;
+}
+
+/** d(τ) under this fraction of the segment's energy is summed directly (FFT error there > ≈ 1e−8 relative). */
+const EXACT_DIFFERENCE_FRACTION = 1e-7;
+
+/**
+ * Steps 1–2 as `yinNormalizedDifference` computes them, at a fraction of the cost, for frames of one window length
+ * and lag range: d(τ) = Σa² + Σb_τ² − 2·Σ a·b_τ (a the frame, b_τ the W samples τ earlier), the energies from
+ * prefix sums of squares and the cross terms for every lag from one FFT cross-correlation (size the power of two
+ * ≥ maxLag + 1 + W, both real signals packed into one complex transform). d(τ) is summed directly wherever it is
+ * too small for that rounding (under 1e−7 of the segment's energy: digital silence gives d = 0 exactly, as the
+ * direct sum does); elsewhere the two agree to ≈ 1e−8 relative, far inside the golden tolerance. Scratch preallocated; no allocation per call.
+ */
+export class YinDifference {
+  readonly windowLength: number;
+  readonly maxLag: number;
+  private readonly fft: ComplexFft;
+  /** [maxLag + 1 + W + 1]: Σ of squares of the segment's first i samples. */
+  private readonly prefixEnergy: Float64Array;
+
+  constructor(windowLength: number, maxLag: number) {
+    this.windowLength = windowLength;
+    this.maxLag = maxLag;
+    const segment = maxLag + 1 + windowLength;
+    let size = 1;
+    while (size < segment) size *= 2;
+    this.fft = new ComplexFft(size);
+    this.prefixEnergy = new Float64Array(segment + 1);
+  }
+
+  /** `yinNormalizedDifference(historyFrame, windowLength, maxLag, normalized)`, via the FFT. */
+  normalizedDifference(historyFrame: Float64Array, normalized: Float64Array): Float64Array {
+    const { windowLength, maxLag, fft, prefixEnergy } = this;
+    const { real, imaginary, size } = fft;
+    const reach = maxLag + 1;
+    const segment = reach + windowLength;
+    // b = the segment [history − reach, history + W) as the real part, a = the frame as the imaginary part.
+    const base = historyFrame.length - windowLength - reach;
+    prefixEnergy[0] = 0;
+    for (let i = 0; i < segment; i++) {
+      const x = historyFrame[base + i]!;
+      real[i] = x;
+      prefixEnergy[i + 1] = prefixEnergy[i]! + x * x;
+    }
+    real.fill(0, segment);
+    for (let j = 0; j < windowLength; j++) imaginary[j] = historyFrame[base + reach + j]!;
+    imaginary.fill(0, windowLength);
+    fft.forward();
+    // With Z the DFT of b + i·a: B[k] = (Z[k] + conj Z[−k]) / 2, A[k] = (Z[k] − conj Z[−k]) / 2i; the
+    // cross-correlation c[m] = Σ_j a[j]·b[j + m] is the inverse DFT of conj(A)·B, Hermitian (c is real).
+    for (let k = 0; k <= size / 2; k++) {
+      const mirror = (size - k) % size;
+      const zr = real[k]!;
+      const zi = imaginary[k]!;
+      const cr = real[mirror]!;
+      const ci = -imaginary[mirror]!;
+      const br = 0.5 * (zr + cr);
+      const bi = 0.5 * (zi + ci);
+      const ar = 0.5 * (zi - ci);
+      const ai = -0.5 * (zr - cr);
+      // conj(A)·B
+      const pr = ar * br + ai * bi;
+      const pi = ar * bi - ai * br;
+      real[k] = pr;
+      imaginary[k] = pi;
+      real[mirror] = pr;
+      imaginary[mirror] = -pi;
+    }
+    fft.inverse();
+    const frameEnergy = prefixEnergy[segment]! - prefixEnergy[reach]!;
+    // The rounding error of the FFT and of the prefix sums is ≈ 1e−16·log2(size) of the segment's energy, whatever
+    // d is: where d falls below `exactBelow` (a near-perfect period, digital silence, or a near-silent frame after
+    // loud history) it is summed directly, so those lags are exactly the direct sums.
+    const exactBelow = EXACT_DIFFERENCE_FRACTION * prefixEnergy[segment]!;
+    const frameStart = base + reach;
+    for (let lag = 1; lag <= reach; lag++) {
+      const start = reach - lag; // b_τ starts τ samples before the frame
+      const laggedEnergy = prefixEnergy[start + windowLength]! - prefixEnergy[start]!;
+      let difference = frameEnergy + laggedEnergy - (2 * real[start]!) / size;
+      if (difference < exactBelow) difference = directDifference(historyFrame, frameStart, windowLength, lag);
+      normalized[lag] = difference;
+    }
+    cumulativeMeanNormalize(normalized, maxLag);
+    return normalized;
+  }
 }
 
 /** Steps 3–5 from d' [maxLag + 2] and the frame energy (dBFS). */

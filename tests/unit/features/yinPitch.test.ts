@@ -4,10 +4,11 @@ import {
   minYinLag,
   parseFeatureConfig,
   yinNormalizedDifference,
+  YinDifference,
   yinPick,
 } from '../../../src/features/index.ts';
 import { readGoldenFeatures } from './goldenFiles.ts';
-import { whiteNoise } from './testSignals.ts';
+import { speechLike, whiteNoise } from './testSignals.ts';
 
 const config = parseFeatureConfig(readGoldenFeatures('default'));
 const fs = config.sampleRateHz;
@@ -39,5 +40,46 @@ describe('YIN', () => {
     const result = estimate(() => 0);
     expect(result.voiced).toBe(false);
     expect(result.periodicity).toBe(0);
+  });
+});
+
+describe('YinDifference (the FFT form of steps 1–2)', () => {
+  const maxLag = maxYinLag(config);
+  const windowLength = config.windowLengthSamples;
+  const frameLength = maxLag + 1 + windowLength;
+  const both = (frame: Float64Array) => ({
+    direct: yinNormalizedDifference(frame, windowLength, maxLag, new Float64Array(maxLag + 2)),
+    fft: new YinDifference(windowLength, maxLag).normalizedDifference(frame, new Float64Array(maxLag + 2)),
+  });
+
+  it("gives the direct sums' d′ to 1e-6 on every frame of a speech-like signal", () => {
+    const signal = speechLike(fs, 1);
+    const yin = new YinDifference(windowLength, maxLag);
+    const fast = new Float64Array(maxLag + 2);
+    const direct = new Float64Array(maxLag + 2);
+    let worst = 0;
+    for (let start = 0; start + frameLength <= signal.length; start += config.hopLengthSamples) {
+      const frame = Float64Array.from(signal.subarray(start, start + frameLength));
+      yin.normalizedDifference(frame, fast);
+      yinNormalizedDifference(frame, windowLength, maxLag, direct);
+      direct.forEach((value, lag) => (worst = Math.max(worst, Math.abs(value - (fast[lag] ?? NaN)))));
+    }
+    expect(worst).toBeLessThan(1e-6);
+  });
+
+  it('gives exactly d′ = 1 where the frame and its lagged windows are digital silence after loud history', () => {
+    const frame = new Float64Array(frameLength);
+    frame.fill(0.9, 0, 100); // loud samples only at the far end of the history
+    const { direct, fft } = both(frame);
+    const silentLags = maxLag + 1 - 100; // lags whose window [−τ, W − τ) misses the loud samples
+    for (let lag = 0; lag <= silentLags; lag++) expect(fft[lag]).toBe(1);
+    direct.forEach((value, lag) => expect(Math.abs(value - (fft[lag] ?? NaN))).toBeLessThan(1e-6));
+  });
+
+  it('reads a frame with a longer history than it needs from its end', () => {
+    const signal = speechLike(fs, 0.2);
+    const long = Float64Array.from(signal.subarray(0, frameLength + 50));
+    const { direct, fft } = both(long);
+    direct.forEach((value, lag) => expect(Math.abs(value - (fft[lag] ?? NaN))).toBeLessThan(1e-6));
   });
 });
