@@ -19,11 +19,39 @@ export function readmeElementPage(): string {
 
 /** Files added to the Vite app: a second page whose script imports the element (built by the app's vite.config.js). */
 export const ELEMENT_APP_FILES: Record<string, string> = {
-  'vite.config.js': "export default { build: { rollupOptions: { input: ['index.html', 'element.html'] } } };\n",
+  'vite.config.js':
+    "export default { build: { rollupOptions: { input: ['index.html', 'element.html', 'vrm.html'] } } };\n",
   'element.html':
     '<!doctype html>\n<html><head><meta charset="utf-8"><title>element</title><link rel="icon" href="data:,"></head>' +
     '<body><speech-face label="The test face"></speech-face><script type="module" src="./element.js"></script></body></html>\n',
   'element.js': "import 'speechface/element';\n",
+  // A VRM avatar given three-vrm's loader plugin after the element has started loading it (the plugin rebuilds it);
+  // the page records the widest influence of the VRM's own aa morph (MTH_A), which only vrm.update() writes.
+  'vrm.html':
+    '<!doctype html>\n<html><head><meta charset="utf-8"><title>vrm</title><link rel="icon" href="data:,"></head>' +
+    '<body><speech-face label="The VRM face" avatar="/vrm1-face.vrm"></speech-face><script type="module" src="./vrm.js"></script></body></html>\n',
+  'vrm.js': `import { VRMLoaderPlugin } from '@pixiv/three-vrm';
+import 'speechface/element';
+const vrmPlugin = (parser) => {
+  const plugin = new VRMLoaderPlugin(parser);
+  const afterRoot = plugin.afterRoot.bind(plugin);
+  plugin.afterRoot = async (gltf) => {
+    await afterRoot(gltf);
+    window.__vrm = gltf.userData.vrm;
+  };
+  return plugin;
+};
+document.querySelector('speech-face').configure({ gltfLoaderPlugins: [vrmPlugin] });
+window.__widestAa = 0;
+const watch = () => {
+  window.__vrm?.scene.traverse((object) => {
+    const index = object.morphTargetDictionary?.MTH_A;
+    if (index !== undefined) window.__widestAa = Math.max(window.__widestAa, object.morphTargetInfluences[index]);
+  });
+  requestAnimationFrame(watch);
+};
+requestAnimationFrame(watch);
+`,
 };
 
 /**

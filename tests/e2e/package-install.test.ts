@@ -52,6 +52,7 @@ describe('the packed package in a fresh Vite + three.js app', () => {
       'public/hello.wav': readFileSync(SPEECH_SAMPLE),
       ...ELEMENT_APP_FILES,
       'public/arkit-face.glb': readFileSync(join(REPOSITORY_ROOT, 'public/avatars/arkit-face.glb')),
+      'public/vrm1-face.vrm': readFileSync(join(REPOSITORY_ROOT, 'tests/fixtures/avatars/vrm1-face.vrm')),
     });
     server = await startStaticServer(join(app.dir, 'dist'), { 'content-security-policy': STRICT_CSP });
     const plain = plainElementSite(join(app.dir, 'node_modules'), readFileSync(SPEECH_SAMPLE));
@@ -149,6 +150,21 @@ describe('the packed package in a fresh Vite + three.js app', () => {
     expect(await removeElement(page)).toEqual(RELEASED);
     expect(problems.errors, `not found: ${server.notFound.join(', ')}`).toEqual([]);
     expect(problems.foreignRequests).toEqual([]);
+    await page.close();
+  });
+
+  it("speaks through a real VRM 1.0 given three-vrm's VRMLoaderPlugin in the Vite app: the VRM's own aa morph opens", async () => {
+    const page = await browser.newPage();
+    const problems = watchPage(page, server.url);
+    await page.goto(`${server.url}vrm.html`);
+    await page.waitForFunction(() => (window as unknown as { __vrm?: unknown }).__vrm !== undefined, undefined, {
+      timeout: 60_000,
+    });
+    const run = await runSpeakingElement(page, { url: '/hello.wav' });
+    expectSpeakingElement(run, 'The VRM face');
+    const widestAa = await page.evaluate(() => (window as unknown as { __widestAa: number }).__widestAa);
+    expect(widestAa, "widest influence of the VRM's MTH_A morph (its aa expression), 0..1").toBeGreaterThan(0.3);
+    expect(problems.errors, `not found: ${server.notFound.join(', ')}`).toEqual([]);
     await page.close();
   });
 });

@@ -46,7 +46,8 @@ export function packRepository(): { tarball: string; packedFiles: string[] } {
 }
 
 /** The app's own dependencies, each at the exact version of the project's package-lock.json. */
-const APP_DEPENDENCIES = ['vite', 'three', 'onnxruntime-web'] as const;
+/** @pixiv/three-vrm: the optional peer a VRM page passes to `<speech-face>` as its glTF loader plugin. */
+const APP_DEPENDENCIES = ['vite', 'three', 'onnxruntime-web', '@pixiv/three-vrm'] as const;
 
 /** `name@version` for each of `names`, the version read from the project's package-lock.json. */
 export function lockedVersions(names: readonly string[]): string[] {
