@@ -7,7 +7,9 @@
 //   interpolated between two render ticks) minus when it is heard (the first tick whose analyser sees the onset
 //   rendered, plus the context's outputLatency), ms; one model frame is 40 ms, one render tick ~17 ms.
 // - live microphone: `latency.totalSeconds` median and 95th percentile over the run, the algorithmic floor and the
-//   processing time per chunk, and the frames delivered per second of page time against the model rate.
+//   processing time per chunk, and the frames delivered per second of page time against the model rate; with the
+//   analysis worker and on the main thread, runs interleaved, then the median and spread of the runs' medians.
+//   `--live` runs only these.
 // - live path cost: main-thread ms per second of audio and CPU % of all threads, with the analysis worker and on the
 //   main thread, against a harness (scripts/bench-thread-cost.ts; `--thread-cost` runs only this).
 import os from 'node:os';
@@ -29,12 +31,17 @@ function playbackSync(record: PlaybackRecord): { errorMs: number; tickMs: number
   return { errorMs: faceMs - heardMs, tickMs: (ticks[ticks.length - 1]!.pageMs - ticks[0]!.pageMs) / ticks.length };
 }
 
+/** SpeechFaceOptions.analysisThread values, in the order the live runs interleave them. */
+const ANALYSIS_THREADS = ['worker', 'main'] as const;
+type AnalysisThread = (typeof ANALYSIS_THREADS)[number];
+
 function percentile(sorted: readonly number[], fraction: number): number {
   return sorted[Math.min(sorted.length - 1, Math.floor(sorted.length * fraction))] ?? Number.NaN;
 }
 
-export async function main(runs = 3, options: { threadCostOnly?: boolean } = {}): Promise<void> {
-  if (!options.threadCostOnly) await latencyFigures(runs);
+export async function main(runs = 3, options: { threadCostOnly?: boolean; liveOnly?: boolean } = {}): Promise<void> {
+  if (!options.threadCostOnly) await latencyFigures(runs, options.liveOnly ?? false);
+  if (options.liveOnly) return;
   for (const line of formatThreadCost(await measureThreadCost())) console.log(line);
   const start = await measurePlaybackStart();
   console.log(
@@ -44,7 +51,7 @@ export async function main(runs = 3, options: { threadCostOnly?: boolean } = {})
   );
 }
 
-async function latencyFigures(runs: number): Promise<void> {
+async function latencyFigures(runs: number, liveOnly: boolean): Promise<void> {
   const wav = speechBetweenSilences(1.5);
   const modelUrl = servedPath(ENERGY_JAW_MODEL);
   const { server, url } = await startRuntimeServer();
@@ -58,40 +65,53 @@ async function latencyFigures(runs: number): Promise<void> {
       return page;
     };
 
-    const playback = await launchChromium();
-    try {
-      const page = await openPage(playback.browser);
-      for (let run = 1; run <= runs; run += 1) {
-        const record = await recordPlayback(page, modelUrl, servedPath(wav.path));
-        const { errorMs, tickMs } = playbackSync(record);
-        console.log(
-          `playback sync, run ${run}: face onset − heard onset ${errorMs.toFixed(1)} ms ` +
-            `(one model frame ${(1000 / record.frameRateHz).toFixed(0)} ms, render tick ${tickMs.toFixed(1)} ms, ` +
-            `outputLatency ${(record.outputLatencySeconds * 1000).toFixed(1)} ms)`,
-        );
+    if (!liveOnly) {
+      const playback = await launchChromium();
+      try {
+        const page = await openPage(playback.browser);
+        for (let run = 1; run <= runs; run += 1) {
+          const record = await recordPlayback(page, modelUrl, servedPath(wav.path));
+          const { errorMs, tickMs } = playbackSync(record);
+          console.log(
+            `playback sync, run ${run}: face onset − heard onset ${errorMs.toFixed(1)} ms ` +
+              `(one model frame ${(1000 / record.frameRateHz).toFixed(0)} ms, render tick ${tickMs.toFixed(1)} ms, ` +
+              `outputLatency ${(record.outputLatencySeconds * 1000).toFixed(1)} ms)`,
+          );
+        }
+      } finally {
+        await playback.close();
       }
-    } finally {
-      await playback.close();
     }
 
+    // The two analysis threads interleaved (worker, main, worker, …) in one page, so that a change of load hits both.
     const live = await launchChromium({ fakeMicrophoneWav: wav.path });
+    const medians: Record<AnalysisThread, number[]> = { worker: [], main: [] };
     try {
       const page = await openPage(live.browser);
-      for (let run = 1; run <= runs; run += 1) {
-        const record = await recordMicrophone(page, modelUrl, wav.totalSeconds * 1.5);
-        const sorted = [...record.latencies].sort((x, y) => x - y);
-        const { algorithmicSeconds, processingSeconds } = record.latency;
-        const throughput = record.frames.length / (record.recordedSeconds * record.frameRateHz);
-        console.log(
-          `live microphone, run ${run} (${record.contextRateHz} Hz context): total latency median ` +
-            `${percentile(sorted, 0.5)} ms, 95th percentile ${percentile(sorted, 0.95)} ms; algorithmic ` +
-            `${(algorithmicSeconds * 1000).toFixed(1)} ms; processing ${(processingSeconds * 1000).toFixed(2)} ms per ` +
-            `chunk; ${record.frames.length} frames in ${record.recordedSeconds.toFixed(2)} s of page time ` +
-            `(${(throughput * 100).toFixed(0)} % of the model rate)`,
-        );
-      }
+      for (let run = 1; run <= runs; run += 1)
+        for (const analysisThread of ANALYSIS_THREADS) {
+          const record = await recordMicrophone(page, modelUrl, wav.totalSeconds * 1.5, { analysisThread });
+          const sorted = [...record.latencies].sort((x, y) => x - y);
+          const { algorithmicSeconds, processingSeconds } = record.latency;
+          const throughput = record.frames.length / (record.recordedSeconds * record.frameRateHz);
+          medians[analysisThread].push(percentile(sorted, 0.5));
+          console.log(
+            `live microphone (${analysisThread}), run ${run} (${record.contextRateHz} Hz context, load average ` +
+              `${os.loadavg()[0]!.toFixed(2)}): total latency median ${percentile(sorted, 0.5)} ms, 95th percentile ` +
+              `${percentile(sorted, 0.95)} ms; algorithmic ${(algorithmicSeconds * 1000).toFixed(1)} ms; processing ` +
+              `${(processingSeconds * 1000).toFixed(2)} ms per chunk; ${record.frames.length} frames in ` +
+              `${record.recordedSeconds.toFixed(2)} s of page time (${(throughput * 100).toFixed(0)} % of the model rate)`,
+          );
+        }
     } finally {
       await live.close();
+    }
+    for (const analysisThread of ANALYSIS_THREADS) {
+      const sorted = [...medians[analysisThread]].sort((x, y) => x - y);
+      console.log(
+        `live sound-to-mouth (${analysisThread}), median of the runs' medians ${percentile(sorted, 0.5)} ms, ` +
+          `spread ${sorted[0]}–${sorted[sorted.length - 1]} ms over ${sorted.length} runs (goal ≤ 80)`,
+      );
     }
   } finally {
     await server.close();

@@ -38,6 +38,8 @@ class CaptureProcessor extends AudioWorkletProcessor {
   private filled = 0;
   private firstSample = 0;
   private captureStartTime = -1;
+  /** Context-rate frames processed since capture started (input and silence blocks alike). */
+  private framesSinceStart = 0;
   private poolMisses = 0;
 
   constructor(options: { processorOptions: unknown }) {
@@ -62,6 +64,7 @@ class CaptureProcessor extends AudioWorkletProcessor {
       // No input this block (a paused media element, a stream that went quiet): once capture has started, count it
       // as silence, so that sample n of the stream stays at captureStartTime + n / rate on the context clock.
       if (this.captureStartTime >= 0) {
+        this.anchorStart(RENDER_QUANTUM);
         const silence = this.viewOfLength(RENDER_QUANTUM);
         silence.fill(0);
         this.append(this.resampler.process(silence, this.resampled));
@@ -70,6 +73,7 @@ class CaptureProcessor extends AudioWorkletProcessor {
     }
     const length = channels[0]!.length;
     if (this.captureStartTime < 0) this.captureStartTime = currentTime;
+    this.anchorStart(length);
     if (length > this.mono.length) {
       this.mono = new Float32Array(length);
       this.monoView = this.mono;
@@ -90,6 +94,17 @@ class CaptureProcessor extends AudioWorkletProcessor {
     }
     this.append(this.resampler.process(mono, this.resampled));
     return true;
+  }
+
+  /**
+   * Before the first chunk is posted, moves `captureStartTime` later where `currentTime` has run ahead of the frames
+   * processed since it (Chromium's first blocks can see a stale `currentTime`, tens to hundreds of ms early: every
+   * frame would then be stamped that much early and shown that much late). Then counts this block's `length` frames.
+   */
+  private anchorStart(length: number): void {
+    if (this.firstSample === 0 && this.filled < this.chunkSamples)
+      this.captureStartTime = Math.max(this.captureStartTime, currentTime - this.framesSinceStart / sampleRate);
+    this.framesSinceStart += length;
   }
 
   /** Moves `count` resampled samples into chunks, posting each full one. */
@@ -137,6 +152,7 @@ class CaptureProcessor extends AudioWorkletProcessor {
     this.filled = 0;
     this.firstSample = 0;
     this.captureStartTime = -1;
+    this.framesSinceStart = 0;
   }
 
   private viewOfLength(length: number): Float32Array {

@@ -90,6 +90,24 @@ describe('the capture worklet', () => {
     expect(poolMisses(messages[messages.length - 1]!)).toBe(messages.length - 4);
   });
 
+  it('stamps sample 0 from the blocks after a first block whose currentTime was stale (early)', () => {
+    const processor = new Capture({ processorOptions: { targetRateHz: 16000, chunkSamples: 160, poolSize: 4 } });
+    const messages: CaptureMessage[] = [];
+    processor.port.postMessage = (message) => messages.push(message as CaptureMessage);
+    const quantumSeconds = 128 / CONTEXT_RATE_HZ;
+    try {
+      for (let block = 0; block < 40; block += 1) {
+        // Block 0 is rendered at 12.6 s but sees 12.5 s; every later block sees its true time.
+        scope.currentTime = block === 0 ? 12.5 : 12.6 + block * quantumSeconds;
+        processor.process([[signal.subarray(block * 128, (block + 1) * 128)]]);
+      }
+    } finally {
+      scope.currentTime = 12.5;
+    }
+    expect(messages.length).toBeGreaterThan(2);
+    for (const message of messages) expect(message.captureStartTime).toBeCloseTo(12.6, 9);
+  });
+
   it('counts a block without input as silence, keeping the clock continuous', () => {
     const withGap = capture(signal, { recycle: true, gapBlocks: [50] });
     const posted = withGap.flatMap((m) => Array.from(m.samples));
