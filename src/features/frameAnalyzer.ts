@@ -13,6 +13,7 @@ import { logEnergyDb } from './energy.ts';
 import { type FeatureConfig, featureDimension, maxYinLag, minYinLag, pitchHistorySamples } from './featureConfig.ts';
 import { SpeechFaceError } from '../errors.ts';
 import { RealFft } from './fft.ts';
+import { filterbankSupport } from './filterbankSupport.ts';
 import { autocorrelation, levinsonDurbin } from './levinsonDurbin.ts';
 import { lpcToCepstrum } from './lpcCepstrum.ts';
 import { logMelDb, melFilterbank } from './melBands.ts';
@@ -31,6 +32,7 @@ export class FrameAnalyzer {
   private readonly fft: RealFft;
   private readonly rastaPlp: RastaPlpAnalyzer | null;
   private readonly melWeights: Float64Array | null;
+  private readonly melSupport: Uint32Array | null;
   private readonly minLag: number;
   private readonly maxLag: number;
   private readonly yinDifference: YinDifference;
@@ -54,6 +56,7 @@ export class FrameAnalyzer {
     this.fft = new RealFft(config.fftSize);
     this.rastaPlp = config.rastaPlp ? new RastaPlpAnalyzer(config.rastaPlp, config.fftSize, config.sampleRateHz) : null;
     this.melWeights = config.mel ? melFilterbank(config.mel, config.fftSize, config.sampleRateHz) : null;
+    this.melSupport = config.mel && this.melWeights ? filterbankSupport(this.melWeights, config.mel.bandCount) : null;
     this.minLag = minYinLag(config);
     this.maxLag = maxYinLag(config);
     this.yinDifference = new YinDifference(windowLength, this.maxLag);
@@ -93,9 +96,9 @@ export class FrameAnalyzer {
         lpcToCepstrum(coefficients, cepstrumCount, this.cepstra);
         for (let n = 0; n < cepstrumCount; n++) out[column++] = this.cepstra[n] ?? 0;
       }
-      if (config.mel && this.melWeights) {
+      if (config.mel && this.melWeights && this.melSupport) {
         powerSpectrum(this.emphasized, this.fft, this.windowEnergy, this.power);
-        logMelDb(this.power, this.melWeights, config.mel, out, column);
+        logMelDb(this.power, this.melWeights, config.mel, out, column, this.melSupport);
         column += config.mel.bandCount;
       }
     }

@@ -12,6 +12,7 @@ export * from './computeFeatures.ts';
 export * from './energy.ts';
 export * from './featureConfig.ts';
 export * from './fft.ts';
+export * from './filterbankSupport.ts';
 export * from './frameAnalyzer.ts';
 export * from './framing.ts';
 export * from './levinsonDurbin.ts';

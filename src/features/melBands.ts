@@ -3,6 +3,7 @@
  * filters with peak 1 (no area normalisation; librosa.filters.mel(htk=True, norm=None)), float64.
  */
 import type { MelConfig } from './featureConfig.ts';
+import { bandPower, filterbankSupport } from './filterbankSupport.ts';
 
 /** HTK mel: m = 2595·log10(1 + f/700), Hz → mel. */
 export function hzToMel(frequencyHz: number): number {
@@ -46,7 +47,8 @@ export function melFilterbank(config: MelConfig, fftSize: number, sampleRateHz: 
 /**
  * Log mel band power in dB of one frame: M[b] = 10·log10(max(Σ_k W[b, k]·P[k], powerFloor)). `power`
  * [bins] is the power spectrum of the pre-emphasised Hamming-windowed frame; `filterbank` [bands, bins];
- * `out` [bands], written from `outOffset`.
+ * `out` [bands], written from `outOffset`; `support` [bands, 2] is `filterbankSupport(filterbank, bands)` (pass it
+ * precomputed to skip the zero weights without computing it per call).
  */
 export function logMelDb(
   power: Float64Array,
@@ -54,11 +56,10 @@ export function logMelDb(
   config: MelConfig,
   out: Float64Array | Float32Array,
   outOffset = 0,
+  support: Uint32Array = filterbankSupport(filterbank, config.bandCount),
 ): void {
-  const bins = power.length;
   for (let b = 0; b < config.bandCount; b++) {
-    let sum = 0;
-    for (let k = 0; k < bins; k++) sum += (power[k] ?? 0) * (filterbank[b * bins + k] ?? 0);
+    const sum = bandPower(power, filterbank, support, b);
     out[outOffset + b] = 10 * Math.log10(Math.max(sum, config.powerFloor));
   }
 }

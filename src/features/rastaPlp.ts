@@ -8,6 +8,7 @@
  * (the filter's steady state, since the numerator sums to 0): the first output is 0.
  */
 import type { RastaPlpConfig } from './featureConfig.ts';
+import { bandPower, filterbankSupport } from './filterbankSupport.ts';
 import { levinsonDurbin } from './levinsonDurbin.ts';
 import { lpcToCepstrum } from './lpcCepstrum.ts';
 
@@ -146,11 +147,12 @@ export function bandsToAutocorrelation(
  */
 export class RastaPlpAnalyzer {
   readonly config: RastaPlpConfig;
-  private readonly bins: number;
   private readonly filterbank: Float64Array;
+  /** [bands, 2]: each critical band's nonzero bins. */
+  private readonly support: Uint32Array;
   private readonly loudness: Float64Array;
   private readonly weights: Float64Array;
-  private readonly bandPower: Float64Array;
+  private readonly bandLogPower: Float64Array;
   private readonly filtered: Float64Array;
   private readonly r: Float64Array;
   private readonly lpc: Float64Array;
@@ -159,11 +161,11 @@ export class RastaPlpAnalyzer {
 
   constructor(config: RastaPlpConfig, fftSize: number, sampleRateHz: number) {
     this.config = config;
-    this.bins = fftSize / 2 + 1;
     this.filterbank = barkFilterbank(config, fftSize, sampleRateHz);
+    this.support = filterbankSupport(this.filterbank, config.bandCount);
     this.loudness = bandCentresBark(config).map((bark) => equalLoudness(barkToHz(bark)));
     this.weights = autocorrelationWeights(config.bandCount, config.order);
-    this.bandPower = new Float64Array(config.bandCount);
+    this.bandLogPower = new Float64Array(config.bandCount);
     this.filtered = new Float64Array(config.bandCount);
     this.r = new Float64Array(config.order + 1);
     this.lpc = new Float64Array(config.order + 1);
@@ -172,14 +174,12 @@ export class RastaPlpAnalyzer {
   }
 
   cepstra(power: Float64Array, state: RastaState, out: Float64Array = new Float64Array(this.config.cepstrumCount)) {
-    const { config, bins, filterbank, bandPower, filtered } = this;
+    const { config, filterbank, support, bandLogPower, filtered } = this;
     const bands = config.bandCount;
     for (let b = 0; b < bands; b++) {
-      let sum = 0;
-      for (let k = 0; k < bins; k++) sum += (power[k] ?? 0) * (filterbank[b * bins + k] ?? 0);
-      bandPower[b] = Math.log(Math.max(sum, config.logFloor));
+      bandLogPower[b] = Math.log(Math.max(bandPower(power, filterbank, support, b), config.logFloor));
     }
-    rastaFilterFrame(bandPower, config, state, filtered);
+    rastaFilterFrame(bandLogPower, config, state, filtered);
     // Equal loudness and the power law, in place.
     for (let b = 0; b < bands; b++) {
       filtered[b] = (Math.exp(filtered[b] ?? 0) * (this.loudness[b] ?? 0)) ** config.compressionExponent;
