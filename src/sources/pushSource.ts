@@ -90,15 +90,16 @@ class PushPlayback {
   private analysis: Promise<void> = Promise.resolve();
 
   /**
-   * @param leadSeconds how far ahead of "now" a new utterance starts playing: covers the model's look-ahead, so
-   *   every frame is computed before its audio is heard when chunks arrive faster than real time
+   * @param leadSeconds how far ahead of "now" a new utterance starts playing: the model's look-ahead, so that every
+   *   frame is computed before its audio is heard when chunks arrive faster than real time, plus 50 ms for what does
+   *   not depend on the model (the first chunk's features and inference, the main thread's coarse `currentTime`)
    */
   constructor(
     private readonly context: AudioContext,
     private readonly model: LoadedModel,
     private readonly sink: FrameSink,
     private readonly speech: SpeechActivityOptions,
-    private readonly leadSeconds = Math.max(0.1, model.sidecar.lookaheadSeconds + 0.05),
+    private readonly leadSeconds = model.sidecar.lookaheadSeconds + 0.05,
   ) {}
 
   append(samples: Float32Array, sampleRateHz: number): Promise<void> {
