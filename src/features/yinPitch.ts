@@ -66,14 +66,22 @@ const EXACT_DIFFERENCE_FRACTION = 1e-7;
  * Steps 1–2 as `yinNormalizedDifference` computes them, at a fraction of the cost, for frames of one window length
  * and lag range: d(τ) = Σa² + Σb_τ² − 2·Σ a·b_τ (a the frame, b_τ the W samples τ earlier), the energies from
  * prefix sums of squares and the cross terms for every lag from one FFT cross-correlation (size the power of two
- * ≥ maxLag + 1 + W, both real signals packed into one complex transform). d(τ) is summed directly wherever it is
+ * ≥ maxLag + 1 + W: both real signals packed into one complex transform, the real inverse done by one of half the
+ * size). d(τ) is summed directly wherever it is
  * too small for that rounding (under 1e−7 of the segment's energy: digital silence gives d = 0 exactly, as the
  * direct sum does); elsewhere the two agree to ≈ 1e−8 relative, far inside the golden tolerance. Scratch preallocated; no allocation per call.
  */
 export class YinDifference {
   readonly windowLength: number;
   readonly maxLag: number;
+  /** The transform size N, a power of two ≥ maxLag + 1 + W. */
+  readonly size: number;
   private readonly fft: ComplexFft;
+  /** N/2 points: the inverse transform of the real cross-correlation, even samples real, odd imaginary. */
+  private readonly halfFft: ComplexFft;
+  /** cos / sin(2πk / N), k = 0..N/2 − 1. */
+  private readonly cosTable: Float64Array;
+  private readonly sinTable: Float64Array;
   /** [maxLag + 1 + W + 1]: Σ of squares of the segment's first i samples. */
   private readonly prefixEnergy: Float64Array;
 
@@ -83,14 +91,19 @@ export class YinDifference {
     const segment = maxLag + 1 + windowLength;
     let size = 1;
     while (size < segment) size *= 2;
+    this.size = size;
     this.fft = new ComplexFft(size);
+    this.halfFft = new ComplexFft(size / 2);
+    this.cosTable = Float64Array.from({ length: size / 2 }, (_, k) => Math.cos((2 * Math.PI * k) / size));
+    this.sinTable = Float64Array.from({ length: size / 2 }, (_, k) => Math.sin((2 * Math.PI * k) / size));
     this.prefixEnergy = new Float64Array(segment + 1);
   }
 
   /** `yinNormalizedDifference(historyFrame, windowLength, maxLag, normalized)`, via the FFT. */
   normalizedDifference(historyFrame: Float64Array, normalized: Float64Array): Float64Array {
-    const { windowLength, maxLag, fft, prefixEnergy } = this;
-    const { real, imaginary, size } = fft;
+    const { windowLength, maxLag, fft, halfFft, cosTable, sinTable, prefixEnergy, size } = this;
+    const { real, imaginary } = fft;
+    const half = size / 2;
     const reach = maxLag + 1;
     const segment = reach + windowLength;
     // b = the segment [history − reach, history + W) as the real part, a = the frame as the imaginary part.
@@ -106,8 +119,9 @@ export class YinDifference {
     imaginary.fill(0, windowLength);
     fft.forward();
     // With Z the DFT of b + i·a: B[k] = (Z[k] + conj Z[−k]) / 2, A[k] = (Z[k] − conj Z[−k]) / 2i; the
-    // cross-correlation c[m] = Σ_j a[j]·b[j + m] is the inverse DFT of conj(A)·B, Hermitian (c is real).
-    for (let k = 0; k <= size / 2; k++) {
+    // cross-correlation c[m] = Σ_j a[j]·b[j + m] is the inverse DFT of P = conj(A)·B, Hermitian (c is real):
+    // P[k], k = 0..N/2, replaces Z[k] in place.
+    for (let k = 0; k <= half; k++) {
       const mirror = (size - k) % size;
       const zr = real[k]!;
       const zi = imaginary[k]!;
@@ -117,15 +131,28 @@ export class YinDifference {
       const bi = 0.5 * (zi + ci);
       const ar = 0.5 * (zi - ci);
       const ai = -0.5 * (zr - cr);
-      // conj(A)·B
-      const pr = ar * br + ai * bi;
-      const pi = ar * bi - ai * br;
-      real[k] = pr;
-      imaginary[k] = pi;
-      real[mirror] = pr;
-      imaginary[mirror] = -pi;
+      real[k] = ar * br + ai * bi;
+      imaginary[k] = ar * bi - ai * br;
     }
-    fft.inverse();
+    // The real inverse by an N/2-point complex one: Y[k] = (P[k] + P[k + N/2]) + i·e^{2πik/N}·(P[k] − P[k + N/2]),
+    // P[k + N/2] = conj P[N/2 − k], gives y[n] = N·(c[2n] + i·c[2n + 1]).
+    const yr = halfFft.real;
+    const yi = halfFft.imaginary;
+    for (let k = 0; k < half; k++) {
+      const pr = real[k]!;
+      const pi = imaginary[k]!;
+      const qr = real[half - k]!;
+      const qi = -imaginary[half - k]!;
+      const dr = pr - qr;
+      const di = pi - qi;
+      const c = cosTable[k]!;
+      const sn = sinTable[k]!;
+      const rr = dr * c - di * sn;
+      const ri = dr * sn + di * c;
+      yr[k] = pr + qr - ri;
+      yi[k] = pi + qi + rr;
+    }
+    halfFft.inverse();
     const frameEnergy = prefixEnergy[segment]! - prefixEnergy[reach]!;
     // The rounding error of the FFT and of the prefix sums is ≈ 1e−16·log2(size) of the segment's energy, whatever
     // d is: where d falls below `exactBelow` (a near-perfect period, digital silence, or a near-silent frame after
@@ -135,7 +162,8 @@ export class YinDifference {
     for (let lag = 1; lag <= reach; lag++) {
       const start = reach - lag; // b_τ starts τ samples before the frame
       const laggedEnergy = prefixEnergy[start + windowLength]! - prefixEnergy[start]!;
-      let difference = frameEnergy + laggedEnergy - (2 * real[start]!) / size;
+      const cross = (start & 1) === 0 ? yr[start >> 1]! : yi[start >> 1]!;
+      let difference = frameEnergy + laggedEnergy - (2 * cross) / size;
       if (difference < exactBelow) difference = directDifference(historyFrame, frameStart, windowLength, lag);
       normalized[lag] = difference;
     }
