@@ -66,7 +66,41 @@ export class ComplexFft {
         imaginary[j] = im;
       }
     }
-    for (let span = 2; span <= size; span *= 2) {
+    // Spans 2 and 4 have the twiddles 1 and ±i: butterflies without multiplications.
+    if (size >= 2) {
+      for (let a = 0; a < size; a += 2) {
+        const br = real[a + 1]!;
+        const bi = imaginary[a + 1]!;
+        const ar = real[a]!;
+        const ai = imaginary[a]!;
+        real[a + 1] = ar - br;
+        imaginary[a + 1] = ai - bi;
+        real[a] = ar + br;
+        imaginary[a] = ai + bi;
+      }
+    }
+    if (size >= 4) {
+      for (let a = 0; a < size; a += 4) {
+        const r0 = real[a]!;
+        const i0 = imaginary[a]!;
+        const r1 = real[a + 1]!;
+        const i1 = imaginary[a + 1]!;
+        const r2 = real[a + 2]!;
+        const i2 = imaginary[a + 2]!;
+        // e^{±iπ/2}·x3 = ±i·x3
+        const t3r = -sign * imaginary[a + 3]!;
+        const t3i = sign * real[a + 3]!;
+        real[a] = r0 + r2;
+        imaginary[a] = i0 + i2;
+        real[a + 2] = r0 - r2;
+        imaginary[a + 2] = i0 - i2;
+        real[a + 1] = r1 + t3r;
+        imaginary[a + 1] = i1 + t3i;
+        real[a + 3] = r1 - t3r;
+        imaginary[a + 3] = i1 - t3i;
+      }
+    }
+    for (let span = 8; span <= size; span *= 2) {
       const half = span / 2;
       const tableStep = size / span;
       for (let k = 0; k < half; k++) {
