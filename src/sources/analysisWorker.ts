@@ -5,7 +5,7 @@
 import type { CaptureMessage } from '../audio/captureProtocol.ts';
 import { SpeechActivityDetector, type SpeechActivityOptions, type SpeechEvent } from '../audio/speechActivity.ts';
 import { SpeechFaceError, isSpeechFaceError } from '../errors.ts';
-import { analyzeRawBlocks } from '../inference/analyzeAudio.ts';
+import { analyzeRawBlocks, createFapStream } from '../inference/analyzeAudio.ts';
 import { loadModel, type LoadedModel } from '../inference/loadModel.ts';
 import type { AnalysisCommand, AnalysisReply } from './analysisProtocol.ts';
 import { liveChunkAnalyser, type AnalysedChunk } from './liveChunks.ts';
@@ -66,10 +66,21 @@ async function init(command: Extract<AnalysisCommand, { kind: 'init' }>): Promis
 /** Seconds of silence analysed once at start: the first inference and the feature code's first run are slow. */
 const WARM_UP_SECONDS = 0.2;
 
-/** Runs the model and the feature code once, so that the first job (a playback's first block) starts at full speed. */
+/** Samples per push of the live warm-up: about 10 ms, as the capture worklet posts. */
+const WARM_UP_CHUNK_SECONDS = 0.01;
+
+/**
+ * Runs the model and the feature code once in blocks (a playback's) and once in 10 ms pushes of a live stream (one
+ * window per inference call), so that the first job of either kind starts at full speed: a cold live path made the
+ * first live frames 70-100 ms later than the rest.
+ */
 async function warmUp(warming: LoadedModel): Promise<void> {
-  const silence = new Float32Array(Math.round(WARM_UP_SECONDS * warming.timing.sampleRateHz));
-  for await (const frames of analyzeRawBlocks(warming, [silence], warming.timing.sampleRateHz)) void frames;
+  const rateHz = warming.timing.sampleRateHz;
+  const silence = new Float32Array(Math.round(WARM_UP_SECONDS * rateHz));
+  for await (const frames of analyzeRawBlocks(warming, [silence], rateHz)) void frames;
+  const live = createFapStream(warming);
+  const chunk = Math.max(1, Math.round(WARM_UP_CHUNK_SECONDS * rateHz));
+  for (let start = 0; start < silence.length; start += chunk) await live.push(silence.subarray(start, start + chunk));
 }
 
 function loaded(): LoadedModel {
