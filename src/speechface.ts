@@ -30,7 +30,10 @@ export interface SpeechFaceOptions {
   model?: ModelSource;
   /** onnxruntime-web's wasm files: a folder URL ending in '/' or `{ wasm, mjs }`. Default: next to onnxruntime-web's module. */
   wasmPaths?: string | { wasm?: string; mjs?: string };
-  /** Inference threads; default 1, or up to 4 on a crossOriginIsolated page. */
+  /**
+   * Inference threads of the main thread's session (push sources, and every source with `analysisThread: 'main'`);
+   * default 1, or up to 4 on a crossOriginIsolated page. The analysis Worker always runs one.
+   */
   numThreads?: number;
   /** URL of the capture AudioWorklet module. Default: the one bundled with the library. */
   workletUrl?: string | URL;
@@ -519,7 +522,6 @@ async function startAnalysisWorker(
     return await AnalysisWorker.start(valid.workerUrl, {
       model: workerModelSource(valid.model),
       wasmPaths: absoluteWasmPaths(options.wasmPaths ?? (ort.env.wasm.wasmPaths as SpeechFaceOptions['wasmPaths'])),
-      numThreads: options.numThreads,
       timeoutSeconds: valid.loadTimeoutSeconds,
     });
   } catch (error) {

@@ -17,7 +17,6 @@ export type AnalysisCommand =
       model: WorkerModelSource;
       /** onnxruntime-web's runtime files, absolute (see OnnxRuntimeOptions.wasmPaths); undefined: its default. */
       wasmPaths: string | { wasm?: string; mjs?: string } | undefined;
-      numThreads: number | undefined;
       timeoutSeconds: number;
     }
   /**

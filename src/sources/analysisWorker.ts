@@ -50,7 +50,10 @@ async function init(command: Extract<AnalysisCommand, { kind: 'init' }>): Promis
   try {
     model = await loadModel(command.model, {
       ...(command.wasmPaths !== undefined ? { wasmPaths: command.wasmPaths } : {}),
-      ...(command.numThreads !== undefined ? { numThreads: command.numThreads } : {}),
+      // One thread, always: onnxruntime-web's threads are nested workers that load the module holding it, here this
+      // worker's own chunk, which then runs the analysis code instead (on a cross-origin isolated page the session
+      // never became ready); and a model this small gains nothing from threads.
+      numThreads: 1,
       timeoutSeconds: command.timeoutSeconds,
     });
     await warmUp(model);

@@ -15,7 +15,6 @@ export interface AnalysisJob {
 export interface AnalysisWorkerInit {
   model: WorkerModelSource;
   wasmPaths: string | { wasm?: string; mjs?: string } | undefined;
-  numThreads: number | undefined;
   /** Seconds per loading step inside the worker (loadModel's timeoutSeconds). */
   timeoutSeconds: number;
 }

@@ -50,7 +50,6 @@ describe('the analysis worker in Chromium', () => {
       const worker = await sf.AnalysisWorker.start(undefined, {
         model: { sidecarUrl },
         wasmPaths: undefined,
-        numThreads: undefined,
         timeoutSeconds: Infinity,
       });
       const plain = (frames: { index: number; time: number; values: Float32Array }[]) =>
