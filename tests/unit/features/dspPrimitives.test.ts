@@ -1,6 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import {
   autocorrelation,
+  ComplexFft,
   frameCount,
   hammingWindow,
   levinsonDurbin,
@@ -43,6 +44,35 @@ describe('logEnergyDb', () => {
     const sine = Float64Array.from({ length: 800 }, (_, n) => 0.5 * Math.sin((2 * Math.PI * n) / 80));
     expect(logEnergyDb(sine, 0, 800, -100)).toBeCloseTo(20 * Math.log10(0.5) - 10 * Math.log10(2), 10);
     expect(logEnergyDb(new Float64Array(100), 0, 100, -100)).toBe(-100);
+  });
+});
+
+describe('ComplexFft', () => {
+  it('gives a naive DFT of a complex signal, and its inverse gives size × the signal back', () => {
+    const random = randomGenerator(8);
+    const size = 64;
+    const fft = new ComplexFft(size);
+    const real = Float64Array.from({ length: size }, () => random() - 0.5);
+    const imaginary = Float64Array.from({ length: size }, () => random() - 0.5);
+    fft.real.set(real);
+    fft.imaginary.set(imaginary);
+    fft.forward();
+    for (const k of [0, 1, 5, 16, 31, 32, 63]) {
+      let re = 0;
+      let im = 0;
+      for (let n = 0; n < size; n++) {
+        const angle = (-2 * Math.PI * k * n) / size;
+        re += (real[n] ?? 0) * Math.cos(angle) - (imaginary[n] ?? 0) * Math.sin(angle);
+        im += (real[n] ?? 0) * Math.sin(angle) + (imaginary[n] ?? 0) * Math.cos(angle);
+      }
+      expect(Math.abs((fft.real[k] ?? NaN) - re)).toBeLessThan(1e-12);
+      expect(Math.abs((fft.imaginary[k] ?? NaN) - im)).toBeLessThan(1e-12);
+    }
+    fft.inverse();
+    for (let n = 0; n < size; n++) {
+      expect(Math.abs((fft.real[n] ?? NaN) / size - (real[n] ?? 0))).toBeLessThan(1e-14);
+      expect(Math.abs((fft.imaginary[n] ?? NaN) / size - (imaginary[n] ?? 0))).toBeLessThan(1e-14);
+    }
   });
 });
 
