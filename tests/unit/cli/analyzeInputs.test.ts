@@ -6,8 +6,9 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { describe, expect, it, vi } from 'vitest';
 import { encodeWav, memoryByteReader } from '../../../src/audio/wavFile.ts';
-import { runCli, type CliIo } from '../../../src/cli/runCli.ts';
+import { runCli } from '../../../src/cli/runCli.ts';
 import { ANALYSIS_BLOCK_SAMPLES } from '../../../src/inference/analyzeAudio.ts';
+import { captureIo } from './captureIo.ts';
 
 vi.setConfig({ testTimeout: 60_000 });
 
@@ -17,15 +18,7 @@ const MODEL = new URL('../../fixtures/models/random-default.json', import.meta.u
 /** The CLI's I/O on files in `folder`; `openFile` is the block reader bin/speechface.mjs gives. */
 function capture(withBlocks: boolean) {
   const reads: number[] = [];
-  const io: CliIo & { out: string; err: string } = {
-    out: '',
-    err: '',
-    stdout: (text) => void (io.out += text),
-    stderr: (text) => void (io.err += text),
-    defaultModel: MODEL,
-    readFile: async (path) => new Uint8Array(await readFile(path)),
-    writeFile: async () => undefined,
-  };
+  const io = captureIo(MODEL, { writeFile: async () => undefined });
   if (withBlocks)
     io.openFile = async (path) => {
       const reader = memoryByteReader(new Uint8Array(await readFile(path)));

@@ -17,13 +17,14 @@ import { beforeAll, describe, expect, it } from 'vitest';
 import { createNodeIo } from '../../../bin/nodeIo.mjs';
 import { decodeWav } from '../../../src/audio/wavFile.ts';
 import { exportGlb } from '../../../src/cli/bakeGlb.ts';
-import { runCli, type CliIo } from '../../../src/cli/runCli.ts';
+import { runCli } from '../../../src/cli/runCli.ts';
 import { jawAngleForChinDrop } from '../../../src/face/faceRig.ts';
 import { Mpeg4Face } from '../../../src/face/Mpeg4Face.ts';
 import { analyzeAudio } from '../../../src/inference/analyzeAudio.ts';
 import { loadModel } from '../../../src/inference/loadModel.ts';
 import { AvatarBinding } from '../../../src/retarget/AvatarBinding.ts';
 import type { ModelFrame } from '../../../src/inference/fapStream.ts';
+import { captureIo } from './captureIo.ts';
 
 const folder = mkdtempSync(join(tmpdir(), 'speechface-bake-'));
 const root = new URL('../../../', import.meta.url).pathname;
@@ -34,18 +35,7 @@ const ARKIT_AVATAR = join(root, 'public/avatars/arkit-face.glb');
 /** The glb stores keyframe times and values as float32: what a round trip through it may change. */
 const FLOAT32_TOLERANCE = 1e-6;
 
-function capture(): CliIo & { out: string; err: string } {
-  const io = {
-    out: '',
-    err: '',
-    stdout: (text: string) => void (io.out += text),
-    stderr: (text: string) => void (io.err += text),
-    defaultModel: MODEL,
-    readFile: async (path: string) => new Uint8Array(await readFile(path)),
-    writeFile: (path: string, content: string | Uint8Array) => writeFile(path, content),
-  };
-  return io;
-}
+const capture = () => captureIo(MODEL);
 
 async function loadGlb(path: string): Promise<{ scene: Object3D; animations: AnimationClip[] }> {
   const bytes = readFileSync(path);

@@ -9,6 +9,7 @@ import { liveLinkTimecode } from '../../../src/cli/liveLinkFaceCsv.ts';
 import { runCli, type CliIo } from '../../../src/cli/runCli.ts';
 import { createFapValues } from '../../../src/fap/fapFrame.ts';
 import { FapToArkit } from '../../../src/retarget/fapToArkit.ts';
+import { captureIo } from './captureIo.ts';
 import { mkdtempSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 
@@ -19,19 +20,7 @@ const RANDOM_MODEL = join(root, 'tests/fixtures/models/random-default.json');
 const REAL_MODEL = join(root, 'public/models/default.json');
 const GRID_WAV = join(root, 'tests/fixtures/audio/grid-s1-bbaf3s.wav'); // 3.00 s, speech then silence from ~1.9 s
 
-function capture(extra: Partial<CliIo> = {}) {
-  const io: CliIo & { out: string; err: string } = {
-    out: '',
-    err: '',
-    stdout: (text) => void (io.out += text),
-    stderr: (text) => void (io.err += text),
-    defaultModel: RANDOM_MODEL,
-    readFile: async (path) => new Uint8Array(await readFile(path)),
-    writeFile: async () => undefined,
-    ...extra,
-  };
-  return io;
-}
+const capture = (extra: Partial<CliIo> = {}) => captureIo(RANDOM_MODEL, { writeFile: async () => undefined, ...extra });
 
 async function analyze(format: string, model = RANDOM_MODEL, input = GRID_WAV): Promise<string> {
   const io = capture();

@@ -1,15 +1,16 @@
-import { readFile, writeFile } from 'node:fs/promises';
+import { readFile } from 'node:fs/promises';
 import { mkdtempSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { dirname, join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { decodeWav } from '../../../src/audio/wavFile.ts';
-import { runCli, type CliIo } from '../../../src/cli/runCli.ts';
+import { runCli } from '../../../src/cli/runCli.ts';
 import { parseArguments } from '../../../src/cli/parseArguments.ts';
 import { createFapValues } from '../../../src/fap/fapFrame.ts';
 import { clampToFapLimits } from '../../../src/fap/fapLimits.ts';
 import { analyzeAudio } from '../../../src/inference/analyzeAudio.ts';
 import { loadModel } from '../../../src/inference/loadModel.ts';
+import { captureIo } from './captureIo.ts';
 
 const folder = mkdtempSync(join(tmpdir(), 'speechface-cli-'));
 const root = new URL('../../../', import.meta.url).pathname;
@@ -41,18 +42,7 @@ function referenceTrack(model: string, input: string): ReferenceTrack {
   return found;
 }
 
-function capture(): CliIo & { out: string; err: string } {
-  const io = {
-    out: '',
-    err: '',
-    stdout: (text: string) => void (io.out += text),
-    stderr: (text: string) => void (io.err += text),
-    defaultModel: join(folder, 'missing-default.json'),
-    readFile: async (path: string) => new Uint8Array(await readFile(path)),
-    writeFile: (path: string, text: string) => writeFile(path, text),
-  };
-  return io;
-}
+const capture = () => captureIo(join(folder, 'missing-default.json'));
 
 function parseCsv(text: string): { header: string[]; rows: number[][] } {
   const [header, ...rows] = text.trimEnd().split('\n');
