@@ -92,28 +92,93 @@ def _metric(function, values) -> float | None:
         return None
 
 
-def score_voice(predictor, corpus: Sequence[tuple[Path, list[PhoneSegment]]]) -> dict[str, Any]:
-    """Closure, rest, f/v, rounding and spread metrics of one predictor on one voice's sentences."""
+@dataclass
+class VoiceValues:
+    """What one predictor gave on one voice's utterances, before any metric: kept so that voices can be pooled."""
+
+    utterances: int
+    openings: list[MidpointValues]
+    widths: list[MidpointValues]
+    protrusions: list[MidpointValues]
+    rests: list
+    speech: list[np.ndarray]  # (K,) opening at speech frames, per utterance
+    in_fap_units: bool
+
+    @staticmethod
+    def pooled(parts: Sequence[VoiceValues]) -> VoiceValues:
+        if not parts:
+            raise ClosureMetricError("no voices to pool")
+        return VoiceValues(
+            sum(part.utterances for part in parts),
+            [v for part in parts for v in part.openings],
+            [v for part in parts for v in part.widths],
+            [v for part in parts for v in part.protrusions],
+            [v for part in parts for v in part.rests],
+            [v for part in parts for v in part.speech],
+            all(part.in_fap_units for part in parts),
+        )
+
+
+def with_trailing_silence(
+    samples: np.ndarray, sample_rate_hz: float, segments: Sequence[PhoneSegment], seconds: float
+) -> tuple[np.ndarray, list[PhoneSegment]]:
+    """Digital silence appended so that the last pause lasts at least `seconds` (as Festival's synthesis does):
+    (N',) samples and the segments with the final SIL extended (or added). Unchanged when it is long enough."""
+    from speechface_training.phones.timing import SILENCE
+
+    segments = list(segments)
+    duration_s = len(samples) / sample_rate_hz
+    if segments and segments[-1].phone == SILENCE:
+        last_speech_end_s = segments[-1].start_s
+    else:
+        last_speech_end_s = segments[-1].end_s if segments else duration_s
+    missing_s = seconds - (duration_s - last_speech_end_s)
+    if missing_s <= 0:
+        return samples, segments
+    padded = np.concatenate([samples, np.zeros(int(np.ceil(missing_s * sample_rate_hz)))])
+    end_s = len(padded) / sample_rate_hz
+    if segments and segments[-1].phone == SILENCE:
+        segments[-1] = PhoneSegment(segments[-1].start_s, end_s, SILENCE)
+    else:
+        segments.append(PhoneSegment(last_speech_end_s, end_s, SILENCE))
+    return padded, segments
+
+
+def collect_voice(
+    predictor, corpus: Sequence[tuple[Path, list[PhoneSegment]]], *, trailing_silence_s: float = 0.0
+) -> VoiceValues:
+    """Run `predictor` on each (audio file, phones) of one voice; `trailing_silence_s` > 0 pads each utterance's
+    last pause to that length with digital silence (flite and espeak-ng end within ~0.15 s of the last phone)."""
     import soundfile
 
-    openings, widths, protrusions, rests, speech = [], [], [], [], []
-    in_fap_units = True
+    values = VoiceValues(len(corpus), [], [], [], [], [], True)
     for wav_path, segments in corpus:
         samples, sample_rate_hz = soundfile.read(str(wav_path), dtype="float64", always_2d=False)
+        if samples.ndim != 1:
+            samples = samples.mean(axis=1)
+        if trailing_silence_s > 0:
+            samples, segments = with_trailing_silence(samples, float(sample_rate_hz), segments, trailing_silence_s)
         tracks = predictor.tracks(samples, float(sample_rate_hz))
-        in_fap_units = tracks.in_fap_units
-        openings.append(MidpointValues.of(tracks.times_s, tracks.opening, segments))
+        values.in_fap_units = tracks.in_fap_units
+        values.openings.append(MidpointValues.of(tracks.times_s, tracks.opening, segments))
         if tracks.width is not None:
-            widths.append(MidpointValues.of(tracks.times_s, tracks.width, segments))
+            values.widths.append(MidpointValues.of(tracks.times_s, tracks.width, segments))
         if tracks.protrusion is not None:
-            protrusions.append(MidpointValues.of(tracks.times_s, tracks.protrusion, segments))
-        rests.extend(pause_rests(tracks.times_s, tracks.opening, segments))
-        speech.append(speech_values(tracks.times_s, tracks.opening, segments))
-    opening = MidpointValues.pooled(openings)
+            values.protrusions.append(MidpointValues.of(tracks.times_s, tracks.protrusion, segments))
+        values.rests.extend(pause_rests(tracks.times_s, tracks.opening, segments))
+        values.speech.append(speech_values(tracks.times_s, tracks.opening, segments))
+    return values
+
+
+def voice_row(values: VoiceValues) -> dict[str, Any]:
+    """Closure, rest, f/v, rounding and spread metrics of collected values (closure.py); None where undefined."""
+    opening = MidpointValues.pooled(values.openings)
+    widths, protrusions = values.widths, values.protrusions
     row: dict[str, Any] = {
-        "sentences": len(corpus),
+        "sentences": values.utterances,
         "bilabials": int(opening.bilabials.size),
         "open_vowels": int(opening.open_vowels.size),
+        "labiodentals": int(opening.labiodentals.size),
         "closure_auc": _metric(closure_auc, opening),
         "closure_depth_percent": _metric(closure_depth_percent, opening),
         "labiodental_auc": _metric(labiodental_auc, opening),
@@ -124,22 +189,78 @@ def score_voice(predictor, corpus: Sequence[tuple[Path, list[PhoneSegment]]]) ->
         "rest": None,
         "spread": None,
     }
-    if in_fap_units:
-        residual = rest_residual(rests) if rests else None
+    if values.in_fap_units:
+        residual = _metric(rest_residual, values.rests) if values.rests else None
         row["rest"] = residual.__dict__ if residual else None
-        spread = opening_spread(np.concatenate(speech))
-        row["spread"] = {"mean_fap": spread.mean, "range_5_95_fap": spread.range_5_95}
+        speech = np.concatenate(values.speech) if values.speech else np.zeros(0)
+        spread = _metric(opening_spread, speech)
+        row["spread"] = None if spread is None else {"mean_fap": spread.mean, "range_5_95_fap": spread.range_5_95}
     return row
 
 
-def closure_table(predictors, voices: dict[str, Sequence[tuple[Path, list[PhoneSegment]]]], *, progress=True):
-    """{predictor name: {voice: row}} for every predictor and voice."""
+def score_voice(
+    predictor, corpus: Sequence[tuple[Path, list[PhoneSegment]]], *, trailing_silence_s: float = 0.0
+) -> dict[str, Any]:
+    """Closure, rest, f/v, rounding and spread metrics of one predictor on one voice's sentences."""
+    return voice_row(collect_voice(predictor, corpus, trailing_silence_s=trailing_silence_s))
+
+
+def spread_across_voices(rows: dict[str, dict[str, Any]]) -> dict[str, Any] | None:
+    """Per-voice mean opening over the same sentences: the smallest and largest voice mean (FAP units), their
+    ratio, and the same for the 5-95 % range; None without FAP-unit spreads (the energy envelope)."""
+    spreads = {voice: row["spread"] for voice, row in rows.items() if row.get("spread")}
+    if not spreads:
+        return None
+    means = {voice: spread["mean_fap"] for voice, spread in spreads.items()}
+    ranges = {voice: spread["range_5_95_fap"] for voice, spread in spreads.items()}
+    low, high = min(means, key=means.get), max(means, key=means.get)
+    return {
+        "voices": len(spreads),
+        "mean_fap_min": means[low],
+        "mean_fap_min_voice": low,
+        "mean_fap_max": means[high],
+        "mean_fap_max_voice": high,
+        "mean_ratio_max_min": means[high] / means[low] if means[low] > 0 else None,
+        "range_5_95_fap_min": min(ranges.values()),
+        "range_5_95_fap_max": max(ranges.values()),
+    }
+
+
+@dataclass(frozen=True)
+class VoiceCorpus:
+    """One voice's (or speaker's) utterances: (audio file, phones) pairs, and the trailing pause to pad to."""
+
+    items: Sequence[tuple[Path, list[PhoneSegment]]]
+    trailing_silence_s: float = 0.0
+
+
+def closure_table(
+    predictors,
+    voices: dict[str, Sequence[tuple[Path, list[PhoneSegment]]] | VoiceCorpus],
+    *,
+    pools: dict[str, Sequence[str]] | None = None,
+    progress=True,
+) -> dict[str, dict[str, Any]]:
+    """{predictor name: {voice: row}} for every predictor and voice, and a row for each pool (a name for a list of
+    voices whose phones are pooled before the metrics, e.g. every held-out LibriSpeech speaker)."""
     from speechface_training.progress import progress_bar
 
+    corpora = {name: c if isinstance(c, VoiceCorpus) else VoiceCorpus(c) for name, c in voices.items()}
+    for pool, members in (pools or {}).items():
+        absent = [voice for voice in members if voice not in corpora]
+        if absent or not members:
+            raise ClosureMetricError(f"pool {pool!r} names voices that are not scored: {absent or 'none given'}")
     table: dict[str, dict[str, Any]] = {}
-    jobs = [(predictor, voice) for predictor in predictors for voice in voices]
+    jobs = [(predictor, voice) for predictor in predictors for voice in corpora]
+    collected: dict[str, dict[str, VoiceValues]] = {}
     for predictor, voice in progress_bar(jobs, desc="closure-eval", unit="voice", enabled=progress):
-        table.setdefault(predictor.name, {})[voice] = score_voice(predictor, voices[voice])
+        corpus = corpora[voice]
+        values = collect_voice(predictor, corpus.items, trailing_silence_s=corpus.trailing_silence_s)
+        collected.setdefault(predictor.name, {})[voice] = values
+        table.setdefault(predictor.name, {})[voice] = voice_row(values)
+    for name, by_voice in collected.items():
+        for pool, members in (pools or {}).items():
+            table[name][pool] = voice_row(VoiceValues.pooled([by_voice[voice] for voice in members]))
     return table
 
 
@@ -147,15 +268,18 @@ def _format(value: float | None, pattern: str) -> str:
     return "–" if value is None else pattern.format(value)
 
 
-def format_closure_markdown(table: dict[str, dict[str, Any]]) -> str:
+def format_closure_markdown(table: dict[str, dict[str, Any]], voices: Sequence[str] | None = None) -> str:
+    """The closure/rest rows of `table`, of `voices` only when given (in the table's order)."""
     lines = [
         "| predictor | voice | closure AUC | closure depth | /f v/ AUC | rounding: width AUC "
         "| rounding: protrusion AUC | rest residual (% MNS0) | return to 2 % (s) | opening mean (FAP) "
         "| opening 5-95 % range (FAP) |",
         "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
-    for name, voices in table.items():
-        for voice, row in voices.items():
+    for name, rows in table.items():
+        for voice, row in rows.items():
+            if voices is not None and voice not in voices:
+                continue
             rest = row["rest"] or {}
             spread = row["spread"] or {}
             returned = rest.get("median_return_s")

@@ -157,3 +157,125 @@ def plot_fig6(path: Path, clips: Sequence[ClipData], predictors: Sequence[Predic
     figure.savefig(path, dpi=110)
     plt.close(figure)
     return True
+
+
+ENERGY_ENVELOPE = "energy envelope"  # closure_eval's row; on s1 its figures are the energy jaw baseline's
+ENERGY_JAW = "energy jaw"
+
+
+def _median(values: list[float]) -> float | None:
+    return float(np.median(values)) if values else None
+
+
+def issue9_rows(
+    results: Sequence[dict],
+    closure: dict[str, dict[str, dict]],
+    *,
+    synthetic_voices: Sequence[str],
+    pools: dict[str, Sequence[str]],
+    s1_split: str = OPEN_SPLIT,
+) -> list[dict]:
+    """The issue-9 table, one row per closure predictor (models, then the energy envelope), unseen data only.
+
+    - s1: mouth-opening r and width r (means over clips) and eq. (1) of `s1_split`; the energy envelope row takes
+      the energy jaw baseline's (the same RMS energy, fitted on s1 train to FAPs).
+    - closure AUC and depth of each held-out synthetic voice and of each pool (e.g. the LibriSpeech test speakers).
+    - rest residual and return time: median and worst (largest) over the synthetic voices.
+    - /f v/ and rounding AUCs of the pool of all synthetic voices (phones pooled), when there is one.
+    - spread: the per-voice mean opening over the same sentences, smallest and largest voice and their ratio.
+    """
+    from speechface_training.closure_eval import spread_across_voices
+
+    by_name = {result["name"]: result for result in results}
+    rows = []
+    for name, voices in closure.items():
+        s1 = by_name.get(ENERGY_JAW if name == ENERGY_ENVELOPE else name, {}).get("splits", {}).get(s1_split)
+        rests = [voices[v]["rest"] for v in synthetic_voices if v in voices and voices[v].get("rest")]
+        synthetic_pool = next((voices[p] for p, members in pools.items() if list(members) == list(synthetic_voices)
+                               and p in voices), None)  # fmt: skip
+        returns = [rest["median_return_s"] for rest in rests]
+        rows.append(
+            {
+                "predictor": name,
+                "s1": None
+                if s1 is None
+                else {
+                    "split": s1_split,
+                    "clips": s1["clips"],
+                    "mouth_opening_r": s1["mouth_opening_r"]["mean"],
+                    "mouth_opening_r_median": s1["mouth_opening_r"]["median"],
+                    "mouth_width_r": s1["mouth_width_r"]["mean"],
+                    "error_square": s1["error_square"],
+                },
+                "closure": {
+                    voice: {
+                        "auc": voices[voice]["closure_auc"],
+                        "depth_percent": voices[voice]["closure_depth_percent"],
+                        "bilabials": voices[voice]["bilabials"],
+                    }
+                    for voice in [*synthetic_voices, *pools]
+                    if voice in voices
+                },
+                "rest_residual_percent_mns0": {
+                    "median": _median([rest["residual_percent_mns0"] for rest in rests]),
+                    "worst": max((rest["residual_percent_mns0"] for rest in rests), default=None),
+                },
+                "return_s": {
+                    "median": _median([value for value in returns if value is not None]),
+                    "worst": None if not returns or None in returns else max(returns),
+                    "never_returned_voices": sum(value is None for value in returns),
+                },
+                "labiodental_auc": None if synthetic_pool is None else synthetic_pool["labiodental_auc"],
+                "rounding_width_auc": None if synthetic_pool is None else synthetic_pool["rounding_width_auc"],
+                "rounding_protrusion_auc": None
+                if synthetic_pool is None
+                else synthetic_pool["rounding_protrusion_auc"],
+                "spread": spread_across_voices({v: voices[v] for v in synthetic_voices if v in voices}),
+            }
+        )
+    return rows
+
+
+def issue9_markdown(rows: Sequence[dict], *, synthetic_voices: Sequence[str], pools: Sequence[str]) -> str:
+    """Two Markdown tables of `issue9_rows`: s1 and the synthetic-voice aggregates, then closure per voice."""
+    lines = [
+        "| predictor | s1 test mouth-opening r (mean / median) | s1 test mouth-width r | s1 test eq. (1) "
+        "| rest residual, % MNS0 (median / worst voice) | return to 2 % (s, median / worst) | /f v/ AUC "
+        "| rounding: width / protrusion AUC | opening mean per voice, FAP (smallest – largest, ratio) |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    for row in rows:
+        s1, rest, back, spread = row["s1"] or {}, row["rest_residual_percent_mns0"], row["return_s"], row["spread"]
+        worst_return = "never" if back["never_returned_voices"] else _number(back["worst"], 2)
+        spread_text = "–"
+        if spread:
+            ratio = _number(spread["mean_ratio_max_min"], 2)
+            spread_text = f"{spread['mean_fap_min']:.0f} – {spread['mean_fap_max']:.0f} ({ratio})"
+        opening = f"{_number(s1.get('mouth_opening_r'))} / {_number(s1.get('mouth_opening_r_median'))}"
+        lines.append(
+            f"| {row['predictor']} | {opening} "
+            f"| {_number(s1.get('mouth_width_r'))} | {_number(s1.get('error_square'))} "
+            f"| {_number(rest['median'], 1)} / {_number(rest['worst'], 1)} "
+            f"| {_number(back['median'], 2)} / {worst_return} | {_number(row['labiodental_auc'])} "
+            f"| {_number(row['rounding_width_auc'])} / {_number(row['rounding_protrusion_auc'])} | {spread_text} |"
+        )
+    columns = [*synthetic_voices, *pools]
+    lines += [
+        "",
+        "Closure AUC (open vowels above /p b m/; goal ≥ 0.97 playback, ≥ 0.95 live) / closure depth (median "
+        "/p b m/ opening as % of the open-vowel median; goal ≤ 15 %), per held-out voice and pool:",
+        "",
+        "| predictor | " + " | ".join(columns) + " |",
+        "| --- | " + " | ".join("---" for _ in columns) + " |",
+    ]
+    for row in rows:
+        cells = []
+        for voice in columns:
+            cell = row["closure"].get(voice)
+            if cell is None or cell["auc"] is None:
+                cells.append("–")
+            else:
+                depth = "–" if cell["depth_percent"] is None else f"{cell['depth_percent']:.0f} %"
+                cells.append(f"{cell['auc']:.3f} / {depth}")
+        lines.append(f"| {row['predictor']} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"

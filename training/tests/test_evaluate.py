@@ -221,3 +221,83 @@ def test_evaluate_refuses_features_that_differ_from_the_named_preset(tmp_path):
     with pytest.raises(EvaluationError, match=r"its features differ from preset 'default' in \['hopLengthSamples'\]"):
         ModelPredictor(_sidecar_copy(tmp_path, other_hop))
     assert ModelPredictor(FIXTURE_MODELS / "random-default.json").fap_ids  # the unchanged model is accepted
+
+
+def _closure_row(auc, depth, rest_percent=None, back_s=None, mean=None):
+    return {
+        "closure_auc": auc,
+        "closure_depth_percent": depth,
+        "bilabials": 10,
+        "labiodental_auc": 0.9,
+        "rounding_width_auc": 0.8,
+        "rounding_protrusion_auc": 0.7,
+        "rest": None if rest_percent is None else {"residual_percent_mns0": rest_percent, "median_return_s": back_s},
+        "spread": None if mean is None else {"mean_fap": mean, "range_5_95_fap": 2 * mean},
+    }
+
+
+def test_the_issue9_table_gives_each_predictor_its_s1_figures_closure_per_voice_worst_rest_and_spread():
+    from speechface_training.evaluate_report import issue9_markdown, issue9_rows
+
+    def s1(r):
+        return {"test": {"clips": 3, "error_square": 0.5, "mouth_opening_r": {"mean": r, "median": r},
+                         "mouth_width_r": {"mean": 0.4, "median": 0.4}}}  # fmt: skip
+
+    results = [{"name": "live", "splits": s1(0.9)}, {"name": "energy jaw", "splits": s1(0.6)}]
+    closure = {
+        "live": {
+            "ked": _closure_row(0.98, 5.0, 0.2, 0.1, 150.0),
+            "slt": _closure_row(0.94, 12.0, 0.5, None, 300.0),
+            "all": _closure_row(0.96, 8.0),
+        },
+        "energy envelope": {
+            "ked": _closure_row(0.99, 6.0),
+            "slt": _closure_row(0.8, 20.0),
+            "all": _closure_row(0.9, 9),
+        },
+    }
+    rows = issue9_rows(results, closure, synthetic_voices=["ked", "slt"], pools={"all": ["ked", "slt"]})
+    live, energy = rows
+    assert live["s1"]["mouth_opening_r"] == 0.9 and energy["s1"]["mouth_opening_r"] == 0.6  # the energy jaw's
+    assert live["closure"]["slt"] == {"auc": 0.94, "depth_percent": 12.0, "bilabials": 10}
+    assert live["rest_residual_percent_mns0"] == {"median": 0.35, "worst": 0.5}
+    assert live["return_s"]["never_returned_voices"] == 1 and live["return_s"]["worst"] is None
+    assert live["labiodental_auc"] == 0.9  # of the pool of every synthetic voice
+    assert live["spread"]["mean_ratio_max_min"] == 2.0 and energy["spread"] is None
+    markdown = issue9_markdown(rows, synthetic_voices=["ked", "slt"], pools=["all"])
+    assert "| live | 0.900 / 0.900 | 0.400 | 0.500 | 0.3 / 0.5 | 0.10 / never |" in markdown
+    assert "| live | 0.980 / 5 % | 0.940 / 12 % | 0.960 / 8 % |" in markdown
+
+
+def test_evaluate_unseen_appends_the_issue9_table_for_every_model_and_the_energy_envelope(tmp_path, monkeypatch):
+    import soundfile
+
+    import speechface_training.unseen as unseen_module
+    from speechface_training.closure_eval import VoiceCorpus
+    from speechface_training.phones.timing import PhoneSegment
+
+    rng = np.random.default_rng(3)
+    phones = ["AA", "B", "AE", "M", "F", "UW", "IY", "P", "AO"]
+    segments = [PhoneSegment(0.0, 0.2, "SIL")]
+    segments += [PhoneSegment(0.2 + 0.1 * i, 0.3 + 0.1 * i, p) for i, p in enumerate(phones)]
+    segments.append(PhoneSegment(1.1, 1.8, "SIL"))
+    voices = {}
+    for voice in ("voice-a", "voice-b"):
+        path = tmp_path / f"{voice}.wav"
+        samples = np.concatenate([np.zeros(3200), 0.3 * rng.standard_normal(14400), np.zeros(11200)])
+        soundfile.write(str(path), samples, 16000)
+        voices[voice] = VoiceCorpus([(path, segments)], 0.6)
+    built = unseen_module.UnseenSet(synthetic=voices, description=["two test voices"])
+    monkeypatch.setattr(unseen_module, "unseen_set", lambda *args, **kwargs: built)
+
+    prepared, out = tmp_path / "prepared", tmp_path / "report"
+    write_synthetic_prepared(prepared, clips=4, splits=("train", "train", "test", "test"), with_audio=True)
+    model = str(FIXTURE_MODELS / "random-default.json")
+    assert main(["evaluate", "--prepared", str(prepared), "--out", str(out), "--model", model, "--unseen"]) == 0
+    unseen = json.loads((out / "evaluation.json").read_text())["data"]["unseen"]
+    assert unseen["voices"] == ["voice-a", "voice-b"]
+    assert [row["predictor"] for row in unseen["issue9"]] == ["random-default", "energy envelope"]
+    assert set(unseen["issue9"][0]["closure"]) == {"voice-a", "voice-b", unseen_module.SYNTHETIC_POOL}
+    assert unseen["issue9"][1]["s1"]["clips"] == 2  # the energy jaw's test clips
+    markdown = (out / "evaluation.md").read_text()
+    assert "## Issue 9 table: unseen data only" in markdown and "| random-default | voice-a |" in markdown

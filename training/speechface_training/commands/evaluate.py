@@ -33,6 +33,15 @@ def _add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="also the closure/rest table (closure_eval.py) of the models and the energy envelope on "
                              "these Festival voices, e.g. held-out (spoken and cached in --voices-dir)")  # fmt: skip
     parser.add_argument("--voices-dir", type=Path, default=Path("work/voices"), help="synthesis cache for the above")
+    parser.add_argument("--unseen", action="store_true",
+                        help="also the issue-9 table on the unseen set (unseen.py): every held-out synthetic voice "
+                             "speaking the same 32 sentences; --librispeech adds test-split speakers")  # fmt: skip
+    parser.add_argument("--unseen-voices-dir", type=Path, default=Path("work/eval-voices"),
+                        help="synthesis cache of the held-out voices for --unseen")  # fmt: skip
+    parser.add_argument("--librispeech", type=Path, default=None,
+                        help="with --unseen: the LibriSpeech folder whose test-split speakers are scored")  # fmt: skip
+    parser.add_argument("--librispeech-alignments", type=Path, default=Path("work/alignments/librispeech-heldout"),
+                        help="their alignment cache (resumable; one TSV per utterance)")  # fmt: skip
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -125,6 +134,9 @@ def _run(args: argparse.Namespace) -> int:
     closure = _closure_table(args) if args.closure_voices else None
     if closure is not None and not isinstance(closure, dict):
         return closure
+    unseen = _unseen_table(args, results) if args.unseen else None
+    if unseen is not None and not isinstance(unseen, dict):
+        return unseen
     data = {
         "name": args.name or args.prepared.name,
         "prepared": str(args.prepared),
@@ -134,6 +146,8 @@ def _run(args: argparse.Namespace) -> int:
     }
     if closure is not None:
         data["closure"] = closure  # {predictor: {voice: row}}, closure_eval.score_voice's rows
+    if unseen is not None:
+        data["unseen"] = unseen  # description, voices, pools, closure {predictor: {voice: row}}, issue9 rows
     paths = write_report(
         args.out, results, data=data, eval_faps=eval_faps, pattern_source=pattern_source, stem=args.stem
     )
@@ -145,6 +159,16 @@ def _run(args: argparse.Namespace) -> int:
             voices = ", ".join(next(iter(closure.values())))
             markdown.write(f"\n## Closure and rest on Festival voices {voices} (closure.py)\n\n")
             markdown.write(format_closure_markdown(closure))
+    if unseen is not None:
+        from speechface_training.closure_eval import format_closure_markdown
+        from speechface_training.evaluate_report import issue9_markdown
+
+        with open(paths[0], "a", encoding="utf-8") as markdown:
+            markdown.write("\n## Issue 9 table: unseen data only (unseen.py, closure.py)\n\n")
+            markdown.write("".join(f"- {line}\n" for line in unseen["description"]) + "\n")
+            markdown.write(issue9_markdown(unseen["issue9"], synthetic_voices=unseen["voices"], pools=unseen["pools"]))
+            markdown.write("\n### Closure and rest per held-out voice and pool\n\n")
+            markdown.write(format_closure_markdown(unseen["closure"], [*unseen["voices"], *unseen["pools"]]))
     if plot_fig6(args.out / "fig6.png", scored, [*baselines[1:], *models]):
         paths.append(args.out / "fig6.png")
     for result in results:
@@ -173,6 +197,34 @@ def _closure_table(args: argparse.Namespace) -> dict | int:
     except (SynthesisError, ClosureMetricError) as error:
         print(f"evaluate: {error}")
         return 2
+
+
+def _unseen_table(args: argparse.Namespace, results: list[dict]) -> dict | int:
+    """The closure/rest table on the unseen set and the issue-9 rows (evaluate_report.issue9_rows), or status 2."""
+    from speechface_training.closure import ClosureMetricError
+    from speechface_training.closure_eval import EnergyEnvelopeTracks, ModelTracks, closure_table
+    from speechface_training.evaluate_report import issue9_rows
+    from speechface_training.phones.festival import SynthesisError
+    from speechface_training.phones.sphinx import AlignmentError
+    from speechface_training.unseen import UnseenSetError, unseen_set
+
+    try:
+        unseen = unseen_set(args.unseen_voices_dir, args.librispeech, args.librispeech_alignments)
+        predictors = [*(ModelTracks(path) for path in args.model), EnergyEnvelopeTracks()]
+        pools = unseen.pools()
+        closure = closure_table(predictors, unseen.voices(), pools=pools)
+    except (SynthesisError, AlignmentError, ClosureMetricError, UnseenSetError) as error:
+        print(f"evaluate: {error}")
+        return 2
+    voices = list(unseen.synthetic)
+    return {
+        "description": unseen.description,
+        "voices": voices,
+        "pools": {pool: members for pool, members in pools.items()},
+        "librispeech_failures": unseen.librispeech_failures,
+        "closure": closure,
+        "issue9": issue9_rows(results, closure, synthetic_voices=voices, pools=pools),
+    }
 
 
 COMMAND = Command(help=__doc__.strip().splitlines()[0], add_arguments=_add_arguments, run=_run)
