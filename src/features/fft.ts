@@ -20,7 +20,13 @@ export class ComplexFft {
   /** cos / sin(2πk / size), k = 0..size/2 − 1. */
   private readonly cosTable: Float64Array;
   private readonly sinTable: Float64Array;
-  private readonly bitReversed: Uint32Array;
+  /**
+   * n → n with its log2(size) bits reversed: a caller that writes sample n at `bitReversed[n]` calls
+   * `forwardBitReversed` / `inverseBitReversed` and saves the permutation pass.
+   */
+  readonly bitReversed: Uint32Array;
+  /** log2(size): the radix-2 stages. */
+  private readonly bits: number;
 
   constructor(size: number) {
     checkPowerOfTwo(size, 1);
@@ -35,6 +41,7 @@ export class ComplexFft {
     }
     this.bitReversed = new Uint32Array(size);
     const bits = Math.log2(size);
+    this.bits = bits;
     for (let i = 0; i < size; i++) {
       let reversed = 0;
       for (let b = 0; b < bits; b++) reversed |= ((i >> b) & 1) << (bits - 1 - b);
@@ -44,16 +51,29 @@ export class ComplexFft {
 
   /** X = DFT(x) in place. */
   forward(): void {
+    this.permute();
     this.transform(-1);
   }
 
   /** x = Σ_k X[k]·e^{+2πikn/size} in place (not divided by size). */
   inverse(): void {
+    this.permute();
     this.transform(1);
   }
 
-  private transform(sign: number): void {
-    const { size, real, imaginary, bitReversed, cosTable, sinTable } = this;
+  /** `forward` of the signal whose sample n is at `bitReversed[n]`; the result in natural order. */
+  forwardBitReversed(): void {
+    this.transform(-1);
+  }
+
+  /** `inverse` of the spectrum whose bin k is at `bitReversed[k]`; the result in natural order. */
+  inverseBitReversed(): void {
+    this.transform(1);
+  }
+
+  /** Swaps every element with the one at its bit-reversed index. */
+  private permute(): void {
+    const { size, real, imaginary, bitReversed } = this;
     // Hot loops: every index is in range by construction.
     for (let i = 0; i < size; i++) {
       const j = bitReversed[i]!;
@@ -66,8 +86,14 @@ export class ComplexFft {
         imaginary[j] = im;
       }
     }
-    // Spans 2 and 4 have the twiddles 1 and ±i: butterflies without multiplications.
-    if (size >= 2) {
+  }
+
+  /** The butterflies, on input in bit-reversed order. */
+  private transform(sign: number): void {
+    const { size, real, imaginary, cosTable, sinTable } = this;
+    let h = 1;
+    // An odd number of radix-2 stages: the first (twiddle 1) alone, then radix-4 passes over sub-DFTs of 2.
+    if ((this.bits & 1) === 1) {
       for (let a = 0; a < size; a += 2) {
         const br = real[a + 1]!;
         const bi = imaginary[a + 1]!;
@@ -78,46 +104,61 @@ export class ComplexFft {
         real[a] = ar + br;
         imaginary[a] = ai + bi;
       }
+      h = 2;
     }
-    if (size >= 4) {
-      for (let a = 0; a < size; a += 4) {
-        const r0 = real[a]!;
-        const i0 = imaginary[a]!;
-        const r1 = real[a + 1]!;
-        const i1 = imaginary[a + 1]!;
-        const r2 = real[a + 2]!;
-        const i2 = imaginary[a + 2]!;
-        // e^{±iπ/2}·x3 = ±i·x3
-        const t3r = -sign * imaginary[a + 3]!;
-        const t3i = sign * real[a + 3]!;
-        real[a] = r0 + r2;
-        imaginary[a] = i0 + i2;
-        real[a + 2] = r0 - r2;
-        imaginary[a + 2] = i0 - i2;
-        real[a + 1] = r1 + t3r;
-        imaginary[a + 1] = i1 + t3i;
-        real[a + 3] = r1 - t3r;
-        imaginary[a + 3] = i1 - t3i;
-      }
-    }
-    for (let span = 8; span <= size; span *= 2) {
-      const half = span / 2;
+    // Radix-4 passes (two radix-2 stages each): after the bit reversal a block of 4h holds the h-point DFTs
+    // G0, G2, G1, G3 of the samples ≡ 0, 2, 1, 3 (mod 4) at a, a + h, a + 2h, a + 3h; with g_r = W^{rk}·G_r[k]
+    // (W = e^{±2πi/4h}), X[k + qh] = Σ_r (±i)^{rq}·g_r: three complex multiplications per four outputs.
+    for (; h < size; h *= 4) {
+      const span = 4 * h;
       const tableStep = size / span;
-      for (let k = 0; k < half; k++) {
-        const wr = cosTable[k * tableStep]!;
-        const wi = sign * sinTable[k * tableStep]!; // e^{±2πik/span}
+      for (let k = 0; k < h; k++) {
+        // W^k, W^2k, W^3k from cos/sin(2πm/size), m < size/2, and the half-turn symmetry beyond it.
+        const m1 = k * tableStep;
+        const w1r = cosTable[m1]!;
+        const w1i = sign * sinTable[m1]!;
+        const m2 = 2 * m1;
+        const w2r = cosTable[m2]!;
+        const w2i = sign * sinTable[m2]!;
+        const m3 = 3 * m1;
+        const half = m3 >= size / 2;
+        const w3r = half ? -cosTable[m3 - size / 2]! : cosTable[m3]!;
+        const w3i = sign * (half ? -sinTable[m3 - size / 2]! : sinTable[m3]!);
         for (let a = k; a < size; a += span) {
-          const b = a + half;
-          const br = real[b]!;
-          const bi = imaginary[b]!;
-          const tr = wr * br - wi * bi;
-          const ti = wr * bi + wi * br;
-          const ar = real[a]!;
-          const ai = imaginary[a]!;
-          real[b] = ar - tr;
-          imaginary[b] = ai - ti;
-          real[a] = ar + tr;
-          imaginary[a] = ai + ti;
+          const b = a + h;
+          const c = b + h;
+          const d = c + h;
+          const g0r = real[a]!;
+          const g0i = imaginary[a]!;
+          const x2r = real[b]!; // G2
+          const x2i = imaginary[b]!;
+          const x1r = real[c]!; // G1
+          const x1i = imaginary[c]!;
+          const x3r = real[d]!;
+          const x3i = imaginary[d]!;
+          const g1r = w1r * x1r - w1i * x1i;
+          const g1i = w1r * x1i + w1i * x1r;
+          const g2r = w2r * x2r - w2i * x2i;
+          const g2i = w2r * x2i + w2i * x2r;
+          const g3r = w3r * x3r - w3i * x3i;
+          const g3i = w3r * x3i + w3i * x3r;
+          const s02r = g0r + g2r;
+          const s02i = g0i + g2i;
+          const d02r = g0r - g2r;
+          const d02i = g0i - g2i;
+          const s13r = g1r + g3r;
+          const s13i = g1i + g3i;
+          // ±i·(g1 − g3), the sign of the transform's exponent
+          const t13r = -sign * (g1i - g3i);
+          const t13i = sign * (g1r - g3r);
+          real[a] = s02r + s13r;
+          imaginary[a] = s02i + s13i;
+          real[b] = d02r + t13r;
+          imaginary[b] = d02i + t13i;
+          real[c] = s02r - s13r;
+          imaginary[c] = s02i - s13i;
+          real[d] = d02r - t13r;
+          imaginary[d] = d02i - t13i;
         }
       }
     }
@@ -149,12 +190,14 @@ export class RealFft {
     const m = this.size / 2;
     const { real, imaginary } = half;
     const length = Math.min(frame.length, this.size);
-    // z[n] = x[2n] + i·x[2n+1], zero-padded.
+    // z[n] = x[2n] + i·x[2n+1], zero-padded, written in bit-reversed order.
+    const order = half.bitReversed;
     for (let n = 0; n < m; n++) {
-      real[n] = 2 * n < length ? frame[2 * n]! : 0;
-      imaginary[n] = 2 * n + 1 < length ? frame[2 * n + 1]! : 0;
+      const slot = order[n]!;
+      real[slot] = 2 * n < length ? frame[2 * n]! : 0;
+      imaginary[slot] = 2 * n + 1 < length ? frame[2 * n + 1]! : 0;
     }
-    half.forward();
+    half.forwardBitReversed();
     // With Z = DFT_m(z): E[k] = (Z[k] + conj Z[m−k]) / 2 (the even samples' DFT), O[k] = (Z[k] − conj Z[m−k]) / 2i
     // (the odd samples'), X[k] = E[k] + e^{−2πik/size}·O[k], k = 0..m (Z[m] = Z[0]).
     for (let k = 0; k <= m; k++) {

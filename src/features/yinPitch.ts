@@ -84,6 +84,8 @@ export class YinDifference {
   private readonly sinTable: Float64Array;
   /** [maxLag + 1 + W + 1]: Σ of squares of the segment's first i samples. */
   private readonly prefixEnergy: Float64Array;
+  /** [maxLag + 1 + W + 1]: how many of the segment's first i samples are not 0. */
+  private readonly prefixNonzero: Int32Array;
 
   constructor(windowLength: number, maxLag: number) {
     this.windowLength = windowLength;
@@ -97,11 +99,12 @@ export class YinDifference {
     this.cosTable = Float64Array.from({ length: size / 2 }, (_, k) => Math.cos((2 * Math.PI * k) / size));
     this.sinTable = Float64Array.from({ length: size / 2 }, (_, k) => Math.sin((2 * Math.PI * k) / size));
     this.prefixEnergy = new Float64Array(segment + 1);
+    this.prefixNonzero = new Int32Array(segment + 1);
   }
 
   /** `yinNormalizedDifference(historyFrame, windowLength, maxLag, normalized)`, via the FFT. */
   normalizedDifference(historyFrame: Float64Array, normalized: Float64Array): Float64Array {
-    const { windowLength, maxLag, fft, halfFft, cosTable, sinTable, prefixEnergy, size } = this;
+    const { windowLength, maxLag, fft, halfFft, cosTable, sinTable, prefixEnergy, prefixNonzero, size } = this;
     const { real, imaginary } = fft;
     const half = size / 2;
     const reach = maxLag + 1;
@@ -109,15 +112,24 @@ export class YinDifference {
     // b = the segment [history − reach, history + W) as the real part, a = the frame as the imaginary part.
     const base = historyFrame.length - windowLength - reach;
     prefixEnergy[0] = 0;
+    prefixNonzero[0] = 0;
     for (let i = 0; i < segment; i++) {
       const x = historyFrame[base + i]!;
-      real[i] = x;
       prefixEnergy[i + 1] = prefixEnergy[i]! + x * x;
+      prefixNonzero[i + 1] = prefixNonzero[i]! + (x === 0 ? 0 : 1);
     }
-    real.fill(0, segment);
-    for (let j = 0; j < windowLength; j++) imaginary[j] = historyFrame[base + reach + j]!;
-    imaginary.fill(0, windowLength);
-    fft.forward();
+    if (prefixNonzero[segment] === 0) {
+      // Digital silence: every d(τ) is 0 exactly, as the direct sums give it, and so d'(τ) = 1.
+      normalized.fill(1, 0, maxLag + 2);
+      return normalized;
+    }
+    // Written in bit-reversed order (the transform's input order), zero-padded.
+    const order = fft.bitReversed;
+    real.fill(0);
+    imaginary.fill(0);
+    for (let i = 0; i < segment; i++) real[order[i]!] = historyFrame[base + i]!;
+    for (let j = 0; j < windowLength; j++) imaginary[order[j]!] = historyFrame[base + reach + j]!;
+    fft.forwardBitReversed();
     // With Z the DFT of b + i·a: B[k] = (Z[k] + conj Z[−k]) / 2, A[k] = (Z[k] − conj Z[−k]) / 2i; the
     // cross-correlation c[m] = Σ_j a[j]·b[j + m] is the inverse DFT of P = conj(A)·B, Hermitian (c is real):
     // P[k], k = 0..N/2, replaces Z[k] in place.
@@ -138,6 +150,7 @@ export class YinDifference {
     // P[k + N/2] = conj P[N/2 − k], gives y[n] = N·(c[2n] + i·c[2n + 1]).
     const yr = halfFft.real;
     const yi = halfFft.imaginary;
+    const halfOrder = halfFft.bitReversed;
     for (let k = 0; k < half; k++) {
       const pr = real[k]!;
       const pi = imaginary[k]!;
@@ -149,11 +162,13 @@ export class YinDifference {
       const sn = sinTable[k]!;
       const rr = dr * c - di * sn;
       const ri = dr * sn + di * c;
-      yr[k] = pr + qr - ri;
-      yi[k] = pi + qi + rr;
+      const slot = halfOrder[k]!; // in the inverse's input order
+      yr[slot] = pr + qr - ri;
+      yi[slot] = pi + qi + rr;
     }
-    halfFft.inverse();
+    halfFft.inverseBitReversed();
     const frameEnergy = prefixEnergy[segment]! - prefixEnergy[reach]!;
+    const frameNonzero = prefixNonzero[segment]! - prefixNonzero[reach]!;
     // The rounding error of the FFT and of the prefix sums is ≈ 1e−16·log2(size) of the segment's energy, whatever
     // d is: where d falls below `exactBelow` (a near-perfect period, digital silence, or a near-silent frame after
     // loud history) it is summed directly, so those lags are exactly the direct sums.
@@ -164,7 +179,11 @@ export class YinDifference {
       const laggedEnergy = prefixEnergy[start + windowLength]! - prefixEnergy[start]!;
       const cross = (start & 1) === 0 ? yr[start >> 1]! : yi[start >> 1]!;
       let difference = frameEnergy + laggedEnergy - (2 * cross) / size;
-      if (difference < exactBelow) difference = directDifference(historyFrame, frameStart, windowLength, lag);
+      if (difference < exactBelow) {
+        // Both stretches all zeros: the direct sum is 0 without summing it.
+        const silent = frameNonzero === 0 && prefixNonzero[start + windowLength] === prefixNonzero[start];
+        difference = silent ? 0 : directDifference(historyFrame, frameStart, windowLength, lag);
+      }
       normalized[lag] = difference;
     }
     cumulativeMeanNormalize(normalized, maxLag);

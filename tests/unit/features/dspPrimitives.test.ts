@@ -47,32 +47,69 @@ describe('logEnergyDb', () => {
   });
 });
 
-describe('ComplexFft', () => {
-  it('gives a naive DFT of a complex signal, and its inverse gives size × the signal back', () => {
-    const random = randomGenerator(8);
-    const size = 64;
-    const fft = new ComplexFft(size);
-    const real = Float64Array.from({ length: size }, () => random() - 0.5);
-    const imaginary = Float64Array.from({ length: size }, () => random() - 0.5);
-    fft.real.set(real);
-    fft.imaginary.set(imaginary);
-    fft.forward();
-    for (const k of [0, 1, 5, 16, 31, 32, 63]) {
-      let re = 0;
-      let im = 0;
-      for (let n = 0; n < size; n++) {
-        const angle = (-2 * Math.PI * k * n) / size;
-        re += (real[n] ?? 0) * Math.cos(angle) - (imaginary[n] ?? 0) * Math.sin(angle);
-        im += (real[n] ?? 0) * Math.sin(angle) + (imaginary[n] ?? 0) * Math.cos(angle);
-      }
-      expect(Math.abs((fft.real[k] ?? NaN) - re)).toBeLessThan(1e-12);
-      expect(Math.abs((fft.imaginary[k] ?? NaN) - im)).toBeLessThan(1e-12);
-    }
-    fft.inverse();
+/** The naive DFT, X[k] = Σ_n x[n]·e^{−2πikn/N}: [real, imaginary]. */
+function naiveDft(real: Float64Array, imaginary: Float64Array): [Float64Array, Float64Array] {
+  const size = real.length;
+  const outReal = new Float64Array(size);
+  const outImaginary = new Float64Array(size);
+  for (let k = 0; k < size; k++) {
     for (let n = 0; n < size; n++) {
-      expect(Math.abs((fft.real[n] ?? NaN) / size - (real[n] ?? 0))).toBeLessThan(1e-14);
-      expect(Math.abs((fft.imaginary[n] ?? NaN) / size - (imaginary[n] ?? 0))).toBeLessThan(1e-14);
+      const angle = (-2 * Math.PI * ((k * n) % size)) / size;
+      outReal[k]! += real[n]! * Math.cos(angle) - imaginary[n]! * Math.sin(angle);
+      outImaginary[k]! += real[n]! * Math.sin(angle) + imaginary[n]! * Math.cos(angle);
     }
+  }
+  return [outReal, outImaginary];
+}
+
+describe('ComplexFft', () => {
+  // Odd and even counts of radix-2 stages (the transform does them two at a time), up to YIN's 1024.
+  it.each([1, 2, 4, 8, 32, 64, 512, 1024])(
+    'gives a naive DFT of a complex signal of size %i, and its inverse gives size × the signal back',
+    (size) => {
+      const random = randomGenerator(8 + size);
+      const fft = new ComplexFft(size);
+      const real = Float64Array.from({ length: size }, () => random() - 0.5);
+      const imaginary = Float64Array.from({ length: size }, () => random() - 0.5);
+      const [expectedReal, expectedImaginary] = naiveDft(real, imaginary);
+      fft.real.set(real);
+      fft.imaginary.set(imaginary);
+      fft.forward();
+      for (let k = 0; k < size; k++) {
+        expect(Math.abs(fft.real[k]! - expectedReal[k]!)).toBeLessThan(1e-11);
+        expect(Math.abs(fft.imaginary[k]! - expectedImaginary[k]!)).toBeLessThan(1e-11);
+      }
+      fft.inverse();
+      for (let n = 0; n < size; n++) {
+        expect(Math.abs(fft.real[n]! / size - real[n]!)).toBeLessThan(1e-14);
+        expect(Math.abs(fft.imaginary[n]! / size - imaginary[n]!)).toBeLessThan(1e-14);
+      }
+    },
+  );
+
+  it('gives the same transforms from input written in bit-reversed order, without the permutation', () => {
+    const random = randomGenerator(21);
+    const size = 128;
+    const natural = new ComplexFft(size);
+    const reversed = new ComplexFft(size);
+    for (let n = 0; n < size; n++) {
+      natural.real[n] = reversed.real[reversed.bitReversed[n]!] = random() - 0.5;
+      natural.imaginary[n] = reversed.imaginary[reversed.bitReversed[n]!] = random() - 0.5;
+    }
+    natural.forward();
+    reversed.forwardBitReversed();
+    expect(Array.from(reversed.real)).toEqual(Array.from(natural.real));
+    expect(Array.from(reversed.imaginary)).toEqual(Array.from(natural.imaginary));
+    const spectrumReal = Float64Array.from(natural.real);
+    const spectrumImaginary = Float64Array.from(natural.imaginary);
+    for (let k = 0; k < size; k++) {
+      reversed.real[reversed.bitReversed[k]!] = spectrumReal[k]!;
+      reversed.imaginary[reversed.bitReversed[k]!] = spectrumImaginary[k]!;
+    }
+    natural.inverse();
+    reversed.inverseBitReversed();
+    expect(Array.from(reversed.real)).toEqual(Array.from(natural.real));
+    expect(Array.from(reversed.imaginary)).toEqual(Array.from(natural.imaginary));
   });
 });
 

@@ -76,6 +76,11 @@ describe('YinDifference (the FFT form of steps 1–2)', () => {
     direct.forEach((value, lag) => expect(Math.abs(value - (fft[lag] ?? NaN))).toBeLessThan(1e-6));
   });
 
+  it("gives the direct sums' d′ exactly on a frame and history of digital silence", () => {
+    const { direct, fft } = both(new Float64Array(frameLength));
+    expect(Array.from(fft)).toEqual(Array.from(direct));
+  });
+
   it('reads a frame with a longer history than it needs from its end', () => {
     const signal = speechLike(fs, 0.2);
     const long = Float64Array.from(signal.subarray(0, frameLength + 50));
