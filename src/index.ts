@@ -23,6 +23,7 @@ export type { BufferAudio } from './audio/decodeAudio.ts';
 export { pushSource, type PushSource } from './sources/pushSource.ts';
 export type { SpeechSource } from './sources/speechSource.ts';
 export type { SpeechActivityOptions } from './audio/speechActivity.ts';
+export type { ModelChoice, ModelKind, ModelsByKind, ShippedModelName } from './inference/modelChoice.ts';
 
 // Without a browser: a model, a whole signal, a WAV file.
 import { analyzeAudio as analyzeWithSeams } from './inference/analyzeAudio.ts';

@@ -9,6 +9,13 @@ import { SpeechOutputFrame } from './fap/speechOutputFrame.ts';
 import type { ModelFrame } from './inference/fapStream.ts';
 import { FapTimeline } from './inference/fapTimeline.ts';
 import { loadModel, type LoadedModel, type ModelSource } from './inference/loadModel.ts';
+import {
+  MODEL_KINDS,
+  resolveModelChoice,
+  sameModelSource,
+  type ModelChoice,
+  type ModelKind,
+} from './inference/modelChoice.ts';
 import { ort } from './inference/onnxRuntime.ts';
 import { DEFAULT_LOAD_TIMEOUT_SECONDS, withTimeout } from './inference/withTimeout.ts';
 import type { WorkerModelSource } from './sources/analysisProtocol.ts';
@@ -16,7 +23,7 @@ import { AnalysisWorker } from './sources/analysisWorkerClient.ts';
 import type { Connection, SourceWiring } from './sources/connection.ts';
 import type { FrameSink } from './sources/frameSink.ts';
 import { liveAlgorithmicSeconds } from './sources/liveCapture.ts';
-import { openSource, type SpeechSource } from './sources/speechSource.ts';
+import { modelKindOf, openSource, type SpeechSource } from './sources/speechSource.ts';
 
 export const SPEECH_FACE_STATES = ['idle', 'running', 'suspended', 'disposed'] as const;
 /**
@@ -26,8 +33,13 @@ export const SPEECH_FACE_STATES = ['idle', 'running', 'suspended', 'disposed'] a
 export type SpeechFaceState = (typeof SPEECH_FACE_STATES)[number];
 
 export interface SpeechFaceOptions {
-  /** The model: sidecar URL, `{ sidecarUrl, onnxUrl? }`, or `{ sidecar, onnx }`. Default: the shipped default model next to this code (import.meta.url). */
-  model?: ModelSource;
+  /**
+   * The model of every source (sidecar URL, `{ sidecarUrl, onnxUrl? }`, `{ sidecar, onnx }`, or a shipped model's
+   * name: 'default'), or one per kind of source: `{ live?, playback? }` (`live`: microphone, MediaStream, media
+   * element; `playback`: bufferSource, pushSource). Default: the shipped model of each kind, next to this code
+   * (import.meta.url). `create()` loads every model it names (one named twice loads once).
+   */
+  model?: ModelChoice;
   /** onnxruntime-web's wasm files: a folder URL ending in '/' or `{ wasm, mjs }`. Default: next to onnxruntime-web's module. */
   wasmPaths?: string | { wasm?: string; mjs?: string };
   /**
@@ -105,17 +117,30 @@ const MOVING_AVERAGE_WEIGHT = 0.1;
 /** Per live chunk (~10 ms), how much of the gap to a lower frame delay the display delay gives back. */
 const DELAY_DECAY_WEIGHT = 0.01;
 
+/** A model's frames on the clock and the frame `update` returns; one per loaded model (their FAPs and rates differ). */
+interface ModelView {
+  readonly timeline: FapTimeline;
+  readonly output: SpeechOutputFrame;
+}
+
 export class SpeechFace {
   readonly context: AudioContext;
-  readonly model: LoadedModel;
-  /** Starts the worker that runs features and inference, or undefined: they run on the main thread. */
-  private readonly startWorker: (() => Promise<AnalysisWorker | undefined>) | undefined;
-  /** The worker once asked for (undefined inside: it failed to start, the main thread analyses). */
-  private analysisWorker: Promise<AnalysisWorker | undefined> | undefined;
+  /** The model each kind of source is analysed with (the same object where one model serves both). */
+  readonly models: Readonly<Record<ModelKind, LoadedModel>>;
+  /**
+   * Starts a worker that runs features and inference with the model of `kind`, or undefined: they run on the main
+   * thread.
+   */
+  private readonly startWorker: ((kind: ModelKind) => Promise<AnalysisWorker | undefined>) | undefined;
+  /** Each model's worker once asked for (undefined inside: it failed to start, the main thread analyses). */
+  private readonly analysisWorkers = new Map<LoadedModel, Promise<AnalysisWorker | undefined>>();
   private currentState: SpeechFaceState = 'idle';
   private connection: Connection | undefined;
-  private readonly timeline: FapTimeline;
-  private readonly output: SpeechOutputFrame;
+  /** The kind of the source connected last (`live` before the first connect). */
+  private currentKind: ModelKind = 'live';
+  private readonly views: Map<LoadedModel, ModelView>;
+  private timeline: FapTimeline;
+  private output: SpeechOutputFrame;
   private readonly speechOptions: SpeechActivityOptions;
   private readonly workletUrl: string;
   private readonly loadTimeoutSeconds: number;
@@ -133,28 +158,42 @@ export class SpeechFace {
   private cachedAlgorithmicSeconds: number | undefined;
 
   private constructor(
-    model: LoadedModel,
-    startWorker: (() => Promise<AnalysisWorker | undefined>) | undefined,
+    models: Record<ModelKind, LoadedModel>,
+    startWorker: ((kind: ModelKind) => Promise<AnalysisWorker | undefined>) | undefined,
     context: AudioContext,
     ownsContext: boolean,
     options: ValidOptions,
   ) {
-    this.model = model;
+    this.models = models;
     this.startWorker = startWorker;
     this.context = context;
     this.ownsContext = ownsContext;
-    this.output = new SpeechOutputFrame(model.sidecar.output.faps, options.restSeconds);
+    this.views = new Map(
+      MODEL_KINDS.map((kind) => models[kind]).map((model) => [
+        model,
+        {
+          timeline: new FapTimeline(model.sidecar.output.faps, 1 / model.sidecar.output.frameRateHz),
+          output: new SpeechOutputFrame(model.sidecar.output.faps, options.restSeconds),
+        },
+      ]),
+    );
+    ({ timeline: this.timeline, output: this.output } = this.views.get(models.live)!);
     this.speechOptions = options.speech;
     this.workletUrl = options.workletUrl;
     this.loadTimeoutSeconds = options.loadTimeoutSeconds;
     this.resumeTimeoutSeconds = options.resumeTimeoutSeconds;
-    this.timeline = new FapTimeline(model.sidecar.output.faps, 1 / model.sidecar.output.frameRateHz);
     context.addEventListener('statechange', this.onContextStateChange);
   }
 
+  /** The model of the source connected last (the `live` model before the first connect); see `models`. */
+  get model(): LoadedModel {
+    return this.models[this.currentKind];
+  }
+
   /**
-   * Loads the model and prepares audio; resolves in state 'idle'. Throws INVALID_OPTIONS, MODEL_LOAD_FAILED,
-   * MODEL_INCOMPATIBLE, or INVALID_STATE when `options.signal` aborts it (then nothing it opened stays open).
+   * Loads the models (the `live` and the `playback` one, in parallel; once where they are the same) and prepares
+   * audio; resolves in state 'idle'. Throws INVALID_OPTIONS, MODEL_LOAD_FAILED, MODEL_INCOMPATIBLE, or INVALID_STATE
+   * when `options.signal` aborts it (then nothing it opened stays open).
    */
   static async create(options: SpeechFaceOptions = {}): Promise<SpeechFace> {
     const valid = validateOptions(options);
@@ -163,25 +202,37 @@ export class SpeechFace {
       if (signal?.aborted) throw createAborted();
     };
     checkAborted();
-    const loading = loadModel(valid.model, {
+    const loadOptions = {
       ...(options.wasmPaths !== undefined ? { wasmPaths: options.wasmPaths } : {}),
       ...(options.numThreads !== undefined ? { numThreads: options.numThreads } : {}),
       timeoutSeconds: valid.loadTimeoutSeconds,
-    });
-    const model = await untilAborted(loading, signal);
+    };
+    const oneModel = sameModelSource(valid.models.live, valid.models.playback);
+    const loads = (oneModel ? [valid.models.live] : [valid.models.live, valid.models.playback]).map((source) =>
+      untilAborted(loadModel(source, loadOptions), signal),
+    );
+    const settled = await Promise.allSettled(loads);
+    const loaded = settled.flatMap((result) => (result.status === 'fulfilled' ? [result.value] : []));
+    const models = { live: loaded[0]!, playback: loaded[oneModel ? 0 : 1]! };
     try {
+      const failed = settled.find((result) => result.status === 'rejected');
+      if (failed) throw failed.reason;
       checkAborted();
       if (!options.audioContext && typeof AudioContext === 'undefined')
         throw new SpeechFaceError('UNSUPPORTED_INPUT', 'this environment has no Web Audio API (AudioContext)');
     } catch (error) {
-      await model.dispose();
+      await Promise.all(loaded.map((model) => model.dispose()));
       throw error;
     }
-    // The worker loads its own copy of the model at the first connect that needs it (a live or buffer source): a
-    // SpeechFace that only plays TTS chunks, or is made and disposed, starts none.
-    const startWorker = valid.analysisThread === 'worker' ? () => startAnalysisWorker(valid, options) : undefined;
+    // A worker loads its own copy of a model at the first connect that needs it (a live source: the live model's;
+    // a buffer source: the playback model's): a SpeechFace that only plays TTS chunks, or is made and disposed,
+    // starts none.
+    const startWorker =
+      valid.analysisThread === 'worker'
+        ? (kind: ModelKind) => startAnalysisWorker(valid.models[kind], valid, options)
+        : undefined;
     const context = options.audioContext ?? new AudioContext({ latencyHint: 'interactive' });
-    return new SpeechFace(model, startWorker, context, !options.audioContext, valid);
+    return new SpeechFace(models, startWorker, context, !options.audioContext, valid);
   }
 
   get state(): SpeechFaceState {
@@ -216,7 +267,11 @@ export class SpeechFace {
     const generation = ++this.connectGeneration;
     await this.ensureRunning();
     if (generation !== this.connectGeneration) return; // a later connect/disconnect/dispose won
-    const connection = await openSource(source, this.wiring(generation));
+    // The source's kind picks its model, and the timeline and output frame of that model's FAPs and rate.
+    const kind = modelKindOf(source);
+    this.currentKind = kind;
+    ({ timeline: this.timeline, output: this.output } = this.views.get(this.models[kind])!);
+    const connection = await openSource(source, this.wiring(generation, kind));
     if (generation !== this.connectGeneration || this.currentState === 'disposed') {
       connection.release(); // a later connect/disconnect/dispose won
       return;
@@ -300,8 +355,8 @@ export class SpeechFace {
     this.context.removeEventListener('statechange', this.onContextStateChange);
     this.setState('disposed');
     await this.disconnect();
-    void this.analysisWorker?.then((worker) => worker?.terminate());
-    await this.model.dispose();
+    for (const worker of this.analysisWorkers.values()) void worker.then((started) => started?.terminate());
+    await Promise.all([...this.views.keys()].map((model) => model.dispose()));
     if (this.ownsContext) await this.context.close().catch(() => undefined);
     this.listeners.clear();
   }
@@ -340,20 +395,28 @@ export class SpeechFace {
     }
   }
 
-  /** What the source opened by connect number `generation` needs; its frames are dropped once another won. */
-  private wiring(generation: number): SourceWiring {
+  /**
+   * What the source opened by connect number `generation` needs, with the model of its `kind` (and that model's
+   * worker); its frames are dropped once another won.
+   */
+  private wiring(generation: number, kind: ModelKind): SourceWiring {
     const current = (): boolean => generation === this.connectGeneration && this.currentState !== 'disposed';
     const sink = this.sink;
+    const model = this.models[kind];
+    const startWorker = this.startWorker;
+    const analysis =
+      startWorker &&
+      ((): Promise<AnalysisWorker | undefined> => {
+        if (this.currentState === 'disposed') return Promise.resolve(undefined);
+        let worker = this.analysisWorkers.get(model);
+        if (!worker) this.analysisWorkers.set(model, (worker = startWorker(kind)));
+        return worker;
+      });
     return {
       context: this.context,
-      model: this.model,
+      model,
       workletUrl: this.workletUrl,
-      analysis:
-        this.startWorker &&
-        (() =>
-          this.currentState === 'disposed'
-            ? Promise.resolve(undefined)
-            : (this.analysisWorker ??= this.startWorker!())),
+      analysis,
       loadTimeoutSeconds: this.loadTimeoutSeconds,
       speech: this.speechOptions,
       liveAlgorithmicSeconds: () => this.liveAlgorithmicSeconds(),
@@ -458,9 +521,9 @@ export class SpeechFace {
     else if (this.context.state === 'running') this.setState(this.connection ? 'running' : 'idle');
   };
 
-  /** The live path's algorithmic latency, s; computed once (it designs the resampler's filter). */
+  /** The live path's algorithmic latency (the live model's), s; computed once (it designs the resampler's filter). */
   private liveAlgorithmicSeconds(): number {
-    this.cachedAlgorithmicSeconds ??= liveAlgorithmicSeconds(this.model, this.context.sampleRate);
+    this.cachedAlgorithmicSeconds ??= liveAlgorithmicSeconds(this.models.live, this.context.sampleRate);
     return this.cachedAlgorithmicSeconds;
   }
 
@@ -514,13 +577,14 @@ function untilAborted(loading: Promise<LoadedModel>, signal: AbortSignal | undef
  * errors are thrown.
  */
 async function startAnalysisWorker(
+  model: ModelSource,
   valid: ValidOptions,
   options: SpeechFaceOptions,
 ): Promise<AnalysisWorker | undefined> {
   if (typeof Worker === 'undefined') return undefined;
   try {
     return await AnalysisWorker.start(valid.workerUrl, {
-      model: workerModelSource(valid.model),
+      model: workerModelSource(model),
       wasmPaths: absoluteWasmPaths(options.wasmPaths ?? (ort.env.wasm.wasmPaths as SpeechFaceOptions['wasmPaths'])),
       timeoutSeconds: valid.loadTimeoutSeconds,
     });
@@ -555,7 +619,8 @@ function absoluteWasmPaths(paths: SpeechFaceOptions['wasmPaths']): SpeechFaceOpt
 }
 
 interface ValidOptions {
-  model: ModelSource;
+  /** The model source of each kind of source (the same one where one model serves both). */
+  models: Record<ModelKind, ModelSource>;
   workletUrl: string;
   analysisThread: AnalysisThread;
   /** undefined: the worker bundled with the library. */
@@ -587,17 +652,9 @@ function validateOptions(options: SpeechFaceOptions): ValidOptions {
     'signal',
   ]);
   for (const key of Object.keys(options)) if (!known.has(key)) fail(`unknown option "${key}"`);
-  let model = options.model;
-  if (model === undefined) {
-    // The shipped default model, named literally so that the library build and the user's bundler copy both files
-    // and serve them from the page's origin (docs/packaging.md).
-    model = {
-      sidecarUrl: new URL('../public/models/default.json', import.meta.url).href,
-      onnxUrl: new URL('../public/models/default.onnx', import.meta.url).href,
-      sequenceOnnxUrl: new URL('../public/models/default.sequence.onnx', import.meta.url).href,
-    };
-  } else if (typeof model !== 'string' && !(model instanceof URL) && (typeof model !== 'object' || model === null))
-    fail('options.model must be a URL or { sidecar, onnx }');
+  // The shipped models are named literally there (modelChoice.ts), so that the library build and the user's
+  // bundler copy their files and serve them from the page's origin (docs/packaging.md).
+  const models = resolveModelChoice(options.model);
   if (options.numThreads !== undefined && !(Number.isInteger(options.numThreads) && options.numThreads >= 1))
     fail(`options.numThreads must be an integer >= 1, got ${options.numThreads}`);
   if (
@@ -630,7 +687,7 @@ function validateOptions(options: SpeechFaceOptions): ValidOptions {
     );
   const workerUrl = options.workerUrl === undefined ? undefined : String(options.workerUrl);
   return {
-    model: model as ModelSource,
+    models,
     workletUrl,
     analysisThread,
     workerUrl,

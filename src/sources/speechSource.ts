@@ -2,6 +2,7 @@
 // `mediaElementSource()`, `bufferSource()` and `pushSource()`, each opened by its own module. Live sources are
 // captured by the AudioWorklet; playback sources are analysed ahead and played by the library, in sync.
 import { SpeechFaceError } from '../errors.ts';
+import type { ModelKind } from '../inference/modelChoice.ts';
 import { openBufferSource, type SoundBufferSource } from './bufferSource.ts';
 import type { Connection, SourceWiring } from './connection.ts';
 import { openMediaElementSource, type MediaElementSource } from './mediaElementSource.ts';
@@ -10,6 +11,16 @@ import { openMicrophoneSource, type MicrophoneSource } from './microphoneSource.
 import { openPushSource, type PushSource } from './pushSource.ts';
 
 export type SpeechSource = MicrophoneSource | MediaStreamSource | MediaElementSource | SoundBufferSource | PushSource;
+
+/**
+ * The kind of model a source is analysed with: `live` for what is analysed as it is heard (microphone, MediaStream,
+ * media element), `playback` for what the library has before it plays it (bufferSource, pushSource). An unknown
+ * source is `live` here; `openSource` rejects it.
+ */
+export function modelKindOf(source: SpeechSource): ModelKind {
+  const kind = (source as { kind?: unknown } | undefined)?.kind;
+  return kind === 'buffer' || kind === 'push' ? 'playback' : 'live';
+}
 
 /** Opens `source` with `wiring`: the one place where a source kind is matched to its module. */
 export function openSource(source: SpeechSource, wiring: SourceWiring): Promise<Connection> {

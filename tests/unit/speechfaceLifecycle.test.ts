@@ -193,6 +193,54 @@ describe('SpeechFace lifecycle and faults', () => {
     await speech.dispose();
   });
 
+  it('analyses a push source with the playback model of { live, playback }, and model follows the source', async () => {
+    // Two models with other FAPs and rates (random-default 36 FAPs at 25 Hz, random-paper 44 at 15 Hz): the push
+    // source's frames are the playback model's, on its own timeline.
+    const paper = {
+      sidecar: readFileSync(new URL('../fixtures/models/random-paper.json', import.meta.url), 'utf8'),
+      onnx: readFileSync(new URL('../fixtures/models/random-paper.onnx', import.meta.url)),
+    };
+    const context = new TestAudioContext();
+    const speech = await createWith(context, { model: { live: randomDefault, playback: paper } });
+    expect(speech.models.live).not.toBe(speech.models.playback);
+    expect(speech.model).toBe(speech.models.live);
+    const samples = tone(1, 16000);
+    const expected = await analyzeRawAudio(speech.models.playback, samples, 16000);
+    const events: ModelFrame[] = [];
+    speech.on('frame', (frame) => events.push(frame));
+    const source = pushSource();
+    await speech.connect(source);
+    expect(speech.model).toBe(speech.models.playback);
+    await source.append(samples, 16000);
+    await source.flush();
+    for (let step = 0; step * (1 / 60) < 1.5; step += 1) {
+      context.currentTime = step / 60;
+      speech.update(1 / 60);
+    }
+    expect(events.length).toBe(expected.length);
+    const faps = speech.models.playback.sidecar.output.faps;
+    for (const event of events) {
+      const raw = clampToFapLimits(Float32Array.from(expected[event.index]!.values));
+      for (const fap of faps) expect(Math.abs(event.values[fap]! - raw[fap]!)).toBeLessThanOrEqual(1e-3);
+    }
+    await speech.dispose();
+  }, 30_000); // the first onnxruntime-web session of the file when run alone: seconds on a loaded machine
+
+  it('loads a model named for both kinds once', async () => {
+    const same = await createWith(new TestAudioContext(), { model: { live: randomDefault, playback: randomDefault } });
+    expect(same.models.live).toBe(same.models.playback);
+    await same.dispose();
+  });
+
+  it('fails create() with MODEL_LOAD_FAILED naming the playback model when only that one is broken', async () => {
+    const broken = { sidecar: randomDefault.sidecar, onnx: new Uint8Array([1, 2, 3]), label: 'broken-playback' };
+    const error = await rejection(
+      createWith(new TestAudioContext(), { model: { playback: broken, live: randomDefault } }),
+    );
+    expect(isSpeechFaceError(error, 'MODEL_LOAD_FAILED')).toBe(true);
+    expect(String(error)).toContain('broken-playback');
+  });
+
   it('dispose() goes straight to disposed (never through loading), once, and closes a context it created', async () => {
     const original = (globalThis as { AudioContext?: unknown }).AudioContext;
     (globalThis as { AudioContext?: unknown }).AudioContext = TestAudioContext;
