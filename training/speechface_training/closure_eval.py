@@ -57,18 +57,18 @@ class ModelTracks:
 
     def tracks(self, samples: np.ndarray, sample_rate_hz: float) -> Tracks:
         from speechface_training.evaluate import MOUTH_OPENING, MOUTH_WIDTH, _combination, combined_track
-        from speechface_training.runtime import predict_faps
+        from speechface_training.prediction_cache import predict
 
-        track = predict_faps(self.sidecar_path, samples, sample_rate_hz)
-        fap_ids = [int(fap) for fap in track.fap_ids]
-        opening = combined_track(track.values, fap_ids, _combination(fap_ids, MOUTH_OPENING))
+        times_s, fap_array, values = predict(self.sidecar_path, samples, sample_rate_hz)
+        fap_ids = [int(fap) for fap in fap_array]
+        opening = combined_track(values, fap_ids, _combination(fap_ids, MOUTH_OPENING))
         if opening is None:
             raise ClosureMetricError(f"{self.name} predicts neither FAPs 4 + 5 nor 51 + 52: no mouth opening")
         return Tracks(
-            track.times_s,
+            times_s,
             opening,
-            combined_track(track.values, fap_ids, _combination(fap_ids, MOUTH_WIDTH)),
-            combined_track(track.values, fap_ids, _combination(fap_ids, PROTRUSION)),
+            combined_track(values, fap_ids, _combination(fap_ids, MOUTH_WIDTH)),
+            combined_track(values, fap_ids, _combination(fap_ids, PROTRUSION)),
             in_fap_units=True,
         )
 

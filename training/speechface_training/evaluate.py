@@ -144,10 +144,10 @@ class ModelPredictor:
             self.pattern_book = {"faps": list(patterns["faps"]), "centroids": patterns["centroids"]}
 
     def predict(self, clip: ClipData) -> Prediction:
-        from speechface_training.runtime import predict_faps
+        from speechface_training.prediction_cache import predict
 
-        track = predict_faps(self.sidecar_path, clip.samples, clip.sample_rate_hz)
-        return Prediction(track.times_s, tuple(int(f) for f in track.fap_ids), np.asarray(track.values))
+        times_s, fap_ids, values = predict(self.sidecar_path, clip.samples, clip.sample_rate_hz)
+        return Prediction(times_s, tuple(int(f) for f in fap_ids), np.asarray(values))
 
 
 @dataclass

@@ -301,3 +301,30 @@ def test_evaluate_unseen_appends_the_issue9_table_for_every_model_and_the_energy
     assert unseen["issue9"][1]["s1"]["clips"] == 2  # the energy jaw's test clips
     markdown = (out / "evaluation.md").read_text()
     assert "## Issue 9 table: unseen data only" in markdown and "| random-default | voice-a |" in markdown
+
+
+def test_a_cached_prediction_is_reused_until_the_model_or_the_audio_changes(tmp_path, monkeypatch):
+    import speechface_training.runtime as runtime
+    from speechface_training import prediction_cache
+
+    sidecar = _sidecar_copy(tmp_path, lambda sidecar: None)
+    samples = np.random.default_rng(0).standard_normal(16000) * 0.1
+    calls = []
+    real = runtime.predict_faps
+    monkeypatch.setattr(runtime, "predict_faps", lambda *args: calls.append(args) or real(*args))
+    prediction_cache.use_cache(tmp_path / "cache")
+    try:
+        first = prediction_cache.predict(sidecar, samples, 16000.0)
+        again = prediction_cache.predict(sidecar, samples, 16000.0)
+        assert len(calls) == 1
+        for a, b in zip(first, again, strict=True):
+            np.testing.assert_array_equal(a, b)
+        prediction_cache.predict(sidecar, samples * 0.5, 16000.0)
+        assert len(calls) == 2  # other audio
+        changed = json.loads(sidecar.read_text())
+        changed["name"] = "renamed"
+        sidecar.write_text(json.dumps(changed))
+        prediction_cache.predict(sidecar, samples, 16000.0)
+        assert len(calls) == 3  # another model file
+    finally:
+        prediction_cache.use_cache(None)

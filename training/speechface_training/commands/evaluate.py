@@ -33,6 +33,9 @@ def _add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="also the closure/rest table (closure_eval.py) of the models and the energy envelope on "
                              "these Festival voices, e.g. held-out (spoken and cached in --voices-dir)")  # fmt: skip
     parser.add_argument("--voices-dir", type=Path, default=Path("work/voices"), help="synthesis cache for the above")
+    parser.add_argument("--prediction-cache", type=Path, default=None,
+                        help="cache the models' predictions here (prediction_cache.py): a model that did not change "
+                             "is not run again")  # fmt: skip
     parser.add_argument("--unseen", action="store_true",
                         help="also the issue-9 table on the unseen set (unseen.py): every held-out synthetic voice "
                              "speaking the same 32 sentences; --librispeech adds test-split speakers")  # fmt: skip
@@ -56,10 +59,12 @@ def _run(args: argparse.Namespace) -> int:
         fit_baselines,
     )
     from speechface_training.evaluate_report import plot_fig6, write_report
+    from speechface_training.prediction_cache import use_cache
     from speechface_training.runtime import RuntimeInputError
     from speechface_training.summary_figures import write_evaluation_summary
     from speechface_training.video import PreparedDatasetError, iter_prepared, read_manifest
 
+    use_cache(args.prediction_cache)
     try:
         if args.prepared is None:
             if args.videos is None:
