@@ -18,6 +18,7 @@ import {
   type ExpressionSetting,
 } from './attributes.ts';
 import { createElementAudio, type ElementAudio } from './audioOutput.ts';
+import { AvatarDownload } from './avatarDownload.ts';
 import type { GltfLoaderPluginFactory } from './avatarGltf.ts';
 import { loadElementFace, type ElementFace } from './elementFace.ts';
 import { FaceView } from './faceView.ts';
@@ -70,6 +71,7 @@ export class SpeechFaceElement extends ElementBase {
   private view: FaceView | undefined;
   private face: ElementFace | undefined;
   private faceGeneration = 0;
+  private readonly avatarDownload = new AvatarDownload();
   private loop: FrameLoop | undefined;
   private stopWatching: (() => void)[] = [];
   private reducedMotion = false;
@@ -298,7 +300,11 @@ export class SpeechFaceElement extends ElementBase {
     const generation = ++this.faceGeneration;
     let face: ElementFace;
     try {
-      const avatar = parseUrlAttribute(this.getAttribute('avatar'));
+      const url = parseUrlAttribute(this.getAttribute('avatar'));
+      if (url === undefined) this.avatarDownload.abort();
+      // One download per URL: a build started while another downloads the same file waits for those bytes.
+      const avatar = url === undefined ? undefined : { url, bytes: await this.avatarDownload.bytes(url) };
+      if (generation !== this.faceGeneration) return; // a later build parses them, with the latest plugins
       face = await loadElementFace(avatar, this.idle && !this.reducedMotion, this.options.gltfLoaderPlugins);
     } catch (error) {
       if (generation === this.faceGeneration) {
@@ -424,6 +430,7 @@ export class SpeechFaceElement extends ElementBase {
     this.stopWatching = [];
     this.resetRuntime();
     this.faceGeneration += 1;
+    this.avatarDownload.abort();
     this.face?.dispose();
     this.face = undefined;
     this.view?.dispose();

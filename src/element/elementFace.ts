@@ -1,6 +1,15 @@
 // The face an element shows: the default MPEG-4 head, or a glTF avatar (ARKit-52, VRM, Oculus visemes) bound by
 // AvatarBinding. Both are driven by one FaceDriver, so the element treats them alike.
-import { Box3, MathUtils, Vector3, type Material, type Mesh, type Object3D, type PerspectiveCamera } from 'three';
+import {
+  Box3,
+  LoaderUtils,
+  MathUtils,
+  Vector3,
+  type Material,
+  type Mesh,
+  type Object3D,
+  type PerspectiveCamera,
+} from 'three';
 import { SpeechFaceError } from '../errors.ts';
 import type { FaceDriver } from '../fap/faceDriver.ts';
 import { Mpeg4Face } from '../face/Mpeg4Face.ts';
@@ -24,16 +33,22 @@ const DEFAULT_FACE_DISTANCE_METRES = 0.8;
 /** Room around an avatar's bounding box. */
 const AVATAR_MARGIN = 1.25;
 
+/** A glTF avatar: its URL (named in errors; its folder resolves the file's relative URIs) and its downloaded bytes. */
+export interface AvatarFile {
+  readonly url: string;
+  readonly bytes: ArrayBuffer;
+}
+
 /**
- * Builds the face: `avatarUrl` undefined → the default head; else the glTF at that URL, loaded with `plugins`
- * registered (e.g. three-vrm's VRMLoaderPlugin).
+ * Builds the face: `avatar` undefined → the default head; else that glTF, parsed with `plugins` registered (e.g.
+ * three-vrm's VRMLoaderPlugin).
  */
 export async function loadElementFace(
-  avatarUrl: string | undefined,
+  avatar: AvatarFile | undefined,
   idle: boolean,
   plugins: readonly GltfLoaderPluginFactory[] = [],
 ): Promise<ElementFace> {
-  return avatarUrl === undefined ? defaultFace(idle) : avatarFace(avatarUrl, idle, plugins);
+  return avatar === undefined ? defaultFace(idle) : avatarFace(avatar, idle, plugins);
 }
 
 async function defaultFace(idle: boolean): Promise<ElementFace> {
@@ -49,7 +64,7 @@ async function defaultFace(idle: boolean): Promise<ElementFace> {
 }
 
 async function avatarFace(
-  url: string,
+  { url, bytes }: AvatarFile,
   idle: boolean,
   plugins: readonly GltfLoaderPluginFactory[],
 ): Promise<ElementFace> {
@@ -57,9 +72,9 @@ async function avatarFace(
   const { GLTFLoader } = await import('three/addons/loaders/GLTFLoader.js');
   const loader = new GLTFLoader();
   for (const plugin of plugins) loader.register(plugin);
-  let gltf: Awaited<ReturnType<typeof loader.loadAsync>>;
+  let gltf: Awaited<ReturnType<typeof loader.parseAsync>>;
   try {
-    gltf = await loader.loadAsync(url);
+    gltf = await loader.parseAsync(bytes, LoaderUtils.extractUrlBase(url));
   } catch (error) {
     throw new SpeechFaceError('UNSUPPORTED_INPUT', `the avatar ${url} could not be loaded as glTF (${String(error)})`, {
       cause: error,

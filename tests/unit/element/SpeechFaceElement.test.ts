@@ -1,0 +1,78 @@
+// `<speech-face>` itself in Node, on the fake page of ./fakeDom.ts (no WebGL): how it loads its avatar.
+import { readFileSync } from 'node:fs';
+import { VRMLoaderPlugin } from '@pixiv/three-vrm';
+import { afterEach, describe, expect, it, vi } from 'vitest';
+import type { GltfLoaderPluginFactory } from '../../../src/element/avatarGltf.ts';
+import type { SpeechFaceError } from '../../../src/errors.ts';
+import { installFakeDom, nextEvent } from './fakeDom.ts';
+
+vi.setConfig({ testTimeout: 30_000 });
+
+const VRM_BYTES = readFileSync(new URL('../../fixtures/avatars/vrm1-face.vrm', import.meta.url));
+/** Never fetched from the network: the test's fetch serves the fixture for it. */
+const AVATAR_URL = 'https://avatars.example/ada.vrm';
+const OTHER_AVATAR_URL = 'https://avatars.example/bob.vrm';
+
+afterEach(() => {
+  vi.restoreAllMocks();
+  vi.unstubAllGlobals();
+  vi.resetModules();
+});
+
+/**
+ * A fetch that serves the VRM fixture, recording each request's URL and abort signal; a request for `stalledUrl`
+ * never answers (it rejects only when aborted), as a download that is still running.
+ */
+function recordingFetch(stalledUrl?: string): { url: string; signal: AbortSignal | undefined }[] {
+  const requests: { url: string; signal: AbortSignal | undefined }[] = [];
+  vi.stubGlobal('fetch', async (input: RequestInfo | URL, init?: RequestInit) => {
+    const request = input instanceof Request ? input : undefined;
+    const url = request?.url ?? String(input);
+    const signal = init?.signal ?? request?.signal ?? undefined;
+    requests.push({ url, signal });
+    if (url === stalledUrl)
+      return new Promise<Response>((_, reject) =>
+        signal?.addEventListener('abort', () => reject(new DOMException('aborted', 'AbortError'))),
+      );
+    return new Response(VRM_BYTES, { headers: { 'content-type': 'model/gltf-binary' } });
+  });
+  return requests;
+}
+
+async function createElement() {
+  installFakeDom();
+  vi.spyOn(console, 'warn').mockImplementation(() => {}); // three-vrm's and three's notes on the fixture
+  vi.spyOn(console, 'error').mockImplementation(() => {}); // three's note that the canvas gave no WebGL context
+  const { SpeechFaceElement } = await import('../../../src/element/SpeechFaceElement.ts');
+  return new SpeechFaceElement();
+}
+
+const VRM_PLUGIN: GltfLoaderPluginFactory = (parser) => new VRMLoaderPlugin(parser);
+
+describe('<speech-face> avatar loading', () => {
+  it('downloads the avatar once when configure() gives loader plugins after the avatar attribute is set', async () => {
+    const requests = recordingFetch();
+    const element = await createElement();
+    element.setAttribute('avatar', AVATAR_URL);
+    // Without the plugin the VRM's morphs match nothing: the first face fails with NO_MORPH_TARGETS.
+    const firstError = nextEvent<SpeechFaceError>(element, 'error', (error) => error.code === 'NO_MORPH_TARGETS');
+    element.connectedCallback();
+    await firstError;
+    element.configure({ gltfLoaderPlugins: [VRM_PLUGIN] }); // rebuilds the face from the same file
+    await vi.waitFor(() => expect(element.faps).toBeDefined(), { timeout: 20_000 });
+    expect(requests.map((request) => request.url)).toEqual([AVATAR_URL]);
+  });
+
+  it('aborts the running download of an avatar that another avatar attribute replaced', async () => {
+    const requests = recordingFetch(AVATAR_URL);
+    const element = await createElement();
+    element.configure({ gltfLoaderPlugins: [VRM_PLUGIN] });
+    element.setAttribute('avatar', AVATAR_URL);
+    element.connectedCallback();
+    await vi.waitFor(() => expect(requests).toHaveLength(1));
+    element.setAttribute('avatar', OTHER_AVATAR_URL);
+    await vi.waitFor(() => expect(element.faps).toBeDefined(), { timeout: 20_000 });
+    expect(requests.map((request) => request.url)).toEqual([AVATAR_URL, OTHER_AVATAR_URL]);
+    expect(requests.map((request) => request.signal?.aborted)).toEqual([true, false]);
+  });
+});
