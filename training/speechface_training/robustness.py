@@ -36,11 +36,18 @@ CONDITIONS: dict[str, Augmentation] = {
 
 
 def robustness(prepared_dir: Path, sidecars: list[Path], faps: list[int], *, split: str = "test",
-               max_clips: int = 40) -> dict:  # fmt: skip
-    """{condition: {model name: eq. (1)}} over the first `max_clips` clips of `split`."""
+               max_clips: int = 40, clip_names: list[str] | None = None) -> dict:  # fmt: skip
+    """{condition: {model name: eq. (1)}} over the first `max_clips` clips of `split` by name, or over the clips
+    named in `clip_names` (so that runs on a prepared folder that grows score the same clips)."""
     from speechface_training.video import iter_prepared
 
-    clips = sorted(iter_prepared(prepared_dir, split=split), key=lambda clip: clip.name)[:max_clips]
+    clips = sorted(iter_prepared(prepared_dir, split=split), key=lambda clip: clip.name)
+    if clip_names is not None:
+        missing = sorted(set(clip_names) - {clip.name for clip in clips})
+        if missing:
+            raise ValueError(f"clips {missing[:5]} are not prepared in the {split!r} split of {prepared_dir}")
+        clips = [clip for clip in clips if clip.name in set(clip_names)]
+    clips = clips[:max_clips]
     table: dict[str, dict[str, float]] = {}
     for condition, augmentation in CONDITIONS.items():
         table[condition] = {}
@@ -58,7 +65,29 @@ def robustness(prepared_dir: Path, sidecars: list[Path], faps: list[int], *, spl
                 truths.append(truth[ok])
                 predictions.append(predicted[ok])
             table[condition][Path(sidecar).stem] = error_square(np.concatenate(truths), np.concatenate(predictions))
-    return {"split": split, "clips": len(clips), "faps": faps, "errorSquare": table}
+    names = [clip.name for clip in clips]
+    return {"split": split, "clips": len(clips), "clipNames": names, "faps": faps, "errorSquare": table}
+
+
+def robustness_markdown(result: dict) -> str:
+    """The table of `robustness`'s result: one row per condition, one column per model, and each model's ratio
+    to its own clean figure (1.00 = unaffected)."""
+    names = list(next(iter(result["errorSquare"].values())))
+    clean = result["errorSquare"].get("clean", {})
+    lines = [
+        f"Equation (1) on {result['clips']} `{result['split']}` clips with perturbed audio, FAPs {result['faps']} "
+        "(lower is better; in brackets: × the model's clean figure).",
+        "",
+        "| condition | " + " | ".join(names) + " |",
+        "| --- | " + " | ".join("---" for _ in names) + " |",
+    ]
+    for condition, scores in result["errorSquare"].items():
+        cells = []
+        for name in names:
+            ratio = f" ({scores[name] / clean[name]:.2f}×)" if clean.get(name) and condition != "clean" else ""
+            cells.append(f"{scores[name]:.4f}{ratio}")
+        lines.append(f"| {condition} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -73,11 +102,16 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("models", type=Path, nargs="+", help="sidecars NAME.json")
     parser.add_argument("--max-clips", type=int, default=40, help="the first N test clips by name")
     parser.add_argument("--prediction-cache", type=Path, default=None, help="prediction_cache.py folder")
+    parser.add_argument("--clips", type=Path, default=None, help="a file of clip names, one a line: score these")
     args = parser.parse_args(sys.argv[1:] if argv is None else argv)
     use_cache(args.prediction_cache)
     faps = json.loads(args.evaluation.read_text(encoding="utf-8"))["evalFaps"]
-    result = robustness(args.prepared, args.models, faps, max_clips=args.max_clips)
+    names = args.clips.read_text(encoding="utf-8").split() if args.clips else None
+    result = robustness(args.prepared, args.models, faps, max_clips=args.max_clips, clip_names=names)
+    if names is None:
+        args.out.with_suffix(".clips.txt").write_text("\n".join(result["clipNames"]) + "\n", encoding="utf-8")
     out = args.out
     Path(out).write_text(json.dumps(result, indent=2) + "\n", encoding="utf-8")
+    Path(out).with_suffix(".md").write_text(robustness_markdown(result), encoding="utf-8")
     for condition, scores in result["errorSquare"].items():
         print(f"{condition:50s} " + "  ".join(f"{name} {value:.4f}" for name, value in scores.items()))

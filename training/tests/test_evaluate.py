@@ -328,3 +328,14 @@ def test_a_cached_prediction_is_reused_until_the_model_or_the_audio_changes(tmp_
         assert len(calls) == 3  # another model file
     finally:
         prediction_cache.use_cache(None)
+
+
+def test_the_robustness_table_gives_each_condition_per_model_with_its_ratio_to_clean():
+    from speechface_training.robustness import robustness_markdown
+
+    result = {"split": "test", "clips": 2, "faps": [4, 5], "errorSquare": {
+        "clean": {"live": 0.5, "paper": 0.8}, "gain -20 dB": {"live": 0.6, "paper": 0.8}}}  # fmt: skip
+    markdown = robustness_markdown(result)
+    assert "| condition | live | paper |" in markdown
+    assert "| clean | 0.5000 | 0.8000 |" in markdown
+    assert "| gain -20 dB | 0.6000 (1.20×) | 0.8000 (1.00×) |" in markdown
