@@ -35,3 +35,27 @@ def test_an_unknown_flite_voice_is_refused_not_replaced_by_the_default(tmp_path)
 def test_mbrola_voices_are_never_synthesised_for_training(tmp_path):
     with pytest.raises(SynthesisError, match="evaluation only"):
         synthesize_aligned("espeak-ng", "mb-us1", "hello", tmp_path / "a.wav")
+
+
+def test_a_sentence_the_aligner_refuses_is_left_out_and_not_tried_again(tmp_path, monkeypatch):
+    from speechface_training.phones import engines
+    from speechface_training.phones.sphinx import AlignmentError
+    from speechface_training.phones.timing import PhoneSegment
+
+    calls = []
+
+    def speak(engine, voice, text, wav_path):
+        calls.append(text)
+        if text == "mumble":
+            raise AlignmentError("pocketsphinx found no alignment of these words to this audio: check the text")
+        wav_path.parent.mkdir(parents=True, exist_ok=True)
+        wav_path.write_bytes(b"RIFF")
+        return [PhoneSegment(0.0, 0.1, "B", "bob")]
+
+    monkeypatch.setattr(engines, "synthesize_aligned", speak)
+    sentences = [Sentence("a", "bob"), Sentence("b", "mumble"), Sentence("c", "bob")]
+    done = synthesize_aligned_corpus(sentences, "flite", "rms", tmp_path, progress=False)
+    assert [wav.stem for wav, _ in done] == ["a", "c"]
+    assert "no alignment" in (tmp_path / "flite-rms" / "b.refused").read_text(encoding="utf-8")
+    synthesize_aligned_corpus(sentences, "flite", "rms", tmp_path, progress=False)
+    assert calls == ["bob", "mumble", "bob"]

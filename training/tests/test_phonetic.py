@@ -137,3 +137,12 @@ def test_a_phonetic_run_exports_as_a_default_contract_model(tmp_path):
     _, json_path = export_model(model, description, tmp_path / "out")
     sidecar = json.loads(json_path.read_text(encoding="utf-8"))
     assert sidecar["input"]["shape"] == ["batch", 30, len(names)] and sidecar["lookaheadSeconds"] == 0.0525
+
+
+def test_the_phonetic_command_refuses_a_held_out_voice(tmp_path, capsys):
+    from speechface_training.cli import main
+
+    code = main(["phonetic", "--design", "trunk", "--prepared", str(tmp_path), "--out", str(tmp_path / "run"),
+                 "--voices", "kal_diphone", "flite-slt"])  # fmt: skip
+    assert code == 2
+    assert "flite-slt is a held-out voice" in capsys.readouterr().out

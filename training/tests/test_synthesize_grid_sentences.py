@@ -1,4 +1,4 @@
-from speechface_training.commands.synthesize import grid_train_sentences
+from speechface_training.commands.synthesize import grid_train_sentences, spread_sentences
 
 
 def test_grid_sentences_are_the_words_of_every_other_train_clip_by_name(tmp_path):
@@ -13,3 +13,14 @@ def test_grid_sentences_are_the_words_of_every_other_train_clip_by_name(tmp_path
         ("grid-bbaf2n", "bin bbaf2n now"),
         ("grid-bbal7s", "bin bbal7s now"),
     ]
+
+
+def test_max_sentences_gives_each_voice_its_own_evenly_spaced_sentences():
+    sentences = list(range(20))
+    first, second = spread_sentences(sentences, 5, 0), spread_sentences(sentences, 5, 1)
+    assert first == [0, 4, 8, 12, 16]
+    assert second == [1, 5, 9, 13, 17]
+
+
+def test_max_sentences_above_the_corpus_size_keeps_every_sentence():
+    assert spread_sentences(list(range(4)), 10, 3) == [0, 1, 2, 3]

@@ -27,6 +27,20 @@ def _add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--voices-dir", type=Path, default=DEFAULT_VOICES_DIR, help="synthesis cache")
     parser.add_argument("--out", type=Path, default=Path("work/alignments"), help="alignment cache folder")
     parser.add_argument("--max-clips", type=int, default=None, help="align at most this many clips")
+    parser.add_argument("--splits", nargs="+", default=None, metavar="SPLIT",
+                        help="--grid: only clips of these splits of DIR/split.tsv (e.g. train val)")  # fmt: skip
+
+
+def grid_clips(grid_dir: Path, splits: list[str] | None) -> list[Path]:
+    """GRID_DIR/clips/*.mp4 by name; with `splits`, only the clips that GRID_DIR/split.tsv puts in one of them."""
+    import csv
+
+    clips = sorted((grid_dir / "clips").glob("*.mp4"))
+    if splits is None:
+        return clips
+    with open(grid_dir / "split.tsv", encoding="utf-8", newline="") as handle:
+        wanted = {row["clip"] for row in csv.DictReader(handle, delimiter="\t") if row["split"] in splits}
+    return [clip for clip in clips if clip.stem in wanted]
 
 
 def _festival_check(args: argparse.Namespace) -> None:
@@ -80,7 +94,7 @@ def _run(args: argparse.Namespace) -> int:
             _festival_check(args)
         jobs = []
         if args.grid is not None:
-            clips = sorted((args.grid / "clips").glob("*.mp4"))[: args.max_clips]
+            clips = grid_clips(args.grid, args.splits)[: args.max_clips]
             items = [(c.stem, partial(grid_clip_phones, c, args.grid / "align" / f"{c.stem}.align")) for c in clips]
             jobs.append(("grid-s1", items))
         if args.librispeech is not None:

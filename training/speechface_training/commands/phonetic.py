@@ -25,6 +25,17 @@ def _dilations(text: str) -> tuple[int, ...]:
     return tuple(int(part) for part in text.split(","))
 
 
+def voice_folder_split(folder: str) -> str:
+    """The split (phones/voice_split.py) of a `synthesize` voice folder: ENGINE-VOICE for flite and espeak-ng,
+    the bare voice name for Festival. Raises KeyError for a voice the split does not name."""
+    from speechface_training.phones.voice_split import split_of
+
+    for engine in ("flite", "espeak-ng"):
+        if folder.startswith(f"{engine}-"):
+            return split_of(engine, folder[len(engine) + 1 :])
+    return split_of("festival", folder)
+
+
 def _add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--design", choices=["trunk", "posterior"], required=True, help="models/phonetic.py")
     parser.add_argument("--lookahead", type=float, default=0.060, help="look-ahead budget, s (live 0.060, ≤ 0.250)")
@@ -36,11 +47,14 @@ def _add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--prepared", type=Path, required=True, help="GRID s1 (or any) folder written by `prepare`")
     parser.add_argument("--alignments", type=Path, default=None, help="CLIP.tsv phone alignments (`align --grid`)")
     parser.add_argument("--grid-align", type=Path, default=None, help="GRID's align/ folder: silences of every clip")
-    parser.add_argument("--voices", nargs="+", default=["train"], help="synthetic voices, or train (voice-split)")
+    parser.add_argument("--voices", nargs="+", default=["train"],
+                        help="voice folders of --voices-dir (kal_diphone, flite-awb, espeak-ng-en-us, ...) or "
+                             "train (Festival's train voices); each a train voice of voice_split.py")  # fmt: skip
     parser.add_argument("--voices-dir", type=Path, default=DEFAULT_VOICES_DIR, help="`synthesize` output folder")
     parser.add_argument("--out", type=Path, required=True, help="the run folder to write")
     parser.add_argument("--cache", type=Path, help="feature cache folder (default: PREPARED/../cache)")
     parser.add_argument("--epochs", type=int, default=12)
+    parser.add_argument("--patience", type=int, default=4, help="epochs without a better s1 validation loss")
     parser.add_argument("--augmented-copies", type=int, default=1, help="perturbed copies per s1 clip")
     parser.add_argument("--voice-augmented-copies", type=int, default=2, help="perturbed copies per utterance")
     parser.add_argument("--max-clips", type=int, help="only the first N s1 train clips (N/4 val)")
@@ -59,6 +73,16 @@ def _run(args: argparse.Namespace) -> int:
     from speechface_training.dataset import DatasetError
     from speechface_training.phonetic_train import PhoneticTrainConfig, train_phonetic
 
+    voices = resolve_festival_voices(args.voices)
+    for voice in voices:
+        try:
+            split = voice_folder_split(voice)
+        except KeyError as error:
+            print(f"phonetic: {error.args[0]}")
+            return 2
+        if split != "train":
+            print(f"phonetic: {voice} is a {split} voice (phones/voice_split.py): train only on train voices")
+            return 2
     offsets = args.phone_offsets or ((0,) if args.design == "trunk" else (-8, 0, 4, 8))
     config = PhoneticTrainConfig(
         architecture=args.design,
@@ -68,6 +92,7 @@ def _run(args: argparse.Namespace) -> int:
         phone_offsets_frames=offsets,
         seed=args.seed,
         epochs=args.epochs,
+        patience_epochs=args.patience,
         augmented_copies=args.augmented_copies,
         voice_augmented_copies=args.voice_augmented_copies,
         phone_weight=args.phone_weight,
@@ -80,7 +105,7 @@ def _run(args: argparse.Namespace) -> int:
     try:
         run = train_phonetic(config, args.prepared, args.out, alignments_dir=args.alignments,
                              grid_align_dir=args.grid_align, voices_dir=args.voices_dir,
-                             voices=resolve_festival_voices(args.voices), cache_dir=args.cache)  # fmt: skip
+                             voices=voices, cache_dir=args.cache)  # fmt: skip
     except DatasetError as error:
         print(f"phonetic: {error}")
         return 2

@@ -34,6 +34,19 @@ def _add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--grid-sentences", type=Path, default=None, metavar="GRID_DIR",
                         help="instead of --sentences: the words of every other GRID `train` clip (split.tsv, align/), "
                              "ids grid-CLIP: the train voices' text for the `phonetic` models")  # fmt: skip
+    parser.add_argument("--max-sentences", type=int, default=None, metavar="N",
+                        help="at most N evenly spaced sentences a voice, each its own (spread_sentences)")  # fmt: skip
+
+
+def spread_sentences(sentences: list, count: int | None, voice_index: int) -> list:
+    """At most `count` of `sentences`, every k-th (k = len // count) from offset voice_index mod k: voices of one
+    run speak different sentences (more text for the same cost). All of them when count is None or ≥ len."""
+    if count is None or count >= len(sentences):
+        return list(sentences)
+    if count < 1:
+        raise ValueError(f"--max-sentences must be at least 1, got {count}")
+    step = len(sentences) // count
+    return list(sentences[voice_index % step :: step])[:count]
 
 
 def grid_train_sentences(grid_dir: Path):
@@ -55,15 +68,17 @@ def _run(args: argparse.Namespace) -> int:
 
     try:
         sentences = grid_train_sentences(args.grid_sentences) if args.grid_sentences else read_sentences(args.sentences)
-        for voice in resolve_festival_voices(args.voices, args.engine):
+        for index, voice in enumerate(resolve_festival_voices(args.voices, args.engine)):
+            chosen = spread_sentences(sentences, args.max_sentences, index)
             if args.engine == "festival":
-                synthesize_corpus(sentences, voice, args.out)
+                synthesize_corpus(chosen, voice, args.out)
             else:
-                synthesize_aligned_corpus(sentences, args.engine, voice, args.out)
+                synthesize_aligned_corpus(chosen, args.engine, voice, args.out)
     except (SynthesisError, AlignmentError) as error:
         print(f"synthesize: {error}")
         return 2
-    print(f"synthesize: {len(sentences)} sentences per voice in {args.out}")
+    count = len(sentences) if args.max_sentences is None else min(args.max_sentences, len(sentences))
+    print(f"synthesize: {count} sentences per voice in {args.out}")
     return 0
 
 

@@ -15,7 +15,7 @@ from pathlib import Path
 
 from speechface_training.atomic import replace_atomic
 from speechface_training.phones.festival import SETUP_HINT, Sentence, SynthesisError
-from speechface_training.phones.sphinx import align_words, normalize_words
+from speechface_training.phones.sphinx import AlignmentError, align_words, normalize_words
 from speechface_training.phones.timing import PhoneSegment, merge_silences, write_phone_tsv
 
 ENGINES = ("flite", "espeak-ng")
@@ -60,7 +60,12 @@ def synthesize_aligned(engine: str, voice: str, text: str, wav_path: Path) -> li
         partial.unlink(missing_ok=True)
         raise SynthesisError(f"{engine} voice {voice!r} spoke nothing ({detail or result.returncode}): check the name")
     samples, sample_rate_hz = soundfile.read(str(partial), dtype="float64", always_2d=False)
-    segments = merge_silences(phone.segment for phone in align_words(samples, sample_rate_hz, normalize_words(text)))
+    try:
+        aligned = align_words(samples, sample_rate_hz, normalize_words(text))
+    except AlignmentError:
+        partial.unlink(missing_ok=True)
+        raise
+    segments = merge_silences(phone.segment for phone in aligned)
     replace_atomic(partial, wav_path)
     return segments
 
@@ -68,14 +73,26 @@ def synthesize_aligned(engine: str, voice: str, text: str, wav_path: Path) -> li
 def synthesize_aligned_corpus(
     sentences: Sequence[Sentence], engine: str, voice: str, out_dir: Path, *, progress: bool = True
 ) -> list[tuple[Path, Path]]:
-    """Each sentence into out_dir/ENGINE-VOICE/ID.wav + ID.tsv, skipping those done; (wav, tsv) in order."""
+    """Each sentence into out_dir/ENGINE-VOICE/ID.wav + ID.tsv, skipping those done; (wav, tsv) in order.
+
+    A sentence pocketsphinx cannot align (the voice said something else, or too unclearly) is left out, with its
+    reason in ID.refused so that a resumed run does not try it again; the others go on."""
+    from speechface_training.atomic import write_text_atomic
     from speechface_training.progress import progress_bar
 
     voice_dir = out_dir / f"{engine}-{voice}"
     done = []
     for sentence in progress_bar(sentences, desc=f"{engine} {voice}", unit="sentence", enabled=progress):
         wav_path, tsv_path = voice_dir / f"{sentence.sentence_id}.wav", voice_dir / f"{sentence.sentence_id}.tsv"
+        refused_path = voice_dir / f"{sentence.sentence_id}.refused"
+        if refused_path.is_file():
+            continue
         if not (wav_path.is_file() and tsv_path.is_file()):
-            write_phone_tsv(tsv_path, synthesize_aligned(engine, voice, sentence.text, wav_path))
+            try:
+                segments = synthesize_aligned(engine, voice, sentence.text, wav_path)
+            except AlignmentError as error:
+                write_text_atomic(refused_path, f"{sentence.text}\t{error}\n")
+                continue
+            write_phone_tsv(tsv_path, segments)
         done.append((wav_path, tsv_path))
     return done
