@@ -244,7 +244,7 @@ export class SpeechFaceElement extends ElementBase {
     try {
       this.view = new FaceView(canvas);
     } catch (error) {
-      this.report(new SpeechFaceError('INVALID_STATE', `<speech-face> got no WebGL context (${String(error)})`));
+      this.report(error); // WEBGL_UNAVAILABLE: the face is still built (`faps`), speech still plays; nothing is drawn
     }
     const loop = new FrameLoop(this.tick);
     this.loop = loop;

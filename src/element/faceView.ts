@@ -1,6 +1,7 @@
 // The element's own three.js view: a renderer on its canvas, a scene with the face lights, a camera framed on the
 // face, sized to the canvas's CSS box. Nothing here runs a loop: the element's FrameLoop calls render().
 import { PerspectiveCamera, Scene, WebGLRenderer } from 'three';
+import { SpeechFaceError } from '../errors.ts';
 import { createFaceLights } from '../face/faceLights.ts';
 import type { ElementFace } from './elementFace.ts';
 
@@ -15,8 +16,18 @@ export class FaceView {
   readonly camera = new PerspectiveCamera(FIELD_OF_VIEW_DEG, 1, 0.01, 10);
   private face: ElementFace | undefined;
 
+  /** Throws WEBGL_UNAVAILABLE when the canvas gives no WebGL 2 context (WebGL off, blocked, or not in the browser). */
   constructor(canvas: HTMLCanvasElement) {
-    this.renderer = new WebGLRenderer({ canvas, antialias: true, alpha: true });
+    try {
+      this.renderer = new WebGLRenderer({ canvas, antialias: true, alpha: true });
+    } catch (error) {
+      const reason = error instanceof Error ? error.message : String(error);
+      throw new SpeechFaceError(
+        'WEBGL_UNAVAILABLE',
+        `<speech-face> could not create a WebGL 2 context on its canvas (${reason}); the face is not drawn`,
+        { cause: error },
+      );
+    }
     this.scene.add(createFaceLights());
   }
 

@@ -1,9 +1,10 @@
-// `<speech-face>` itself in Node, on the fake page of ./fakeDom.ts (no WebGL): how it loads its avatar.
+// `<speech-face>` itself in Node, on the fake page of ./fakeDom.ts (its canvas has no WebGL): how it loads its avatar, and
+// what it does when it cannot draw.
 import { readFileSync } from 'node:fs';
 import { VRMLoaderPlugin } from '@pixiv/three-vrm';
 import { afterEach, describe, expect, it, vi } from 'vitest';
 import type { GltfLoaderPluginFactory } from '../../../src/element/avatarGltf.ts';
-import type { SpeechFaceError } from '../../../src/errors.ts';
+import { SPEECHFACE_ERROR_FIXES, type SpeechFaceError } from '../../../src/errors.ts';
 import { installFakeDom, nextEvent } from './fakeDom.ts';
 
 vi.setConfig({ testTimeout: 30_000 });
@@ -74,5 +75,25 @@ describe('<speech-face> avatar loading', () => {
     await vi.waitFor(() => expect(element.faps).toBeDefined(), { timeout: 20_000 });
     expect(requests.map((request) => request.url)).toEqual([AVATAR_URL, OTHER_AVATAR_URL]);
     expect(requests.map((request) => request.signal?.aborted)).toEqual([true, false]);
+  });
+});
+
+describe('<speech-face> without WebGL', () => {
+  it('fires an error event with WEBGL_UNAVAILABLE, naming WebGL and the fix, instead of throwing', async () => {
+    const element = await createElement();
+    const error = nextEvent<SpeechFaceError>(element, 'error');
+    expect(() => element.connectedCallback()).not.toThrow();
+    const reported = await error;
+    expect(reported.code).toBe('WEBGL_UNAVAILABLE');
+    expect(reported.message).toMatch(/^WEBGL_UNAVAILABLE: <speech-face> could not create a WebGL 2 context/);
+    expect(reported.message).toContain(`Fix: ${SPEECHFACE_ERROR_FIXES.WEBGL_UNAVAILABLE}.`);
+  });
+
+  it('still becomes ready with its face built, so speech and faps go on undrawn', async () => {
+    const element = await createElement();
+    const ready = nextEvent(element, 'statechange', (detail: { state: string }) => detail.state === 'ready');
+    element.connectedCallback();
+    await ready;
+    expect(element.faps).toHaveLength(69);
   });
 });
