@@ -6,6 +6,7 @@ import { memoryByteReader, readWavBlocks, readWavLayout, type ByteReader } from 
 import { SpeechFaceError } from '../errors.ts';
 import { analyzeBlocks, type AnalyzeOptions } from '../inference/analyzeAudio.ts';
 import { loadModel, type LoadedModel } from '../inference/loadModel.ts';
+import { checkSidecarSize } from '../inference/sidecar.ts';
 import { VERSION } from '../version.ts';
 import { AUDIO_FILE_EXTENSIONS, describeFormat, extensionOf, isWav } from './audioFormat.ts';
 import { noDecoderError, openWithFfmpeg, type RunProcess } from './ffmpegAudio.ts';
@@ -122,6 +123,7 @@ export function fail(io: CliIo, error: unknown): 1 {
 export async function loadCliModel(io: CliIo, modelPath: string): Promise<LoadedModel> {
   const sidecarPath = sidecarFor(modelPath);
   const sidecarText = await readInput(io, sidecarPath, 'MODEL_LOAD_FAILED', 'the model sidecar');
+  checkSidecarSize(sidecarText.byteLength, `the sidecar ${sidecarPath}`);
   let sidecar: unknown;
   try {
     sidecar = JSON.parse(new TextDecoder().decode(sidecarText));

@@ -11,7 +11,7 @@ import {
   ortRuntimeUrls,
   probeOrtRuntimeFiles,
 } from './onnxRuntimeFiles.ts';
-import { parseSidecar, type ModelSidecar } from './sidecar.ts';
+import { checkSidecarSize, checkSidecarTextSize, parseSidecar, type ModelSidecar } from './sidecar.ts';
 import { parseSmoothing, type MovingAverage } from './smoothing.ts';
 import { windowFrameCount } from './contextWindows.ts';
 import { modelFeatureConfig } from './modelFeatures.ts';
@@ -309,6 +309,7 @@ async function readModelSource(
     const label = source.label ?? 'the model';
     let sidecarJson = source.sidecar;
     if (typeof sidecarJson === 'string') {
+      checkSidecarTextSize(sidecarJson, `${label}'s sidecar`);
       try {
         sidecarJson = JSON.parse(sidecarJson);
       } catch (error) {
@@ -350,7 +351,9 @@ async function fetchModel(
   const pageUrl = (globalThis as { location?: Location }).location?.href;
   const sidecarUrl = new URL(String(source), pageUrl);
   const label = sidecarUrl.href;
-  const sidecarText = new TextDecoder().decode(await fetchBytes(sidecarUrl, fetchFunction, 'sidecar', timeoutSeconds));
+  const sidecarBytes = await fetchBytes(sidecarUrl, fetchFunction, 'sidecar', timeoutSeconds);
+  checkSidecarSize(sidecarBytes.byteLength, `the sidecar ${label}`);
+  const sidecarText = new TextDecoder().decode(sidecarBytes);
   let sidecarJson: unknown;
   try {
     sidecarJson = JSON.parse(sidecarText);

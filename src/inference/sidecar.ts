@@ -34,6 +34,28 @@ export const SIDECAR_LIMITS = {
   nameLength: 1000,
 } as const;
 
+/**
+ * The largest sidecar file read, bytes (1 MiB; the shipped sidecars are under 40 kB): a larger file is refused
+ * before it is parsed, so a wrong URL (a model, a video) is never decoded and parsed whole. The Python validator's
+ * `SIDECAR_MAX_BYTES` (training/speechface_training/sidecar.py); docs/contract.md states it.
+ */
+export const SIDECAR_MAX_BYTES = 1_048_576;
+
+/** Throws MODEL_LOAD_FAILED when a sidecar of `byteLength` bytes is over SIDECAR_MAX_BYTES; `source` names it. */
+export function checkSidecarSize(byteLength: number, source: string): void {
+  if (byteLength > SIDECAR_MAX_BYTES)
+    throw new SpeechFaceError(
+      'MODEL_LOAD_FAILED',
+      `${source} is ${byteLength} bytes, over the ${SIDECAR_MAX_BYTES} bytes (1 MiB) a sidecar may have: it is not a model sidecar (the URL or path probably names another file)`,
+    );
+}
+
+/** checkSidecarSize for a sidecar given as text: its UTF-8 size. */
+export function checkSidecarTextSize(text: string, source: string): void {
+  // A UTF-16 unit is at most 3 UTF-8 bytes: only text that could be over the cap is encoded to measure it.
+  if (text.length * 3 > SIDECAR_MAX_BYTES) checkSidecarSize(new TextEncoder().encode(text).byteLength, source);
+}
+
 const TOP_LEVEL_FIELDS = [
   'format',
   'formatVersion',

@@ -24,6 +24,9 @@ from speechface_training.features.errors import FeatureError
 SIDECAR_SCHEMA_PATH = Path(__file__).with_name("sidecar.schema.json")
 SIDECAR_FORMAT = "speechface-model"
 SIDECAR_FORMAT_VERSION = 1
+# The largest sidecar read, bytes (1 MiB; the shipped ones are under 40 kB): larger is refused before parsing, as the
+# TypeScript runtime's SIDECAR_MAX_BYTES (src/inference/sidecar.ts) does; docs/contract.md states it.
+SIDECAR_MAX_BYTES = 1_048_576
 
 
 class RuntimeInputError(ValueError):
@@ -127,8 +130,22 @@ def _refuse_constant(name: str) -> float:
     raise ValueError(f"{name} is not a JSON number")
 
 
+def _check_sidecar_size(byte_count: int, source: str) -> None:
+    if byte_count > SIDECAR_MAX_BYTES:
+        raise RuntimeInputError(
+            "MODEL_LOAD_FAILED",
+            f"{source} is {byte_count} bytes, over the {SIDECAR_MAX_BYTES} bytes (1 MiB) a sidecar may have: it is not "
+            "a model sidecar. Fix: pass the NAME.json next to NAME.onnx (the path probably names another file)",
+        )
+
+
 def parse_sidecar_text(text: str, source: str = "the sidecar") -> dict[str, Any]:
-    """Strict JSON (NaN and Infinity refused: the browser's JSON.parse refuses them too), checked."""
+    """Strict JSON (NaN and Infinity refused: the browser's JSON.parse refuses them too), checked.
+
+    Text over SIDECAR_MAX_BYTES (UTF-8) is refused with MODEL_LOAD_FAILED before it is parsed.
+    """
+    if len(text) * 4 > SIDECAR_MAX_BYTES:  # a code point is at most 4 UTF-8 bytes: encode only what could be over
+        _check_sidecar_size(len(text.encode("utf-8")), source)
     try:
         value = json.loads(text, parse_constant=_refuse_constant)
     except ValueError as error:
@@ -235,10 +252,12 @@ class Sidecar:
 
 
 def read_sidecar(sidecar_path: Path | str) -> Sidecar:
-    """Read and check NAME.json; raises RuntimeInputError (MODEL_NOT_FOUND, MODEL_INCOMPATIBLE) naming the field."""
+    """Read and check NAME.json; raises RuntimeInputError (MODEL_NOT_FOUND, MODEL_LOAD_FAILED for a file over
+    SIDECAR_MAX_BYTES, which is not read; MODEL_INCOMPATIBLE) naming the field."""
     path = Path(sidecar_path)
     if not path.is_file():
         raise RuntimeInputError("MODEL_NOT_FOUND", f"no sidecar at {path}: pass the NAME.json next to NAME.onnx")
+    _check_sidecar_size(path.stat().st_size, str(path))
     return Sidecar.from_json(parse_sidecar_text(path.read_text(encoding="utf-8"), str(path)), str(path))
 
 

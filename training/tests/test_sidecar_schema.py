@@ -13,12 +13,15 @@ import numpy as np
 import pytest
 from jsonschema import Draft202012Validator
 
+from speechface_training import sidecar as sidecar_module
 from speechface_training.export import random_fixture
 from speechface_training.sidecar import (
+    SIDECAR_MAX_BYTES,
     SIDECAR_SCHEMA_PATH,
     RuntimeInputError,
     Sidecar,
     check_sidecar,
+    parse_sidecar_text,
     read_sidecar,
     sidecar_json_text,
 )
@@ -135,3 +138,30 @@ def test_a_read_sidecar_is_typed():
     assert sidecar.patterns is not None and sidecar.patterns.centroids.shape == (29, len(sidecar.output.faps))
     assert sidecar.normalization.mean.shape == (18,) and np.all(sidecar.normalization.std > 0)
     assert sidecar.smoothing.moving_average_frames == 3
+
+
+def _oversized_sidecar_text() -> str:
+    """random-default.json, valid, padded with trailing spaces to one byte over SIDECAR_MAX_BYTES."""
+    text = (ROOT / "tests" / "fixtures" / "models" / "random-default.json").read_text()
+    return text + " " * (SIDECAR_MAX_BYTES + 1 - len(text.encode("utf-8")))
+
+
+def test_a_sidecar_file_over_the_byte_cap_is_refused_with_model_load_failed_before_it_is_parsed(tmp_path, monkeypatch):
+    huge = tmp_path / "huge.json"
+    huge.write_text(_oversized_sidecar_text())
+    monkeypatch.setattr(sidecar_module.json, "loads", lambda *_, **__: pytest.fail("the oversized sidecar was parsed"))
+    with pytest.raises(RuntimeInputError, match=f"is {SIDECAR_MAX_BYTES + 1} bytes, over the 1048576 bytes") as raised:
+        read_sidecar(huge)
+    assert raised.value.code == "MODEL_LOAD_FAILED"
+
+
+def test_sidecar_text_over_the_byte_cap_in_utf8_is_refused_with_model_load_failed_before_it_is_parsed(monkeypatch):
+    # Under the cap in characters, over it in UTF-8 bytes ("é" is two).
+    text = _oversized_sidecar_text().rstrip(" ")
+    text = text.replace('"name": "', '"name": "' + "é" * (SIDECAR_MAX_BYTES // 2), 1)
+    assert len(text) < SIDECAR_MAX_BYTES < len(text.encode("utf-8"))
+    monkeypatch.setattr(sidecar_module.json, "loads", lambda *_, **__: pytest.fail("the oversized sidecar was parsed"))
+    with pytest.raises(RuntimeInputError) as raised:
+        parse_sidecar_text(text, "huge.json")
+    assert raised.value.code == "MODEL_LOAD_FAILED"
+    assert "huge.json is" in str(raised.value)
