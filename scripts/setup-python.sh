@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Creates training/.venv with the training package and its dependencies (torch, the legacy MediaPipe face
-# mesh, onnx, onnxruntime, the reference DSP libraries used by the tests). Idempotent: a stamp file records
-# the hash of training/pyproject.toml, and nothing is installed while it matches.
+# mesh, onnx, onnxruntime, the reference DSP libraries used by the tests, Ray for --engine ray). Idempotent: a
+# stamp file records the hash of training/pyproject.toml, and nothing is installed while it matches.
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -22,6 +22,6 @@ fi
 echo "setup-python: installing training/.venv (torch is about 5 GB on first install; this takes minutes)"
 [ -d "$venv" ] || "$python" -m venv "$venv"
 "$venv/bin/pip" install -q --upgrade pip
-"$venv/bin/pip" install -q -e "$root/training[dev]"
+"$venv/bin/pip" install -q -e "$root/training[dev,ray]"  # ray: --engine ray (training/README.md, Scale out with Ray)
 echo "$want" > "$stamp"
 echo "setup-python: done"

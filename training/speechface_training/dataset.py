@@ -185,16 +185,39 @@ class FeatureCache:
         whole = features.ndim == 2 and features.dtype == np.float32 and bool(np.all(np.isfinite(features)))
         return features if whole else None
 
-    def get(self, clip: str, augmentation: str, compute: Callable[[], np.ndarray]) -> np.ndarray:
-        path = self.directory / f"{clip}-{augmentation}.npy"
-        cached = self._load(path)
-        if cached is not None:
-            return cached
+    def entry_path(self, clip: str, augmentation: str) -> Path:
+        return self.directory / f"{clip}-{augmentation}.npy"
+
+    def load(self, clip: str, augmentation: str) -> np.ndarray | None:
+        """The whole entry of (clip, augmentation key), or None when it must be computed (absent or not whole)."""
+        return self._load(self.entry_path(clip, augmentation))
+
+    def put(self, clip: str, augmentation: str, features: np.ndarray) -> np.ndarray:
+        """Write an entry atomically; returns it as the (F, D) float32 array stored."""
+        path = self.entry_path(clip, augmentation)
         self.recomputed += path.exists()
-        features = np.asarray(compute(), dtype=np.float32)
+        features = np.asarray(features, dtype=np.float32)
         with atomic_writer(path) as handle:
             np.save(handle, features)
         return features
+
+    def get(self, clip: str, augmentation: str, compute: Callable[[], np.ndarray]) -> np.ndarray:
+        cached = self.load(clip, augmentation)
+        return cached if cached is not None else self.put(clip, augmentation, compute())
+
+
+def clip_features(
+    samples: np.ndarray,
+    audio_rate_hz: float,
+    augmentation: Augmentation,
+    *,
+    feature_rate_hz: float,
+    extract: Callable[[np.ndarray], np.ndarray],
+) -> np.ndarray:
+    """Raw feature frames (F, D) of a clip's (N,) samples under `augmentation`: perturbed, resampled to the feature
+    rate, then `extract` ((M,) samples at the feature rate → (F, D)). What `FeatureCache` holds per entry."""
+    perturbed, read_rate_hz = augmentation.apply(samples, audio_rate_hz)
+    return extract(resample(perturbed, read_rate_hz, feature_rate_hz))
 
 
 def clip_pairs(
@@ -213,8 +236,9 @@ def clip_pairs(
     """The pairs of one clip under one augmentation. `extract` maps (M,) samples at the feature rate to (F, D)."""
 
     def compute() -> np.ndarray:
-        perturbed, read_rate_hz = augmentation.apply(samples, audio_rate_hz)
-        return extract(resample(perturbed, read_rate_hz, timing.sample_rate_hz))
+        return clip_features(
+            samples, audio_rate_hz, augmentation, feature_rate_hz=timing.sample_rate_hz, extract=extract
+        )
 
     key = augmentation.key()
     features = cache.get(name, key, compute) if cache is not None else np.asarray(compute(), dtype=np.float32)

@@ -12,8 +12,7 @@ from __future__ import annotations
 import csv
 import hashlib
 import json
-import multiprocessing
-import os
+import tempfile
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -21,7 +20,8 @@ from pathlib import Path
 import numpy as np
 
 from speechface_training import __version__
-from speechface_training.atomic import remove_partials, write_json_atomic, write_text_atomic
+from speechface_training.atomic import remove_partials, write_bytes_atomic, write_json_atomic, write_text_atomic
+from speechface_training.engine import EngineSettings, run_tasks
 from speechface_training.video.decode import VIDEO_EXTENSIONS, VideoFileError
 from speechface_training.video.prepare_clip import PrepareSettings, prepare_clip
 from speechface_training.video.prepared_dataset import FAPU_NAMES, FORMAT_NAME, FORMAT_VERSION
@@ -108,41 +108,75 @@ def _cached_record(out_dir: Path, name: str, key: dict, *, retry_failed: bool) -
     return None
 
 
-def _prepare_one(job: tuple[str, str, str, PrepareSettings, dict]) -> dict:
-    """Worker: prepare one file and write its record; never raises."""
-    source_text, out_text, name, settings, key = job
-    source, out_dir = Path(source_text), Path(out_text)
-    started = time.perf_counter()
+def _prepare_record(source: Path, out_dir: Path, name: str, settings: PrepareSettings, key: dict) -> dict:
+    """Prepare one file into out_dir (clips/NAME.npz, audio/NAME.wav); its record, never raises."""
     try:
         entry = prepare_clip(source, out_dir, name, settings)
-        record = {"status": "ok", "key": key, "entry": entry}
-        (out_dir / "failures" / f"{name}.json").unlink(missing_ok=True)
-        _write_json(out_dir / "clips" / f"{name}.json", record)
+        return {"status": "ok", "key": key, "entry": entry}
     except VideoFileError as error:
         record = {"status": "failed", "key": key, "failure": {"source": source.name, "code": error.code}}
         record["failure"]["reason"] = error.reason
     except Exception as error:  # noqa: BLE001 - one bad file must not stop the folder; the reason is recorded
         record = {"status": "failed", "key": key, "failure": {"source": source.name, "code": "error"}}
         record["failure"]["reason"] = f"unexpected {type(error).__name__}: {error}"
-    if record["status"] == "failed":
-        for leftover in (
-            out_dir / "clips" / f"{name}.npz",
-            out_dir / "clips" / f"{name}.json",
-            out_dir / "audio" / f"{name}.wav",
-        ):
-            leftover.unlink(missing_ok=True)
-        _write_json(out_dir / "failures" / f"{name}.json", record)
+    return record
+
+
+def _store_record(out_dir: Path, name: str, record: dict, files: dict[str, bytes] | None = None) -> None:
+    """Write a clip's record (and, from a detached task, its files first), each atomically; a failure removes
+    what a clip of that name left before."""
+    for relative, data in (files or {}).items():
+        write_bytes_atomic(out_dir / relative, data)
+    if record["status"] == "ok":
+        (out_dir / "failures" / f"{name}.json").unlink(missing_ok=True)
+        _write_json(out_dir / "clips" / f"{name}.json", record)
+        return
+    for leftover in (
+        out_dir / "clips" / f"{name}.npz",
+        out_dir / "clips" / f"{name}.json",
+        out_dir / "audio" / f"{name}.wav",
+    ):
+        leftover.unlink(missing_ok=True)
+    _write_json(out_dir / "failures" / f"{name}.json", record)
+
+
+def _prepare_one(job: tuple[str, str, str, PrepareSettings, dict]) -> dict:
+    """Worker (serial, processes): prepare one file and write its record; never raises."""
+    source_text, out_text, name, settings, key = job
+    out_dir = Path(out_text)
+    started = time.perf_counter()
+    record = _prepare_record(Path(source_text), out_dir, name, settings, key)
+    _store_record(out_dir, name, record)
     record["seconds"] = time.perf_counter() - started
     return record
 
 
-def _worker_init() -> None:
-    os.environ.setdefault("GLOG_minloglevel", "2")
-    os.environ.setdefault("TF_CPP_MIN_LOG_LEVEL", "3")
-    try:
-        os.nice(0)
-    except OSError:
-        pass
+def _prepare_detached(job: tuple[str, str, str, PrepareSettings, dict]) -> tuple[dict, dict[str, bytes]]:
+    """Task (ray): prepare one file into a scratch folder; (its record, {relative path: bytes} of its files) for
+    the driver to write with `_store_record`. Never raises; writes nothing to the output folder."""
+    source_text, _, name, settings, key = job
+    started = time.perf_counter()
+    with tempfile.TemporaryDirectory(prefix="speechface-prepare-") as scratch:
+        record = _prepare_record(Path(source_text), Path(scratch), name, settings, key)
+        files = {}
+        if record["status"] == "ok":
+            files = {relative: (Path(scratch) / relative).read_bytes() for relative in _record_files(record)}
+    record["seconds"] = time.perf_counter() - started
+    return record, files
+
+
+def _record_files(record: dict) -> tuple[str, str]:
+    """A prepared clip's files relative to the output folder, in the order the serial path writes them."""
+    return record["entry"]["wav"], record["entry"]["npz"]
+
+
+def _store_detached(out_dir: Path, result: tuple[dict, dict[str, bytes]]) -> dict:
+    record, files = result
+    seconds = record.pop("seconds")
+    name = record["entry"]["name"] if record["status"] == "ok" else Path(record["failure"]["source"]).stem
+    _store_record(out_dir, name, record, files)
+    record["seconds"] = seconds
+    return record
 
 
 def build_manifest(
@@ -260,13 +294,19 @@ def prepare_folder(
     settings: PrepareSettings | None = None,
     retry_failed: bool = False,
     progress: bool = True,
+    engine: EngineSettings | None = None,
 ) -> PrepareRun:
-    """Prepare every video of `videos_dir` into `out_dir`; returns the manifest written."""
+    """Prepare every video of `videos_dir` into `out_dir`; returns the manifest written.
+
+    `engine` (default: serial, or a pool of `workers` processes) runs the clips; under Ray each task prepares
+    into a scratch folder and this process writes its files and record, as the serial path does."""
     from speechface_training.progress import progress_bar, progress_write
 
     started = time.perf_counter()
     started_utc = time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())
     settings = settings or PrepareSettings()
+    if engine is None:
+        engine = EngineSettings(kind="processes" if workers > 1 else "serial", workers=workers)
     videos = find_videos(videos_dir)
     if not videos:
         raise PrepareError(f"{videos_dir} holds no video files ({', '.join(VIDEO_EXTENSIONS)})")
@@ -308,6 +348,7 @@ def prepare_folder(
         return {
             "started_utc": started_utc,
             "workers": workers,
+            "engine": engine.describe(),
             "prepared_now": done,
             "cached": cached_count,
             "wall_time_s": elapsed,
@@ -315,15 +356,15 @@ def prepare_folder(
 
     done = 0
     with progress_bar(total=len(jobs), desc="prepare", unit="clip", enabled=progress and bool(jobs)) as bar:
-        if workers <= 1 or len(jobs) <= 1:
-            results = map(_prepare_one, jobs)
-            pool = None
+        if engine.kind == "ray":
+            results = (
+                (index, _store_detached(out_dir, result))
+                for index, result in run_tasks(_prepare_detached, jobs, engine=engine)
+            )
         else:
-            pool = multiprocessing.get_context("spawn").Pool(processes=workers, initializer=_worker_init)
-            results = pool.imap_unordered(_prepare_one, jobs)
+            results = run_tasks(_prepare_one, jobs, engine=engine)
         try:
-            for job, record in zip(jobs, results, strict=False):
-                del job  # imap_unordered: order differs; the record names its own file
+            for _, record in results:  # any order: the record names its own file
                 name = Path(record.get("entry", {}).get("source") or record["failure"]["source"]).stem
                 records[name] = record
                 done += 1
@@ -333,9 +374,7 @@ def prepare_folder(
                 if done % MANIFEST_EVERY_CLIPS == 0:
                     write_manifest(out_dir, build_manifest(records, order, split, settings, run_info(done)))
         finally:
-            if pool is not None:
-                pool.close()
-                pool.join()
+            results.close()
     run = run_info(done)
     prepared_now = sum(1 for job in jobs if records.get(job[2], {}).get("status") == "ok")
     run["prepared_now"] = prepared_now

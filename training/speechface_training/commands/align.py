@@ -16,6 +16,7 @@ from pathlib import Path
 
 from speechface_training.cli import Command
 from speechface_training.commands.synthesize import DEFAULT_SENTENCES, DEFAULT_VOICES_DIR
+from speechface_training.engine import add_engine_arguments
 
 
 def _add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -27,6 +28,7 @@ def _add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--voices-dir", type=Path, default=DEFAULT_VOICES_DIR, help="synthesis cache")
     parser.add_argument("--out", type=Path, default=Path("work/alignments"), help="alignment cache folder")
     parser.add_argument("--max-clips", type=int, default=None, help="align at most this many clips")
+    add_engine_arguments(parser)  # --grid / --librispeech: --engine, --workers, --ray-address
     parser.add_argument("--splits", nargs="+", default=None, metavar="SPLIT",
                         help="--grid: only clips of these splits of DIR/split.tsv (e.g. train val)")  # fmt: skip
 
@@ -82,6 +84,7 @@ def _festival_check(args: argparse.Namespace) -> None:
 
 
 def _run(args: argparse.Namespace) -> int:
+    from speechface_training.engine import EngineError, engine_from_args
     from speechface_training.phones.corpora import align_cached, grid_clip_phones, librispeech_phones
     from speechface_training.phones.festival import SynthesisError
     from speechface_training.phones.sphinx import AlignmentError
@@ -90,6 +93,7 @@ def _run(args: argparse.Namespace) -> int:
         print("align: give --grid DIR, --librispeech DIR or --festival-check")
         return 2
     try:
+        engine = engine_from_args(args)
         if args.festival_check:
             _festival_check(args)
         jobs = []
@@ -102,12 +106,12 @@ def _run(args: argparse.Namespace) -> int:
             jobs.append(("librispeech", [(f.stem, partial(librispeech_phones, f)) for f in files]))
         for name, items in jobs:
             started = time.monotonic()
-            aligned, cached, failures = align_cached(items, args.out / name, desc=f"align {name}")
+            aligned, cached, failures = align_cached(items, args.out / name, desc=f"align {name}", engine=engine)
             elapsed_s = time.monotonic() - started
             print(f"align: {name}: {aligned} aligned in {elapsed_s:.0f} s, {cached} cached, {len(failures)} failed")
             for failure in failures[:10]:
                 print(f"  {failure}")
-    except (SynthesisError, AlignmentError) as error:
+    except (SynthesisError, AlignmentError, EngineError) as error:
         print(f"align: {error}")
         return 2
     return 0

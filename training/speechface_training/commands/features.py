@@ -1,4 +1,11 @@
-"""Compute a preset's audio features for WAV/FLAC files: per-feature summary, optionally a JSON dump."""
+"""Compute a preset's audio features for WAV/FLAC files: per-feature summary, optionally a JSON dump; or fill a
+prepared dataset's feature cache for `train`.
+
+`features AUDIO...` summarises each file (and writes NAME.features.json with --out). `features --prepared DIR`
+computes every feature-cache entry that `train --preset P` would (its train clips clean and perturbed, its
+validation clips clean) into the cache train reads (--cache, default DIR/../cache), skipping whole entries, so
+train starts at once and an interrupted fill resumes; `--engine ray` runs the clips as Ray tasks.
+"""
 
 from __future__ import annotations
 
@@ -6,15 +13,53 @@ import argparse
 from pathlib import Path
 
 from speechface_training.cli import Command
+from speechface_training.engine import add_engine_arguments
 
 
 def _add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("audio", type=Path, nargs="+", help="audio files soundfile can read (WAV, FLAC, OGG)")
+    parser.add_argument("audio", type=Path, nargs="*", help="audio files soundfile can read (WAV, FLAC, OGG)")
     parser.add_argument("--preset", choices=["paper", "default"], default="default", help="feature preset")
     parser.add_argument("--out", type=Path, help="folder for NAME.features.json: config, names, raw features")
+    parser.add_argument("--prepared", type=Path, default=None, help="fill this prepared dataset's feature cache")
+    parser.add_argument("--cache", type=Path, default=None, help="--prepared: cache folder (default DIR/../cache)")
+    parser.add_argument("--augmented-copies", type=int, default=2, help="--prepared: as train's (default 2)")
+    parser.add_argument("--seed", type=int, default=0, help="--prepared: train's --seed (draws the augmentations)")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_engine_arguments(parser)
+
+
+def _fill(args: argparse.Namespace) -> int:
+    from speechface_training.dataset import DatasetError
+    from speechface_training.engine import EngineError, engine_from_args
+    from speechface_training.feature_fill import fill_feature_cache
+    from speechface_training.video.prepared_dataset import PreparedDatasetError
+
+    try:
+        run = fill_feature_cache(
+            args.prepared,
+            preset=args.preset,
+            cache_dir=args.cache,
+            augmented_copies=args.augmented_copies,
+            seed=args.seed,
+            engine=engine_from_args(args),
+            progress=not args.no_progress,
+        )
+    except (DatasetError, EngineError, PreparedDatasetError) as error:
+        print(f"features: {error}")
+        return 2
+    print(
+        f"features: {run.computed} entries computed ({run.recomputed} of them were not whole), {run.cached} cached, "
+        f"{run.wall_time_s:.1f} s → {run.directory}"
+    )
+    return 0
 
 
 def _run(args: argparse.Namespace) -> int:
+    if args.prepared is not None:
+        return _fill(args)
+    if not args.audio:
+        print("features: give audio files, or --prepared DIR to fill its feature cache")
+        return 2
     import numpy as np
     import soundfile
 

@@ -11,6 +11,7 @@ import sys
 from pathlib import Path
 
 from speechface_training.cli import Command
+from speechface_training.engine import add_engine_arguments
 
 
 def _add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -25,15 +26,18 @@ def _add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--retry-failed", action="store_true", help="retry files that failed before")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_engine_arguments(parser)
 
 
 def _run(args: argparse.Namespace) -> int:
+    from speechface_training.engine import EngineError, engine_from_args
     from speechface_training.prepare import PrepareError, prepare_folder
 
     if args.workers < 1:
         print(f"--workers must be at least 1, got {args.workers}", file=sys.stderr)
         return 2
     try:
+        engine = engine_from_args(args)
         result = prepare_folder(
             args.videos,
             args.out,
@@ -41,8 +45,9 @@ def _run(args: argparse.Namespace) -> int:
             split_file=args.split,
             retry_failed=args.retry_failed,
             progress=not args.no_progress,
+            engine=engine,
         )
-    except PrepareError as error:
+    except (PrepareError, EngineError) as error:
         print(f"prepare: {error}", file=sys.stderr)
         return 2
     counts = result.manifest["counts"]

@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from speechface_training.engine import EngineSettings, run_tasks
 from speechface_training.phones.agreement import KeptAgreement, kept_agreement
 from speechface_training.phones.sphinx import (
     AlignedPhone,
@@ -76,30 +77,49 @@ def librispeech_phones(audio_path: Path) -> list[PhoneSegment]:
     return recognised_confident_phones(samples, sample_rate_hz)
 
 
-def align_cached(
-    items: Sequence[tuple[str, Callable[[], list[PhoneSegment]]]], out_dir: Path, *, desc: str, progress: bool = True
-) -> tuple[int, int, list[str]]:
-    """Run each (name, aligner) whose out_dir/NAME.tsv is missing; returns (aligned now, cached, failures)."""
+def _align_one(aligner: Callable[[], list[PhoneSegment]]) -> tuple[list[PhoneSegment] | None, str | None]:
+    """Task: (segments, None), or (None, the reason) when pocketsphinx refuses the clip."""
     from speechface_training.phones.sphinx import AlignmentError
+
+    try:
+        return aligner(), None
+    except AlignmentError as error:
+        return None, str(error)
+
+
+def align_cached(
+    items: Sequence[tuple[str, Callable[[], list[PhoneSegment]]]],
+    out_dir: Path,
+    *,
+    desc: str,
+    progress: bool = True,
+    engine: EngineSettings | None = None,
+) -> tuple[int, int, list[str]]:
+    """Run each (name, aligner) whose out_dir/NAME.tsv is missing; returns (aligned now, cached, failures).
+
+    `engine` (default serial) runs the aligners, which must then be picklable (a `functools.partial` of a module
+    function); this process writes each TSV as it arrives, atomically, so an interrupted run resumes."""
     from speechface_training.progress import progress_bar
 
-    aligned, cached, failures = 0, 0, []
-    for name, aligner in progress_bar(items, desc=desc, unit="clip", enabled=progress):
-        path = out_dir / f"{name}.tsv"
-        if path.is_file():
-            cached += 1
-            continue
+    todo = [(name, aligner) for name, aligner in items if not (out_dir / f"{name}.tsv").is_file()]
+    cached = len(items) - len(todo)
+    aligned, failures = 0, {}
+    tasks = run_tasks(_align_one, [aligner for _, aligner in todo], engine=engine or EngineSettings())
+    with progress_bar(total=len(items), initial=cached, desc=desc, unit="clip", enabled=progress) as bar:
         try:
-            segments = aligner()
-        except AlignmentError as error:
-            failures.append(f"{name}: {error}")
-            continue
-        if segments:
-            write_phone_tsv(path, segments)
-            aligned += 1
-        else:
-            failures.append(f"{name}: nothing confident to keep")
-    return aligned, cached, failures
+            for index, (segments, error) in tasks:
+                name = todo[index][0]
+                bar.update(1)
+                if error is not None:
+                    failures[index] = f"{name}: {error}"
+                elif segments:
+                    write_phone_tsv(out_dir / f"{name}.tsv", segments)
+                    aligned += 1
+                else:
+                    failures[index] = f"{name}: nothing confident to keep"
+        finally:
+            tasks.close()
+    return aligned, cached, [failures[index] for index in sorted(failures)]
 
 
 def festival_alignment_check(
