@@ -26,6 +26,7 @@ from typing import Any
 import numpy as np
 import soundfile
 
+from speechface_training.atomic import write_json_atomic
 from speechface_training.features import (
     PRESET_NAMES,
     FeatureError,
@@ -148,7 +149,7 @@ def write_goldens(out_dir: Path, *, speech_path: Path = SPEECH_WAV) -> list[Path
         for signal_name in GOLDEN_SIGNAL_NAMES:
             record = compute_golden(preset, signal_name, statistics=statistics, speech_path=speech_path)
             path = out_dir / golden_file_name(preset, signal_name)
-            path.write_text(json.dumps(record, indent=1) + "\n", encoding="utf-8")
+            write_json_atomic(path, record, indent=1)  # an interrupted run leaves the old file, never a part
             written.append(path)
     return written
 
