@@ -9,8 +9,9 @@
 - LibriSpeech sample speakers of the `test` split (by the hash of their id): words recognised by pocketsphinx,
   aligned, and only confident words kept (`phones/corpora.librispeech_phones`, the `align --librispeech` path), so
   their phones are noisy (about one in six wrong on Festival speech) and cover part of each utterance. Cached,
-  resumable: one TSV per utterance in the alignment folder. Their gaps are "unknown", not silence, so they give no
-  rest residual.
+  resumable: one TSV per utterance in the alignment folder. Gaps between kept words are "unknown"; the silences
+  pocketsphinx found are kept, so pauses of ≥ 0.3 s give a rest residual in real recorded pauses (room noise,
+  breaths), not in digital silence.
 Every voice is checked against the split before it is used: a voice that training may see raises.
 """
 
