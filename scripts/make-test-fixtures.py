@@ -7,7 +7,8 @@ training/tests/test_committed_test_fixtures.py regenerates them into a temporary
                                              Python onnxruntime's outputs on fixed inputs (B = 5, seed 1)
   models/tiny-pattern.{onnx,json}, -io.json  the same with a sigmoid and 3-bit binary pattern decoding
   models/energy-jaw.{onnx,json}              the browser tests' deterministic model: the `random-default` sidecar
-                                             (real default features) with global normalisation, whose network
+                                             (real default features) with global normalisation (so its preset is
+                                             "default-global", not "default", whose normalisation is causal), whose network
                                              opens the jaw (FAP 3) by 400·sigmoid((E + 45 dB) / 4 dB) for the
                                              centre frame's energy E (dBFS), every other FAP 0
   audio/grid-s1-bbaf3s-44k-stereo-24bit.wav  the GRID fixture clip resampled to 44.1 kHz (scipy resample_poly),
@@ -120,6 +121,10 @@ def write_tiny_models(models: Path) -> None:
     )
 
 
+# The energy→jaw sidecar's preset: the default preset's features, with global normalisation.
+ENERGY_JAW_PRESET = "default-global"
+
+
 class EnergyJaw(torch.nn.Module):
     """Undoes the global normalisation of the centre frame's energy and opens the jaw above −45 dBFS."""
 
@@ -145,7 +150,15 @@ def write_energy_jaw_model(models: Path) -> None:
     export_onnx(EnergyJaw(sidecar), torch.zeros(1, window, sidecar["featureDimension"]), models / "energy-jaw.onnx")
     sidecar["normalization"]["kind"] = "global"
     sidecar["features"]["normalization"]["kind"] = "global"
-    sidecar.update(name="energy-jaw", modelFile="energy-jaw.onnx", training={"data": "none: a fixed test function"})
+    # Global normalisation (so the network can undo it) is not the default preset's causal one: the sidecar names
+    # a preset of its own, so that it claims no preset it contradicts (`preset_mismatches`).
+    sidecar["features"]["preset"] = ENERGY_JAW_PRESET
+    sidecar.update(
+        name="energy-jaw",
+        preset=ENERGY_JAW_PRESET,
+        modelFile="energy-jaw.onnx",
+        training={"data": "none: a fixed test function"},
+    )
     sidecar.pop("sequence", None)  # a fixed function of the centre frame: no sequence model
     write_json(models / "energy-jaw.json", sidecar)
 

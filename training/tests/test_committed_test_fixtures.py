@@ -12,6 +12,9 @@ import onnxruntime
 import pytest
 import soundfile
 
+from speechface_training.features.config import PRESET_NAMES
+from speechface_training.sidecar import Sidecar, preset_mismatches, read_sidecar
+
 ROOT = Path(__file__).resolve().parents[2]
 FIXTURES = ROOT / "tests" / "fixtures"
 SCRIPT = ROOT / "scripts" / "make-test-fixtures.py"
@@ -28,6 +31,28 @@ def fresh(tmp_path_factory) -> Path:
 
 def read_json(path: Path):
     return json.loads(path.read_text())
+
+
+# Every committed sidecar that names a preset (default, paper), shipped or fixture; "test" and "default-global" do not.
+PRESET_SIDECARS = sorted(
+    path
+    for path in [*(ROOT / "public" / "models").glob("*.json"), *(FIXTURES / "models").glob("*.json")]
+    if read_json(path).get("preset") in PRESET_NAMES
+)
+
+
+@pytest.mark.parametrize("path", PRESET_SIDECARS, ids=lambda path: f"{path.parent.name}/{path.name}")
+def test_every_committed_sidecar_that_names_a_preset_agrees_with_it(path):
+    assert preset_mismatches(read_sidecar(path)) == []
+
+
+def test_the_energy_jaw_sidecar_names_no_preset_because_its_global_normalisation_contradicts_the_default_one():
+    sidecar = read_json(FIXTURES / "models" / "energy-jaw.json")
+    assert sidecar["preset"] == sidecar["features"]["preset"] == "default-global"
+    sidecar["preset"] = sidecar["features"]["preset"] = "default"
+    assert preset_mismatches(Sidecar.from_json(sidecar)) == [
+        "its features differ from preset 'default' in ['normalization']"
+    ]
 
 
 def run_onnx(path: Path, features: np.ndarray) -> np.ndarray:
