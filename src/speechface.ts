@@ -57,6 +57,12 @@ export interface SpeechFaceOptions {
   analysisThread?: AnalysisThread;
   /** URL of the analysis Worker module (a module worker). Default: the one bundled with the library. */
   workerUrl?: string | URL;
+  /**
+   * URL of onnxruntime-web's module (`dist/ort.wasm.bundle.min.mjs`) for the analysis Worker. Default: what your
+   * bundler bundled into the Worker, else the page's import map entry for `onnxruntime-web/wasm` (a Worker sees no
+   * import map, so the main thread resolves it).
+   */
+  onnxRuntimeUrl?: string | URL;
   /** An AudioContext to use (and not close on dispose). Default: a new one with latencyHint 'interactive'. */
   audioContext?: AudioContext;
   /** Speech start / end thresholds (dBFS of 10 ms RMS) and hangover (s). */
@@ -586,6 +592,7 @@ async function startAnalysisWorker(
     return await AnalysisWorker.start(valid.workerUrl, {
       model: workerModelSource(model),
       wasmPaths: absoluteWasmPaths(options.wasmPaths ?? (ort.env.wasm.wasmPaths as SpeechFaceOptions['wasmPaths'])),
+      onnxRuntimeUrl: options.onnxRuntimeUrl && new URL(options.onnxRuntimeUrl, globalThis.location?.href).href,
       timeoutSeconds: valid.loadTimeoutSeconds,
     });
   } catch (error) {
@@ -644,6 +651,7 @@ function validateOptions(options: SpeechFaceOptions): ValidOptions {
     'workletUrl',
     'analysisThread',
     'workerUrl',
+    'onnxRuntimeUrl',
     'audioContext',
     'speech',
     'restSeconds',
@@ -679,6 +687,10 @@ function validateOptions(options: SpeechFaceOptions): ValidOptions {
     fail(`options.resumeTimeoutSeconds must be seconds > 0 (or Infinity), got ${String(resumeTimeoutSeconds)}`);
   if (options.signal !== undefined && typeof options.signal?.aborted !== 'boolean')
     fail('options.signal must be an AbortSignal');
+  if (options.onnxRuntimeUrl !== undefined && !URL.canParse(String(options.onnxRuntimeUrl), globalThis.location?.href))
+    fail(
+      `options.onnxRuntimeUrl must be a URL (onnxruntime-web's ort.wasm.bundle.min.mjs), got ${String(options.onnxRuntimeUrl)}`,
+    );
   const workletUrl = String(options.workletUrl ?? captureWorkletUrl);
   const analysisThread = options.analysisThread ?? 'worker';
   if (!ANALYSIS_THREADS.includes(analysisThread))

@@ -4,7 +4,8 @@ import { SpeechFaceError } from '../errors.ts';
 import { createDecoder, type Decoder } from './decode.ts';
 import { readFeatureTiming } from './readFeatureTiming.ts';
 import { type WindowTiming } from './windowTiming.ts';
-import { configureOnnxRuntime, ort, type OnnxRuntimeOptions } from './onnxRuntime.ts';
+import type * as Ort from 'onnxruntime-web/wasm';
+import { applyOnnxRuntimeOptions, type OnnxRuntimeModule, type OnnxRuntimeOptions } from './onnxRuntimeModule.ts';
 import {
   describeOrtRuntimeLocation,
   ORT_RUNTIME_FIX,
@@ -14,7 +15,7 @@ import {
 import { checkSidecarSize, checkSidecarTextSize, parseSidecar, type ModelSidecar } from './sidecar.ts';
 import { parseSmoothing, type MovingAverage } from './smoothing.ts';
 import { windowFrameCount } from './contextWindows.ts';
-import { modelFeatureConfig } from './modelFeatures.ts';
+import { modelFeatureConfig } from './modelFeatureConfig.ts';
 import { DEFAULT_LOAD_TIMEOUT_SECONDS, withTimeout } from './withTimeout.ts';
 
 export type ModelSource =
@@ -90,6 +91,11 @@ export interface ModelLoadingSeams extends LoadModelOptions {
   skipFeatureCheck?: boolean;
   /** Load the batch model even when the sidecar names a sequence model (parity tests, benchmarks). */
   batchModelOnly?: boolean;
+  /**
+   * The onnxruntime-web module to run it with (the analysis Worker's, imported at run time); default
+   * `import('onnxruntime-web/wasm')`, the same module the main thread imports.
+   */
+  onnxRuntime?: OnnxRuntimeModule;
 }
 
 /** Set once a session opened: onnxruntime-web's wasm runtime is initialised for this page and is not probed again. */
@@ -111,8 +117,9 @@ export async function loadModel(source: ModelSource, options: ModelLoadingSeams 
   const decoder = createDecoder(sidecar.decode, sidecar.output.faps, sidecar.patterns);
   if (!options.skipFeatureCheck) modelFeatureConfig(sidecar, label);
 
-  configureOnnxRuntime(options);
-  const session = await openSession(onnxBytes, onnxLabel, fetchFunction, timeoutSeconds);
+  const ort = options.onnxRuntime ?? (await import('onnxruntime-web/wasm'));
+  applyOnnxRuntimeOptions(ort, options);
+  const session = await openSession(ort, onnxBytes, onnxLabel, fetchFunction, timeoutSeconds);
   const mismatch = sessionMismatch(session, sidecar, windowFrameCount(timing), decoder.outputDimension, !!sequence);
   if (mismatch) {
     await session.release();
@@ -190,16 +197,17 @@ export async function loadModel(source: ModelSource, options: ModelLoadingSeams 
  * never arrives leaves onnxruntime-web's own promise pending for ever.
  */
 async function openSession(
+  ort: OnnxRuntimeModule,
   onnxBytes: Uint8Array,
   onnxLabel: string,
   fetchFunction: typeof fetch,
   timeoutSeconds: number,
-): Promise<ort.InferenceSession> {
+): Promise<Ort.InferenceSession> {
   const pageUrl = (globalThis as { location?: Location }).location?.href;
   const wasmPaths: unknown = ort.env.wasm.wasmPaths;
   if (!runtimeReady) await probeOrtRuntimeFiles(ortRuntimeUrls(wasmPaths, pageUrl), fetchFunction, timeoutSeconds);
   const initialising = !runtimeReady;
-  let session: ort.InferenceSession;
+  let session: Ort.InferenceSession;
   try {
     session = await withTimeout(
       ort.InferenceSession.create(onnxBytes, { executionProviders: ['wasm'], graphOptimizationLevel: 'all' }),
@@ -239,7 +247,7 @@ async function openSession(
  * network under this sidecar fails here, at load, not as INFERENCE_FAILED at its first frame.
  */
 function sessionMismatch(
-  session: ort.InferenceSession,
+  session: Ort.InferenceSession,
   sidecar: ModelSidecar,
   windowFrames: number,
   outputDimension: number,
@@ -251,7 +259,7 @@ function sessionMismatch(
       `has inputs ${JSON.stringify(session.inputNames)} and outputs ${JSON.stringify(session.outputNames)}; ` +
       `the sidecar names "${input.name}" and "${output.name}"`
     );
-  const expected: [string, readonly ort.InferenceSession.ValueMetadata[] | undefined, (number | string)[]][] = [
+  const expected: [string, readonly Ort.InferenceSession.ValueMetadata[] | undefined, (number | string)[]][] = [
     sequence
       ? [input.name, session.inputMetadata, ['batch', 'frames', sidecar.featureDimension]]
       : [input.name, session.inputMetadata, ['batch', windowFrames, sidecar.featureDimension]],

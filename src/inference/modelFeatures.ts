@@ -1,34 +1,11 @@
 // The feature code a sidecar asks for: src/features/'s streaming extractor for its FeatureConfig, and the
 // normaliser its `normalization` names (causal: running statistics from the sidecar's prior; global: fixed).
-import { SpeechFaceError, isSpeechFaceError } from '../errors.ts';
-import {
-  CausalNormalizer,
-  featureDimension,
-  globalNormalize,
-  parseFeatureConfig,
-  StreamingFeatureExtractor,
-  type FeatureConfig,
-} from '../features/index.ts';
+import { CausalNormalizer, globalNormalize, StreamingFeatureExtractor } from '../features/index.ts';
+import { modelFeatureConfig } from './modelFeatureConfig.ts';
 import type { FeatureNormalizer, StreamingFeatures } from './featureSource.ts';
 import type { ModelSidecar } from './sidecar.ts';
 
-/** Parses the sidecar's FeatureConfig; throws MODEL_INCOMPATIBLE naming what this runtime does not implement. */
-export function modelFeatureConfig(sidecar: ModelSidecar, label = 'the sidecar'): FeatureConfig {
-  let config: FeatureConfig;
-  try {
-    config = parseFeatureConfig(sidecar.features);
-  } catch (error) {
-    const problem = isSpeechFaceError(error) ? error.problem : String(error);
-    throw new SpeechFaceError('MODEL_INCOMPATIBLE', `${label}: ${problem}`, { cause: error });
-  }
-  const dimension = featureDimension(config);
-  if (dimension !== sidecar.featureDimension)
-    throw new SpeechFaceError(
-      'MODEL_INCOMPATIBLE',
-      `${label}: its feature configuration gives ${dimension} features per frame but featureDimension is ${sidecar.featureDimension}`,
-    );
-  return config;
-}
+export { modelFeatureConfig };
 
 export function createModelFeatures(sidecar: ModelSidecar): {
   features: StreamingFeatures;

@@ -1,50 +1,15 @@
 // onnxruntime-web configuration: wasm only; wasm files from where the caller says or, by default, next to
 // onnxruntime-web's own module as the page's bundler serves it (the page's origin, never a CDN). Its `env` is
-// page-wide: only what the caller asks for is set.
+// page-wide: only what the caller asks for is set. The main thread's (and Node's) statically imported module; code
+// the analysis Worker loads takes the module as a value (onnxRuntimeModule.ts).
 import * as ort from 'onnxruntime-web/wasm';
+import { applyOnnxRuntimeOptions, type OnnxRuntimeOptions } from './onnxRuntimeModule.ts';
 
-export interface OnnxRuntimeOptions {
-  /**
-   * Where `ort-wasm-simd-threaded.{mjs,wasm}` are served: a folder URL ending in '/', or one URL per file as
-   * onnxruntime-web's `env.wasm.wasmPaths` takes it. Default: left to onnxruntime-web, which resolves them next
-   * to its module (your bundler copies them to your origin).
-   */
-  wasmPaths?: string | { wasm?: string; mjs?: string };
-  /**
-   * Worker threads for inference. Default: `env.wasm.numThreads` as the host app set it, else 1, or up to 4 where
-   * `crossOriginIsolated` allows threads.
-   */
-  numThreads?: number;
-}
+export { defaultThreadCount, type OnnxRuntimeOptions } from './onnxRuntimeModule.ts';
 
-/** The thread count used when none is chosen: threads only where SharedArrayBuffer is available. */
-export function defaultThreadCount(): number {
-  const isolated = (globalThis as { crossOriginIsolated?: boolean }).crossOriginIsolated === true;
-  if (!isolated) return 1;
-  const cores = (globalThis.navigator as Navigator | undefined)?.hardwareConcurrency ?? 1;
-  return Math.max(1, Math.min(4, cores));
-}
-
-/**
- * Applies the options the caller gave to onnxruntime-web's page-wide `env` (one per page, shared with the host
- * app): `wasmPaths` only when given; `numThreads` when given, or `defaultThreadCount()` while it is still at
- * onnxruntime-web's "auto" default (0); nothing else (log level, proxy, SIMD) is touched, so a host app's own
- * settings stand. Later calls take effect for sessions created after them.
- */
+/** `applyOnnxRuntimeOptions` on this module's onnxruntime-web; returns it. */
 export function configureOnnxRuntime(options: OnnxRuntimeOptions = {}): typeof ort {
-  if (options.wasmPaths !== undefined) {
-    ort.env.wasm.wasmPaths =
-      typeof options.wasmPaths === 'string'
-        ? options.wasmPaths
-        : {
-            ...(options.wasmPaths.wasm ? { wasm: options.wasmPaths.wasm } : {}),
-            ...(options.wasmPaths.mjs ? { mjs: options.wasmPaths.mjs } : {}),
-          };
-  }
-  if (options.numThreads !== undefined) ort.env.wasm.numThreads = options.numThreads;
-  // onnxruntime-web's "auto" (0, its default) tries worker threads where it cannot have them (Node, a page without
-  // SharedArrayBuffer): pick the count here, but only while nobody (the caller, the host app) has chosen one.
-  else if (!ort.env.wasm.numThreads) ort.env.wasm.numThreads = defaultThreadCount();
+  applyOnnxRuntimeOptions(ort, options);
   return ort;
 }
 

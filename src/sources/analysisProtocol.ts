@@ -5,6 +5,7 @@ import type { SpeechActivityOptions, SpeechEvent } from '../audio/speechActivity
 import type { SpeechFaceErrorCode } from '../errors.ts';
 import type { ModelFrame } from '../inference/fapStream.ts';
 import type { ModelSource } from '../inference/loadModel.ts';
+import type { OnnxRuntimeLocation } from './workerOnnxRuntime.ts';
 
 /** The model as the worker loads it: absolute URLs (the worker's own URL is not the page's) or the bytes. */
 export type WorkerModelSource =
@@ -17,6 +18,8 @@ export type AnalysisCommand =
       model: WorkerModelSource;
       /** onnxruntime-web's runtime files, absolute (see OnnxRuntimeOptions.wasmPaths); undefined: its default. */
       wasmPaths: string | { wasm?: string; mjs?: string } | undefined;
+      /** Where the worker imports onnxruntime-web from when no bundler bundled it in (workerOnnxRuntime.ts). */
+      onnxRuntime: OnnxRuntimeLocation;
       timeoutSeconds: number;
     }
   /**

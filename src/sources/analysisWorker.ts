@@ -8,6 +8,7 @@ import { SpeechFaceError, isSpeechFaceError } from '../errors.ts';
 import { analyzeRawBlocks, createFapStream } from '../inference/analyzeAudio.ts';
 import { loadModel, type LoadedModel } from '../inference/loadModel.ts';
 import type { AnalysisCommand, AnalysisReply } from './analysisProtocol.ts';
+import { importOnnxRuntime } from './workerOnnxRuntime.ts';
 import { liveChunkAnalyser, type AnalysedChunk } from './liveChunks.ts';
 
 declare const self: {
@@ -49,6 +50,7 @@ self.onmessage = (event) => {
 async function init(command: Extract<AnalysisCommand, { kind: 'init' }>): Promise<void> {
   try {
     model = await loadModel(command.model, {
+      onnxRuntime: await importOnnxRuntime(command.onnxRuntime),
       ...(command.wasmPaths !== undefined ? { wasmPaths: command.wasmPaths } : {}),
       // One thread, always: onnxruntime-web's threads are nested workers that load the module holding it, here this
       // worker's own chunk, which then runs the analysis code instead (on a cross-origin isolated page the session

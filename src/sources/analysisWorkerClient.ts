@@ -4,6 +4,7 @@ import type { SpeechActivityOptions } from '../audio/speechActivity.ts';
 import { SpeechFaceError } from '../errors.ts';
 import { withTimeout } from '../inference/withTimeout.ts';
 import type { AnalysisCommand, AnalysisReply, WorkerModelSource } from './analysisProtocol.ts';
+import { resolveOnnxRuntimeUrl } from './workerOnnxRuntime.ts';
 
 export type AnalysisJobReply = Extract<AnalysisReply, { id: number }>;
 
@@ -15,6 +16,8 @@ export interface AnalysisJob {
 export interface AnalysisWorkerInit {
   model: WorkerModelSource;
   wasmPaths: string | { wasm?: string; mjs?: string } | undefined;
+  /** The caller's `onnxRuntimeUrl` (absolute), or undefined: the bundled import, else the page's import map. */
+  onnxRuntimeUrl?: string | undefined;
   /** Seconds per loading step inside the worker (loadModel's timeoutSeconds). */
   timeoutSeconds: number;
 }
@@ -83,7 +86,11 @@ export class AnalysisWorker {
         worker.removeEventListener('error', onError);
       };
     });
-    const command: AnalysisCommand = { kind: 'init', ...init };
+    // Resolved here, where the page's import map applies (a Worker sees none).
+    const { onnxRuntimeUrl, ...rest } = init;
+    const onnxRuntime =
+      onnxRuntimeUrl !== undefined ? { url: onnxRuntimeUrl } : { resolvedUrl: resolveOnnxRuntimeUrl() };
+    const command: AnalysisCommand = { kind: 'init', ...rest, onnxRuntime };
     worker.postMessage(command);
     try {
       await withTimeout(

@@ -5,7 +5,6 @@
 import { decodeBufferAudio, monoSamples, type BufferAudio } from '../audio/decodeAudio.ts';
 import { SpeechActivityDetector } from '../audio/speechActivity.ts';
 import { SpeechFaceError } from '../errors.ts';
-import { analyzeAudio } from '../inference/analyzeAudio.ts';
 import type { AnalysisJob, AnalysisJobReply, AnalysisWorker } from './analysisWorkerClient.ts';
 import type { Connection, SourceWiring } from './connection.ts';
 
@@ -40,6 +39,7 @@ export async function openBufferSource(source: SoundBufferSource, wiring: Source
   const analysis = await wiring.analysis?.();
   if (analysis) return playAnalysingAhead(buffer, source, wiring, analysis);
   const mono = monoSamples(buffer);
+  const { analyzeAudio } = await import('./mainThreadAnalysis.ts');
   const frames = await analyzeAudio(wiring.model, mono, buffer.sampleRate);
   const activity = new SpeechActivityDetector(buffer.sampleRate, wiring.speech);
   const node = context.createBufferSource();

@@ -10,7 +10,7 @@ import type { LoadedModel } from '../inference/loadModel.ts';
 import { DEFAULT_LOAD_TIMEOUT_SECONDS, withTimeout } from '../inference/withTimeout.ts';
 import type { AnalysisWorker } from './analysisWorkerClient.ts';
 import type { SourceWiring } from './connection.ts';
-import { liveChunkAnalyser, type AnalysedChunk } from './liveChunks.ts';
+import type { AnalysedChunk } from './liveChunks.ts';
 
 const loadedWorklets = new WeakMap<BaseAudioContext, Map<string, Promise<void>>>();
 
@@ -78,6 +78,7 @@ export class LiveCapture {
     checkResamplerRate('the AudioContext sample rate', context.sampleRate);
     await loadCaptureWorklet(context, wiring.workletUrl, wiring.loadTimeoutSeconds);
     const analysis = await wiring.analysis?.();
+    const mainThread = analysis ? undefined : await import('./mainThreadAnalysis.ts');
     const processorOptions: CaptureProcessorOptions = {
       targetRateHz: model.timing.sampleRateHz,
       chunkSamples: captureChunkSamples(model),
@@ -93,7 +94,9 @@ export class LiveCapture {
     const keepAlive = context.createGain();
     keepAlive.gain.value = 0;
     node.connect(keepAlive).connect(context.destination);
-    const stopAnalysis = analysis ? analyseInWorker(node, analysis, wiring) : analyseOnMainThread(node, wiring);
+    const stopAnalysis = analysis
+      ? analyseInWorker(node, analysis, wiring)
+      : analyseOnMainThread(node, wiring, mainThread!.liveChunkAnalyser);
     input.connect(node);
     return new LiveCapture(node, keepAlive, input, stopAnalysis);
   }
@@ -133,7 +136,11 @@ function analyseInWorker(node: AudioWorkletNode, analysis: AnalysisWorker, wirin
 }
 
 /** Where there is no worker: features and inference on the main thread, per worklet chunk. Returns what stops it. */
-function analyseOnMainThread(node: AudioWorkletNode, wiring: SourceWiring): () => void {
+function analyseOnMainThread(
+  node: AudioWorkletNode,
+  wiring: SourceWiring,
+  liveChunkAnalyser: typeof import('./liveChunks.ts').liveChunkAnalyser,
+): () => void {
   const { context, sink } = wiring;
   const analyse = liveChunkAnalyser(wiring.model, wiring.speech);
   node.port.onmessage = (event: MessageEvent<CaptureMessage>) => {

@@ -6,11 +6,11 @@ import { StreamingResampler } from '../audio/resample/StreamingResampler.ts';
 import { SpeechActivityDetector, type SpeechActivityOptions } from '../audio/speechActivity.ts';
 import { SpeechFaceError } from '../errors.ts';
 import { checkSamples } from '../features/checkSamples.ts';
-import { ANALYSIS_BLOCK_SAMPLES, createFapStream } from '../inference/analyzeAudio.ts';
 import type { FapStream, ModelFrame } from '../inference/fapStream.ts';
 import type { LoadedModel } from '../inference/loadModel.ts';
 import type { Connection, SourceWiring } from './connection.ts';
 import type { FrameSink } from './frameSink.ts';
+import type * as MainThreadAnalysis from './mainThreadAnalysis.ts';
 
 /** A TTS feed: append PCM chunks as they are synthesised; they play back to back, analysed ahead of playback. */
 export interface PushSource {
@@ -59,7 +59,8 @@ function connected(source: PushSource): PushPlayback {
 export async function openPushSource(source: PushSource, wiring: SourceWiring): Promise<Connection> {
   if (!madeByPushSource.has(source))
     throw new SpeechFaceError('UNSUPPORTED_INPUT', 'a push source must come from pushSource()');
-  const playback = new PushPlayback(wiring.context, wiring.model, wiring.sink, wiring.speech);
+  const analysis = await import('./mainThreadAnalysis.ts');
+  const playback = new PushPlayback(wiring.context, wiring.model, wiring.sink, wiring.speech, analysis);
   connectedPlayback.get(source)?.interrupt(); // connected to another SpeechFace before: that one stops
   connectedPlayback.set(source, playback);
   return {
@@ -99,6 +100,8 @@ class PushPlayback {
     private readonly model: LoadedModel,
     private readonly sink: FrameSink,
     private readonly speech: SpeechActivityOptions,
+    /** The main thread's features and inference (a chunk of its own, loaded by openPushSource). */
+    private readonly mainThread: typeof MainThreadAnalysis,
     private readonly leadSeconds = model.sidecar.lookaheadSeconds + 0.05,
   ) {}
 
@@ -109,7 +112,7 @@ class PushPlayback {
     if (this.utterance && (this.utterance.rateHz !== sampleRateHz || this.nextPlayTime < now)) this.endUtterance();
     if (!this.utterance) {
       this.nextPlayTime = Math.max(this.nextPlayTime, now + this.leadSeconds);
-      const stream = createFapStream(this.model);
+      const stream = this.mainThread.createFapStream(this.model);
       stream.reset(this.nextPlayTime);
       this.utterance = {
         rateHz: sampleRateHz,
@@ -184,9 +187,10 @@ class PushPlayback {
    * TTS at once) takes bounded memory besides its own samples, and frames stay in order.
    */
   private analyse(utterance: Utterance, samples: Float32Array, generation: number): Promise<void> {
+    const blockSamples = this.mainThread.ANALYSIS_BLOCK_SAMPLES;
     return this.queueAnalysis(async () => {
-      for (let start = 0; start < samples.length && generation === this.generation; start += ANALYSIS_BLOCK_SAMPLES) {
-        const block = samples.subarray(start, start + ANALYSIS_BLOCK_SAMPLES);
+      for (let start = 0; start < samples.length && generation === this.generation; start += blockSamples) {
+        const block = samples.subarray(start, start + blockSamples);
         const resampled = new Float32Array(utterance.resampler.maxOutputLength(block.length));
         const count = utterance.resampler.process(block, resampled);
         await this.deliver(utterance.stream.push(resampled.subarray(0, count)), generation);

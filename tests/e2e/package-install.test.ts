@@ -116,13 +116,25 @@ describe('the packed package in a fresh Vite + three.js app', () => {
       if (message.type() === 'warning' && message.text().startsWith('speechface:'))
         libraryWarnings.push(message.text());
     });
+    const workers: string[] = [];
+    page.on('worker', (worker) => workers.push(worker.url()));
     await page.goto(plainServer.url);
+    await page.evaluate(COUNT_MAIN_THREAD_INFERENCE);
     const run = await runSpeakingElement(page, { clickSelector: '#speak' });
     expectSpeakingElement(run, 'A talking face');
     expect(run.restingHeadMotion, 'idle head motion at rest, 1e-5 rad').toBeGreaterThan(0);
     const listened = await listenAndStop(page); // the capture worklet, found next to dist/ without a bundler
     expect(listened).toMatchObject({ stateListening: 'listening', stateAfter: 'ready', errors: [] });
     expect(listened.widestMouth, 'widest mouth opening from the microphone, MNS/1024').toBeGreaterThan(40);
+    // Both sources' frames came from the analysis Worker, which imported onnxruntime-web from the import map's URL
+    // that the page resolved for it: the page's own session ran no inference.
+    expect(workers.some((url) => url.endsWith('/speechface/dist/analysisWorker.js'))).toBe(true);
+    const mainThreadRuns = (): Promise<number | undefined> =>
+      page.evaluate(() => (window as { __mainThreadRuns?: number }).__mainThreadRuns);
+    expect(await mainThreadRuns()).toBe(0);
+    // What is counted: el.tts (a push source) is analysed on the main thread.
+    expectSpeakingElement(await runSpeakingElement(page, { ttsUrl: './hello.wav' }), 'A talking face');
+    expect(await mainThreadRuns()).toBeGreaterThan(0);
     expect(await removeElement(page)).toEqual(RELEASED);
     expect(problems.errors, `not found: ${plainServer.notFound.join(', ')}`).toEqual([]);
     expect(libraryWarnings).toEqual([]);
@@ -180,6 +192,19 @@ function expectSpeakingElement(run: ElementRun, label: string): void {
   expect(run.events.filter((event) => event.startsWith('error:'))).toEqual([]);
   expect(run.widestMouth, 'widest mouth opening while speaking, MNS/1024').toBeGreaterThan(40);
 }
+
+/**
+ * Counts the page's own onnxruntime-web inference calls in `window.__mainThreadRuns` (the module of its import map,
+ * the one the library's main thread uses). A string: the test runner would rewrite an `import()` in a function.
+ */
+const COUNT_MAIN_THREAD_INFERENCE = `import('onnxruntime-web/wasm').then(({ InferenceSession }) => {
+  window.__mainThreadRuns = 0;
+  const run = InferenceSession.prototype.run;
+  InferenceSession.prototype.run = function (...args) {
+    window.__mainThreadRuns += 1;
+    return run.apply(this, args);
+  };
+})`;
 
 const RELEASED = { state: 'detached', runtime: 'disposed', audio: 'closed', glLost: true, children: 0 };
 
