@@ -49,8 +49,17 @@ from speechface_training.models.phonetic import (
     PhoneticNetConfig,
 )
 from speechface_training.phones.timing import SILENCE, PhoneSegment, read_phone_tsv
-from speechface_training.progress import progress_bar
-from speechface_training.train import future_frames_for_budget, save_loss_plot, split_clips
+from speechface_training.progress import progress_bar, progress_shown
+from speechface_training.train import (
+    BestEpoch,
+    future_frames_for_budget,
+    output_statistics,
+    pad_sequences,
+    run_seconds,
+    save_loss_plot,
+    split_clips,
+    window_timing,
+)
 
 LIP_JAW_FAPS = frozenset({3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 16, 17, *range(51, 61)})  # closed neutral = 0
 REST_SETTLE_S = 0.150  # issue 9: back to the closed neutral within 150 ms of speech ending
@@ -150,17 +159,6 @@ def grid_silences(align_path: Path) -> tuple[list[tuple[float, float]], tuple[fl
         span = (float(parts[0]) / GRID_ALIGN_UNITS_PER_S, float(parts[1]) / GRID_ALIGN_UNITS_PER_S)
         (silences if parts[2].lower() in ("sil", "sp") else words).append(span)
     return silences, ((words[0][0], words[-1][1]) if words else None)
-
-
-def _timing(features_json: dict, past: int, future: int) -> WindowTiming:
-    return WindowTiming(
-        sample_rate_hz=float(features_json["sampleRateHz"]),
-        window_samples=int(features_json["windowLengthSamples"]),
-        hop_samples=int(features_json["hopLengthSamples"]),
-        past_frames=past,
-        future_frames=future,
-        output_frame_rate_hz=25.0,
-    )
 
 
 def _labels(times_s: np.ndarray, offsets_s: np.ndarray, segments: list[PhoneSegment] | None) -> np.ndarray:
@@ -268,12 +266,6 @@ def to_batchable(utterance: Utterance, normalise, *, past: int, future: int, str
     return Batchable(padded, (centres + margin).astype(np.int64), utterance)
 
 
-def _pad(sequences: list[np.ndarray]) -> torch.Tensor:
-    length = max(len(x) for x in sequences)
-    padded = [np.concatenate([x, np.repeat(x[-1:], length - len(x), 0)]) if len(x) < length else x for x in sequences]
-    return torch.from_numpy(np.stack(padded)).transpose(1, 2)  # (B, D, L)
-
-
 @dataclass
 class BatchLoss:
     total: torch.Tensor
@@ -295,7 +287,7 @@ def batch_loss(
 ) -> BatchLoss:
     """The training loss of a batch of utterances (module docstring); `mean`/`std` (K,) standardise the FAPs."""
     stride = model.config.input_stride
-    hidden = model.trunk(_pad([item.frames for item in items]))  # (B, C, P)
+    hidden = model.trunk(pad_sequences([item.frames for item in items]))  # (B, C, P)
     gathered = torch.cat([hidden[b, :, torch.from_numpy(item.starts // stride)].T for b, item in enumerate(items)])
     predicted, logits = model.heads(gathered)  # (n, K), (n, O, classes)
     u = [item.utterance for item in items]
@@ -344,7 +336,7 @@ def phone_accuracy(model: PhoneticNet, items: list[Batchable]) -> float | None:
     with torch.no_grad():
         for start in range(0, len(items), 32):
             part = items[start : start + 32]
-            hidden = model.trunk(_pad([item.frames for item in part]))
+            hidden = model.trunk(pad_sequences([item.frames for item in part]))
             gathered = torch.cat([hidden[b, :, torch.from_numpy(i.starts // stride)].T for b, i in enumerate(part)])
             _, logits = model.heads(gathered)
             labels = np.concatenate([i.utterance.phones[:, column] for i in part])
@@ -386,7 +378,7 @@ def train_phonetic(
     past = receptive - 1 - future
     if past < 1:
         raise DatasetError(f"dilations {config.dilations} see {receptive} frames: too few for {future} future frames")
-    timing = _timing(features_json, past, future)
+    timing = window_timing(features_json, past_frames=past, future_frames=future, output_frame_rate_hz=25.0)
     offsets = tuple(o for o in config.phone_offsets_frames if -past <= o <= future)
     if 0 not in offsets:
         raise DatasetError(f"phone offsets {config.phone_offsets_frames} must include 0 (the output frame)")
@@ -424,8 +416,7 @@ def train_phonetic(
                                                  prior_std=feature_std)[0]  # fmt: skip
 
     all_targets = np.concatenate([u.targets[u.fap_valid] for u in train_utts if u.voice == "grid-s1"])
-    mean = all_targets.mean(axis=0)  # (K,) FAP units
-    std = np.maximum(all_targets.std(axis=0), 1e-3)  # (K,)
+    mean, std = output_statistics(all_targets)  # (K,), (K,) FAP units
     net_config = PhoneticNetConfig(architecture=config.architecture, past_frames=past, future_frames=future,
                                    feature_dimension=len(feature_mean), output_dimension=len(fap_ids),
                                    channels=config.channels, dilations=tuple(config.dilations),
@@ -452,8 +443,9 @@ def train_phonetic(
             parts = [batch_loss(model, items[s : s + 32], **loss_args) for s in range(0, len(items), 32)]
         return float(np.average([p.fap for p in parts], weights=[max(p.frames, 1) for p in parts]))
 
-    history, best, best_state, stale, stop = [], math.inf, None, 0, "maximum epochs"
+    history = []
     training_started = time.monotonic()
+    tracker = BestEpoch(model, patience_epochs=config.patience_epochs, time_budget_s=config.time_budget_s)
     progress = progress_bar(range(1, config.epochs + 1), desc=f"{config.architecture} epochs", unit="epoch")
     for epoch in progress:
         model.train()
@@ -474,20 +466,16 @@ def train_phonetic(
         history.append({"epoch": epoch, "train_loss": float(sums[0]), "val_loss": val_loss,
                         "train_phone_loss": float(sums[1]), "train_constraint_loss": float(sums[2]),
                         "val_voice_phone_accuracy": accuracy})  # fmt: skip
-        progress.set_postfix(train=f"{sums[0]:.3f}", val=f"{val_loss:.3f}", phone=f"{sums[1]:.2f}",
-                             acc="–" if accuracy is None else f"{accuracy:.2f}")  # fmt: skip
-        if val_loss < best - 1e-6:
-            best, stale = val_loss, 0
-            best_state = {k: v.clone() for k, v in model.state_dict().items()}
-        else:
-            stale += 1
-        if stale >= config.patience_epochs:
-            stop = "early stopping on validation"
+        postfix = dict(train=f"{sums[0]:.3f}", val=f"{val_loss:.3f}", phone=f"{sums[1]:.2f}",
+                       acc="–" if accuracy is None else f"{accuracy:.2f}")  # fmt: skip
+        progress.set_postfix(**postfix)
+        if not progress_shown():  # a log file: one line an epoch instead of the bar
+            elapsed_s = time.monotonic() - training_started
+            print(f"{config.architecture} epoch {epoch}/{config.epochs} ({elapsed_s:.0f} s): "
+                  + ", ".join(f"{k} {v}" for k, v in postfix.items()), flush=True)  # fmt: skip
+        if tracker.update(val_loss):
             break
-        if time.monotonic() - training_started > config.time_budget_s:
-            stop = "time budget"
-            break
-    model.load_state_dict(best_state)
+    tracker.restore_best()
     model.eval()
     training_seconds = time.monotonic() - training_started
     with atomic_writer(out_dir / "checkpoint.pt") as handle:
@@ -495,10 +483,10 @@ def train_phonetic(
     save_loss_plot(history, out_dir / "loss.png", f"{config.architecture}: s1 FAP loss (standardised)")
     s1_train = sum(1 for u in train_utts if u.voice == "grid-s1" and u.clean)
     metrics = {
-        "val_standardised_mse": best,
+        "val_standardised_mse": tracker.best,
         "val_voice_phone_accuracy": phone_accuracy(model, val_voices),
         "val_s1_phone_accuracy": phone_accuracy(model, val_s1),
-        "stopped_by": stop,
+        "stopped_by": tracker.stopped_by,
         "epochs": len(history),
     }
     run = {
@@ -529,11 +517,7 @@ def train_phonetic(
         },
         "history": history,
         "metrics": metrics,
-        "seconds": {
-            "features": round(feature_seconds, 1),
-            "training": round(training_seconds, 1),
-            "total": round(time.monotonic() - started, 1),
-        },
+        "seconds": run_seconds(started, feature_seconds=feature_seconds, training_seconds=training_seconds),
     }
     write_json_atomic(out_dir / "run.json", run, indent=2)  # written last: a run.json means a finished run
     return run

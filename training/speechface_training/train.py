@@ -198,6 +198,68 @@ def save_loss_plot(history: list[dict], path: Path, title: str) -> None:
     plt.close(figure)
 
 
+class BestEpoch:
+    """Early stopping on a validation loss, as every trainer here does it: keeps the best epoch's weights and says
+    when to stop (no better validation loss for `patience_epochs` epochs, or more than `time_budget_s` of epochs
+    spent since it was made). `stopped_by` names why: "maximum epochs" until `update` says stop."""
+
+    def __init__(self, model: torch.nn.Module, *, patience_epochs: int, time_budget_s: float) -> None:
+        self.model = model
+        self.patience_epochs = patience_epochs
+        self.time_budget_s = time_budget_s
+        self.best = math.inf
+        self.stale = 0
+        self.stopped_by = "maximum epochs"
+        self._best_state: dict | None = None
+        self._started = time.monotonic()
+
+    def update(self, val_loss: float) -> bool:
+        """Record one epoch's validation loss (keeping the weights if it is the best yet); True: stop now."""
+        if val_loss < self.best - 1e-6:
+            self.best, self.stale = val_loss, 0
+            self._best_state = {k: v.clone() for k, v in self.model.state_dict().items()}
+        else:
+            self.stale += 1
+        if self.stale >= self.patience_epochs:
+            self.stopped_by = "early stopping on validation"
+        elif time.monotonic() - self._started > self.time_budget_s:
+            self.stopped_by = "time budget"
+        else:
+            return False
+        return True
+
+    def restore_best(self) -> None:
+        """Put the best epoch's weights back into the model."""
+        if self._best_state is None:
+            raise DatasetError("no epoch finished with a finite validation loss: check the validation clips")
+        self.model.load_state_dict(self._best_state)
+
+
+def output_statistics(targets: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(N, K) training targets in FAP units → the (K,) mean and std the model learns standardised against; the std
+    has a floor of 1e-3 (a FAP that never moves)."""
+    return targets.mean(axis=0), np.maximum(targets.std(axis=0), 1e-3)
+
+
+def window_timing(features_json: dict, *, past_frames: int, future_frames: int,
+                  output_frame_rate_hz: float) -> WindowTiming:  # fmt: skip
+    """The windows of a feature configuration (its JSON): rate, window and hop in samples, past/future frames."""
+    return WindowTiming(
+        sample_rate_hz=float(features_json["sampleRateHz"]),
+        window_samples=int(features_json["windowLengthSamples"]),
+        hop_samples=int(features_json["hopLengthSamples"]),
+        past_frames=past_frames,
+        future_frames=future_frames,
+        output_frame_rate_hz=output_frame_rate_hz,
+    )
+
+
+def run_seconds(started: float, *, feature_seconds: float, training_seconds: float) -> dict:
+    """run.json's "seconds": features, epochs, and all since `started` (time.monotonic()), to 0.1 s."""
+    total = time.monotonic() - started
+    return {"features": round(feature_seconds, 1), "training": round(training_seconds, 1), "total": round(total, 1)}
+
+
 def _per_clip_rmse(truth: np.ndarray, estimate: np.ndarray, clip_of_row: np.ndarray) -> float:
     """Mean over FAPs of the RMSE (FAP units), frames pooled over clips."""
     del clip_of_row
@@ -223,8 +285,8 @@ def train_paper(config: TrainConfig, train_set: PairSet, val_set: PairSet, centr
                                  batches(len(codes), 4096, None)])  # fmt: skip
         return float(torch.mean((outputs - codes) ** 2)), outputs.numpy()
 
-    history, best, best_state, stale = [], math.inf, None, 0
-    started = time.monotonic()
+    history = []
+    tracker = BestEpoch(model, patience_epochs=resolved(config, "patience_epochs"), time_budget_s=config.time_budget_s)
     progress = progress_bar(range(1, resolved(config, "max_epochs") + 1), desc="paper epochs", unit="epoch")
     for epoch in progress:
         model.train()
@@ -241,30 +303,20 @@ def train_paper(config: TrainConfig, train_set: PairSet, val_set: PairSet, centr
         val_mse, _ = evaluate(val_set, val_codes)
         history.append({"epoch": epoch, "train_loss": train_mse, "val_loss": val_mse})
         progress.set_postfix(train=f"{train_mse:.4f}", val=f"{val_mse:.4f}")
-        if val_mse < best - 1e-6:
-            best, stale = val_mse, 0
-            best_state = {k: v.clone() for k, v in model.state_dict().items()}
-        else:
-            stale += 1
+        stop_now = tracker.update(val_mse)
         if train_mse <= config.error_goal:
-            stop = "error goal reached"
+            tracker.stopped_by = "error goal reached"
             break
-        if stale >= resolved(config, "patience_epochs"):
-            stop = "early stopping on validation"
+        if stop_now:
             break
-        if time.monotonic() - started > config.time_budget_s:
-            stop = "time budget"
-            break
-    else:
-        stop = "maximum epochs"
-    model.load_state_dict(best_state)
+    tracker.restore_best()
     _, val_outputs = evaluate(val_set, val_codes)
     indices, decoded = decode_patterns(val_outputs, centroids)
     smoothing = Smoothing(resolved(config, "smoothing_frames"))
     smoothed = _smooth_per_clip(decoded, val_set.clip_of_row, smoothing)
     mean_face = np.mean(train_set.targets, axis=0, keepdims=True)
     metrics = {
-        "val_bit_mse": best,
+        "val_bit_mse": tracker.best,
         "val_pattern_accuracy": float(np.mean(indices == val_patterns)),
         "val_rmse_fap": _per_clip_rmse(val_set.targets, smoothed, val_set.clip_of_row),
         "val_rmse_fap_unsmoothed": _per_clip_rmse(val_set.targets, decoded, val_set.clip_of_row),
@@ -272,7 +324,7 @@ def train_paper(config: TrainConfig, train_set: PairSet, val_set: PairSet, centr
         "val_rmse_fap_mean_face": _per_clip_rmse(
             val_set.targets, np.broadcast_to(mean_face, val_set.targets.shape), None
         ),  # fmt: skip
-        "stopped_by": stop,
+        "stopped_by": tracker.stopped_by,
         "epochs": len(history),
     }
     return model, history, metrics
@@ -287,7 +339,7 @@ def _smooth_per_clip(values: np.ndarray, clip_of_row: np.ndarray, smoothing: Smo
     return out
 
 
-def _pad_batch(sequences: list[np.ndarray]) -> torch.Tensor:
+def pad_sequences(sequences: list[np.ndarray]) -> torch.Tensor:
     """Per clip (L_i, D) → (B, D, max L): shorter clips repeat their last frame (what clamping would give)."""
     length = max(len(x) for x in sequences)
     padded = [np.concatenate([x, np.repeat(x[-1:], length - len(x), 0)]) if len(x) < length else x for x in sequences]
@@ -298,8 +350,7 @@ def train_default(config: TrainConfig, train_set: SequenceSet, val_set: Sequence
                   future_frames: int):  # fmt: skip
     """AdamW regression of standardised FAPs over whole clips; returns (model, history, validation metrics)."""
     all_targets = np.concatenate(train_set.targets)  # (N, K)
-    mean = all_targets.mean(axis=0)  # (K,)
-    std = np.maximum(all_targets.std(axis=0), 1e-3)  # (K,) floor: a FAP that never moves
+    mean, std = output_statistics(all_targets)  # (K,), (K,)
     net_config = DefaultNetConfig(past_frames=past_frames, future_frames=future_frames,
                                   feature_dimension=train_set.sequences[0].shape[1],
                                   output_dimension=all_targets.shape[1])  # fmt: skip
@@ -316,7 +367,7 @@ def train_default(config: TrainConfig, train_set: SequenceSet, val_set: Sequence
     def step_outputs(data: SequenceSet, clips: np.ndarray) -> tuple[torch.Tensor, torch.Tensor]:
         """Standardised predictions and targets (n, K) of the valid output frames of `clips`."""
         stride = model.config.input_stride
-        hidden = model.trunk(_pad_batch([data.sequences[i] for i in clips]))  # (B, C, P)
+        hidden = model.trunk(pad_sequences([data.sequences[i] for i in clips]))  # (B, C, P)
         gathered = torch.cat([hidden[b, :, torch.from_numpy(data.starts[i] // stride)].T for b, i in enumerate(clips)])
         predicted = model.head(gathered)  # (n, K)
         targets = torch.from_numpy((np.concatenate([data.targets[i] for i in clips]) - mean) / std).float()
@@ -328,10 +379,9 @@ def train_default(config: TrainConfig, train_set: SequenceSet, val_set: Sequence
             parts = [step_outputs(data, clips) for clips in batches(len(data.sequences), 64, None)]
         return torch.cat([p for p, _ in parts]).numpy(), torch.cat([t for _, t in parts]).numpy()
 
-    history, best, best_state, stale = [], math.inf, None, 0
-    started = time.monotonic()
+    history = []
+    tracker = BestEpoch(model, patience_epochs=resolved(config, "patience_epochs"), time_budget_s=config.time_budget_s)
     progress = progress_bar(range(1, epochs + 1), desc="default epochs", unit="epoch")
-    stop = "maximum epochs"
     for epoch in progress:
         model.train()
         total, count = 0.0, 0
@@ -348,24 +398,15 @@ def train_default(config: TrainConfig, train_set: SequenceSet, val_set: Sequence
         val_loss = float(np.mean((predicted - targets) ** 2))
         history.append({"epoch": epoch, "train_loss": total / count, "val_loss": val_loss})
         progress.set_postfix(train=f"{total / count:.4f}", val=f"{val_loss:.4f}")
-        if val_loss < best - 1e-6:
-            best, stale = val_loss, 0
-            best_state = {k: v.clone() for k, v in model.state_dict().items()}
-        else:
-            stale += 1
-        if stale >= resolved(config, "patience_epochs"):
-            stop = "early stopping on validation"
+        if tracker.update(val_loss):
             break
-        if time.monotonic() - started > config.time_budget_s:
-            stop = "time budget"
-            break
-    model.load_state_dict(best_state)
+    tracker.restore_best()
     predicted, targets = predict(val_set)
     predicted_fap, truth_fap = predicted * std + mean, targets * std + mean  # (N, K) FAP units
     metrics = {
-        "val_standardised_mse": best,
+        "val_standardised_mse": tracker.best,
         **_rmse_summary(truth_fap, predicted_fap, np.broadcast_to(mean, truth_fap.shape), config.extra["output_faps"]),
-        "stopped_by": stop,
+        "stopped_by": tracker.stopped_by,
         "epochs": len(history),
     }
     return model, history, metrics
@@ -418,14 +459,8 @@ def train(config: TrainConfig, prepared_dir: Path, out_dir: Path, *, patterns_pa
         future = future_frames_for_budget(features_json, feature_lookahead_s, LOOKAHEAD_BUDGET_S)
     # paper: 3 past frames (6 in all); default: the rest of the convolutions' receptive field
     past = resolved(config, "past_frames") or DefaultNetConfig().receptive_field - 1 - future
-    timing = WindowTiming(
-        sample_rate_hz=float(features_json["sampleRateHz"]),
-        window_samples=int(features_json["windowLengthSamples"]),
-        hop_samples=int(features_json["hopLengthSamples"]),
-        past_frames=past,
-        future_frames=future,
-        output_frame_rate_hz=resolved(config, "output_frame_rate_hz"),
-    )
+    timing = window_timing(features_json, past_frames=past, future_frames=future,
+                           output_frame_rate_hz=resolved(config, "output_frame_rate_hz"))  # fmt: skip
 
     def extract(samples: np.ndarray) -> np.ndarray:  # (M,) at the feature rate → (F, D)
         return features_package.extract_features_at_rate(samples, feature_config)
@@ -500,11 +535,7 @@ def train(config: TrainConfig, prepared_dir: Path, out_dir: Path, *, patterns_pa
         },
         "history": history,
         "metrics": metrics,
-        "seconds": {
-            "features": round(feature_seconds, 1),
-            "training": round(training_seconds, 1),
-            "total": round(time.monotonic() - started, 1),
-        },  # fmt: skip
+        "seconds": run_seconds(started, feature_seconds=feature_seconds, training_seconds=training_seconds),
     }
     write_json_atomic(out_dir / "run.json", run, indent=2)  # written last: a run.json means a finished run
     return run

@@ -15,13 +15,11 @@ from pathlib import Path
 
 from speechface_training.cli import Command
 from speechface_training.commands.synthesize import DEFAULT_VOICES_DIR
+from speechface_training.commands.train import add_run_arguments, run_config_arguments
 
 
-def _offsets(text: str) -> tuple[int, ...]:
-    return tuple(int(part) for part in text.split(","))
-
-
-def _dilations(text: str) -> tuple[int, ...]:
+def _integers(text: str) -> tuple[int, ...]:
+    """'1,2,4' → (1, 2, 4) (--dilations, --phone-offsets)."""
     return tuple(int(part) for part in text.split(","))
 
 
@@ -38,32 +36,24 @@ def voice_folder_split(folder: str) -> str:
 
 def _add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--design", choices=["trunk", "posterior"], required=True, help="models/phonetic.py")
+    add_run_arguments(parser, epochs=12, augmented_copies=1, time_budget_s=1500.0)  # --prepared: GRID s1
     parser.add_argument("--lookahead", type=float, default=0.060, help="look-ahead budget, s (live 0.060, ≤ 0.250)")
-    parser.add_argument("--dilations", type=_dilations, default=(1, 2, 4), help="e.g. 1,2,4 (window 30 frames)")
+    parser.add_argument("--dilations", type=_integers, default=(1, 2, 4), help="e.g. 1,2,4 (window 30 frames)")
     parser.add_argument("--channels", type=int, default=64, help="convolution width")
-    parser.add_argument("--phone-offsets", type=_offsets, default=None,
+    parser.add_argument("--phone-offsets", type=_integers, default=None,
                         help="phone-head times around the output frame, 10 ms frames (default: trunk 0, "
                              "posterior -8,0,4,8 within the look-ahead)")  # fmt: skip
-    parser.add_argument("--prepared", type=Path, required=True, help="GRID s1 (or any) folder written by `prepare`")
     parser.add_argument("--alignments", type=Path, default=None, help="CLIP.tsv phone alignments (`align --grid`)")
     parser.add_argument("--grid-align", type=Path, default=None, help="GRID's align/ folder: silences of every clip")
     parser.add_argument("--voices", nargs="+", default=["train"],
                         help="voice folders of --voices-dir (kal_diphone, flite-awb, espeak-ng-en-us, ...) or "
                              "train (Festival's train voices); each a train voice of voice_split.py")  # fmt: skip
     parser.add_argument("--voices-dir", type=Path, default=DEFAULT_VOICES_DIR, help="`synthesize` output folder")
-    parser.add_argument("--out", type=Path, required=True, help="the run folder to write")
-    parser.add_argument("--cache", type=Path, help="feature cache folder (default: PREPARED/../cache)")
-    parser.add_argument("--epochs", type=int, default=12)
     parser.add_argument("--patience", type=int, default=4, help="epochs without a better s1 validation loss")
-    parser.add_argument("--augmented-copies", type=int, default=1, help="perturbed copies per s1 clip")
     parser.add_argument("--voice-augmented-copies", type=int, default=2, help="perturbed copies per utterance")
-    parser.add_argument("--max-clips", type=int, help="only the first N s1 train clips (N/4 val)")
     parser.add_argument("--max-voice-utterances", type=int, help="only the first N utterances of each voice")
     parser.add_argument("--closure-weight", type=float, default=3.0, help="extra FAP weight inside /p b m/")
     parser.add_argument("--phone-weight", type=float, default=0.3, help="weight of the phone cross entropy")
-    parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--time-budget", type=float, default=1500.0, help="seconds of epochs before stopping")
-    parser.add_argument("--data-name", help="how the sidecar and model card name the data")
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -90,17 +80,13 @@ def _run(args: argparse.Namespace) -> int:
         dilations=args.dilations,
         channels=args.channels,
         phone_offsets_frames=offsets,
-        seed=args.seed,
         epochs=args.epochs,
         patience_epochs=args.patience,
-        augmented_copies=args.augmented_copies,
         voice_augmented_copies=args.voice_augmented_copies,
         phone_weight=args.phone_weight,
         closure_weight=args.closure_weight,
-        max_clips=args.max_clips,
         max_voice_utterances=args.max_voice_utterances,
-        time_budget_s=args.time_budget,
-        extra={"data_name": args.data_name},
+        **run_config_arguments(args),
     )
     try:
         run = train_phonetic(config, args.prepared, args.out, alignments_dir=args.alignments,

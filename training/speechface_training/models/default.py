@@ -59,8 +59,11 @@ class _ResidualConv(nn.Module):
         return x[:, :, d : x.shape[2] - d] + self.drop(nn.functional.gelu(self.norm(self.conv(x))))
 
 
-class DefaultNet(nn.Module):
-    """features (B, window_frames, feature_dimension), normalised → FAP values (B, output_dimension) in FAP units."""
+class StridedConvNet(nn.Module):
+    """What `DefaultNet` and models/phonetic.PhoneticNet share: the strided input convolution and the dilated
+    residual blocks over a window that is exactly their receptive field, and the (K,) output statistics (buffers
+    `output_mean`, `output_std`, FAP units) that turn standardised outputs into FAP units inside the model.
+    `config` is a DefaultNetConfig (models/phonetic.PhoneticNetConfig extends it)."""
 
     def __init__(self, config: DefaultNetConfig) -> None:
         super().__init__()
@@ -73,11 +76,6 @@ class DefaultNet(nn.Module):
         stride = config.input_stride
         self.input = nn.Conv1d(config.feature_dimension, config.channels, kernel_size=stride, stride=stride)
         self.blocks = nn.Sequential(*[_ResidualConv(config.channels, d, config.dropout) for d in config.dilations])
-        self.head = nn.Sequential(
-            nn.Linear(config.channels, config.channels),
-            nn.GELU(),
-            nn.Linear(config.channels, config.output_dimension),
-        )
         self.register_buffer("output_mean", torch.zeros(config.output_dimension))  # (K,) FAP units
         self.register_buffer("output_std", torch.ones(config.output_dimension))  # (K,) FAP units
 
@@ -89,6 +87,18 @@ class DefaultNet(nn.Module):
     def trunk(self, sequence: torch.Tensor) -> torch.Tensor:
         """(B, D, L) frames → (B, C, P) hidden states; position j sees frames [stride·j, stride·j + T)."""
         return self.blocks(self.input(sequence))
+
+
+class DefaultNet(StridedConvNet):
+    """features (B, window_frames, feature_dimension), normalised → FAP values (B, output_dimension) in FAP units."""
+
+    def __init__(self, config: DefaultNetConfig) -> None:
+        super().__init__(config)
+        self.head = nn.Sequential(
+            nn.Linear(config.channels, config.channels),
+            nn.GELU(),
+            nn.Linear(config.channels, config.output_dimension),
+        )
 
     def forward_standardised(self, features: torch.Tensor) -> torch.Tensor:
         hidden = self.trunk(features.transpose(1, 2))[:, :, 0]  # (B, C): one position per window

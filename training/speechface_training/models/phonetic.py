@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 import torch
 from torch import nn
 
-from speechface_training.models.default import _ResidualConv
+from speechface_training.models.default import DefaultNetConfig, StridedConvNet
 
 # Viseme-like phone classes (ARPAbet, phones/timing.py): what the lips and jaw do, not what the tongue does.
 PHONE_CLASSES: dict[str, tuple[str, ...]] = {
@@ -49,47 +49,26 @@ BILABIAL_CLASS_NAME = "bilabial"  # the class whose frames the closure terms of 
 
 
 @dataclass(frozen=True)
-class PhoneticNetConfig:
+class PhoneticNetConfig(DefaultNetConfig):
+    """`default`'s trunk (past/future frames, widths, dilations: models/default.py), plus the design and the phone
+    head."""
+
     architecture: str = "trunk"  # "trunk" or "posterior" (module docstring)
-    past_frames: int = 25  # feature frames before the centre frame in each window
-    future_frames: int = 4  # feature frames after it (look-ahead)
-    feature_dimension: int = 39  # per-frame features of the `default` preset
-    output_dimension: int = 29  # FAPs predicted
-    channels: int = 64  # width of every convolution
-    input_stride: int = 2  # frames per step of the first convolution (its kernel too)
-    dilations: tuple[int, ...] = field(default=(1, 2, 4))  # one residual conv block each, kernel 3, unpadded
-    dropout: float = 0.1  # in training only
     phone_classes: int = len(CLASS_NAMES)  # classes of the phone head
     phone_offsets_frames: tuple[int, ...] = field(default=(0,))  # output-frame-relative times of the phone head,
     # in feature frames (10 ms); `posterior` uses several, `trunk` one (the output frame itself)
 
-    @property
-    def window_frames(self) -> int:
-        return self.past_frames + 1 + self.future_frames
 
-    @property
-    def receptive_field(self) -> int:
-        return self.input_stride * (1 + 2 * sum(self.dilations))
-
-
-class PhoneticNet(nn.Module):
+class PhoneticNet(StridedConvNet):
     """features (B, window_frames, feature_dimension), normalised → FAP values (B, output_dimension) in FAP units."""
 
     def __init__(self, config: PhoneticNetConfig) -> None:
-        super().__init__()
         if config.architecture not in ARCHITECTURES:
             raise ValueError(f"architecture {config.architecture!r}: choose one of {', '.join(ARCHITECTURES)}")
-        if config.window_frames != config.receptive_field:
-            raise ValueError(
-                f"window of {config.window_frames} frames ≠ receptive field {config.receptive_field}: "
-                "choose past_frames + 1 + future_frames = input_stride·(1 + 2·sum(dilations))"
-            )
+        super().__init__(config)
         if any(not -config.past_frames <= o <= config.future_frames for o in config.phone_offsets_frames):
             raise ValueError(f"phone offsets {config.phone_offsets_frames} must lie inside the window")
-        self.config = config
         c = config.channels
-        self.input = nn.Conv1d(config.feature_dimension, c, kernel_size=config.input_stride, stride=config.input_stride)
-        self.blocks = nn.Sequential(*[_ResidualConv(c, d, config.dropout) for d in config.dilations])
         offsets = len(config.phone_offsets_frames)
         self.phone_head = nn.Sequential(nn.Linear(c, c), nn.GELU(), nn.Linear(c, offsets * config.phone_classes))
         if config.architecture == "trunk":
@@ -99,17 +78,6 @@ class PhoneticNet(nn.Module):
             self.fap_head = nn.Sequential(
                 nn.Linear(offsets * config.phone_classes + 1, c), nn.GELU(), nn.Linear(c, config.output_dimension)
             )
-        self.register_buffer("output_mean", torch.zeros(config.output_dimension))  # (K,) FAP units
-        self.register_buffer("output_std", torch.ones(config.output_dimension))  # (K,) FAP units
-
-    def set_output_statistics(self, mean: torch.Tensor, std: torch.Tensor) -> None:
-        """Targets are learnt standardised; these (K,) statistics in FAP units undo that inside the model."""
-        self.output_mean.copy_(mean)
-        self.output_std.copy_(std)
-
-    def trunk(self, sequence: torch.Tensor) -> torch.Tensor:
-        """(B, D, L) frames → (B, C, P) hidden states; position j sees frames [stride·j, stride·j + T)."""
-        return self.blocks(self.input(sequence))
 
     def heads(self, hidden: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """(n, C) hidden states → standardised FAPs (n, K) and phone logits (n, offsets, classes)."""
