@@ -10,7 +10,10 @@ PROG = "python -m speechface_training"
 
 EXAMPLES: dict[str, tuple[str, ...]] = {
     "info": (f"{PROG} info",),
-    "prepare": (f"nice -n 10 {PROG} prepare --videos ../../shared/data/grid-s1/video --out work/grid-s1 --workers 2",),
+    "prepare": (
+        f"nice -n 10 {PROG} prepare --videos ../../shared/data/grid-s1/video --out work/grid-s1 --workers 2",
+        f"nice -n 10 {PROG} prepare --videos ../../shared/data/grid-s1/video --out work/grid-s1 --engine ray",
+    ),
     "train": (
         f"nice -n 10 {PROG} train --preset default --prepared work/grid-s1 --out work/runs/default",
         f"nice -n 10 {PROG} train --preset paper --prepared work/grid-s1 --out work/runs/paper "
@@ -26,9 +29,15 @@ EXAMPLES: dict[str, tuple[str, ...]] = {
         "--model ../public/models/paper.json --out reports --name grid-s1 --stem evaluation-grid-s1",
     ),
     "golden": (f"{PROG} golden --out ../tests/fixtures/golden",),
-    "features": (f"{PROG} features ../tests/fixtures/audio/grid-s1-bbaf3s.wav --preset default --out work/features",),
+    "features": (
+        f"{PROG} features ../tests/fixtures/audio/grid-s1-bbaf3s.wav --preset default --out work/features",
+        f"nice -n 10 {PROG} features --prepared work/grid-s1 --preset default --engine ray",
+    ),
     "synthesize": (f"{PROG} synthesize --engine festival --voices held-out --out work/voices",),
-    "align": (f"nice -n 10 {PROG} align --grid ../../shared/data/grid-s1 --out work/alignments",),
+    "align": (
+        f"nice -n 10 {PROG} align --grid ../../shared/data/grid-s1 --out work/alignments",
+        f"nice -n 10 {PROG} align --grid ../../shared/data/grid-s1 --out work/alignments --ray-address 10.0.0.5:6379",
+    ),
     "closure": (f"{PROG} closure --model ../public/models/default.json --voices held-out --out work/closure",),
     "phonetic": (
         f"nice -n 10 {PROG} phonetic --design trunk --lookahead 0.060 --prepared work/grid-s1 "
