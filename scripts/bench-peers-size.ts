@@ -13,7 +13,8 @@
 import { gzipSync } from 'node:zlib';
 import { mkdirSync, readFileSync, readdirSync, rmSync, statSync, writeFileSync } from 'node:fs';
 import { join, relative } from 'node:path';
-import { build, type Rolldown } from 'vite';
+import { build, type Plugin, type Rolldown } from 'vite';
+import libraryConfig from '../vite.lib.config.ts';
 import { REPOSITORY_ROOT, STRICT_CSP, launchChromium, startStaticServer } from '../tests/e2e/browser.ts';
 import { SPEECH_SAMPLE } from '../tests/e2e/demoFixtures.ts';
 
@@ -45,7 +46,10 @@ export interface UseSize {
   startBytes: number;
   /** Chunks loaded only through a dynamic import (an option that asks for them). */
   lazy: FileSize[];
-  /** The largest source modules of the start chunks: path and minified bytes before gzip. */
+  /**
+   * The source modules of the start chunks, largest first: path and minified bytes before gzip, from the same use
+   * bundled from src/ (one chunk per module boundary, not the package build's shared chunks); all of them.
+   */
   largestModules: { module: string; bytes: number }[];
 }
 
@@ -83,13 +87,20 @@ function filesUnder(dir: string): string[] {
   });
 }
 
-async function bundleUse(imports: readonly string[], name: string): Promise<Omit<UseSize, 'use' | 'goalGzipBytes'>> {
+/** `imports` of `library` (dist/index.js or src/index.ts) bundled as a user's app would: its chunks by file name. */
+async function bundleChunks(
+  imports: readonly string[],
+  name: string,
+  library: string,
+  plugins: Plugin[] = [],
+): Promise<Map<string, Rolldown.OutputChunk>> {
   const entry = join(WORK, `${name}.js`);
-  writeFileSync(entry, `export { ${imports.join(', ')} } from ${JSON.stringify(join(LIBRARY, 'index.js'))};\n`);
+  writeFileSync(entry, `export { ${imports.join(', ')} } from ${JSON.stringify(library)};\n`);
   const result = await build({
     configFile: false,
     logLevel: 'error',
     publicDir: false,
+    plugins,
     build: {
       write: false,
       minify: true,
@@ -99,12 +110,16 @@ async function bundleUse(imports: readonly string[], name: string): Promise<Omit
     },
   });
   const outputs = (Array.isArray(result) ? result : [result]) as Rolldown.RolldownOutput[];
-  const chunks = new Map(
+  return new Map(
     outputs
       .flatMap((output) => output.output)
       .filter((item): item is Rolldown.OutputChunk => item.type === 'chunk')
       .map((chunk) => [chunk.fileName, chunk]),
   );
+}
+
+/** The chunks loaded at start: the entries and what they import statically. */
+function startChunks(chunks: Map<string, Rolldown.OutputChunk>): Set<string> {
   const start = new Set<string>();
   const visit = (fileName: string): void => {
     if (start.has(fileName)) return;
@@ -112,12 +127,25 @@ async function bundleUse(imports: readonly string[], name: string): Promise<Omit
     for (const imported of chunks.get(fileName)?.imports ?? []) if (chunks.has(imported)) visit(imported);
   };
   for (const chunk of chunks.values()) if (chunk.isEntry) visit(chunk.fileName);
+  return start;
+}
+
+async function bundleUse(imports: readonly string[], name: string): Promise<Omit<UseSize, 'use' | 'goalGzipBytes'>> {
+  const chunks = await bundleChunks(imports, name, join(LIBRARY, 'index.js'));
+  const start = startChunks(chunks);
   const encode = (code: string): Uint8Array => new TextEncoder().encode(code);
-  const largestModules = [...start]
-    .flatMap((file) => Object.entries(chunks.get(file)!.modules))
+  // The per-module breakdown from src/ (the package build's shipped-assets plugin, so that no model is inlined).
+  const sourceChunks = await bundleChunks(
+    imports,
+    `${name}-src`,
+    join(REPOSITORY_ROOT, 'src/index.ts'),
+    (libraryConfig.plugins ?? []) as Plugin[],
+  );
+  const largestModules = [...startChunks(sourceChunks)]
+    .flatMap((file) => Object.entries(sourceChunks.get(file)!.modules))
     .map(([id, module]) => ({ module: relative(REPOSITORY_ROOT, id.replace(/^\0/, '')), bytes: module.renderedLength }))
-    .sort((a, b) => b.bytes - a.bytes)
-    .slice(0, 10);
+    .filter((module) => module.bytes > 0)
+    .sort((a, b) => b.bytes - a.bytes);
   const startFiles = [...start].map((file) => sizeOf(file, encode(chunks.get(file)!.code)));
   return {
     imports: imports.join(', '),
@@ -239,6 +267,12 @@ export function sizeTable(report: SizeReport): string {
       `| ${use.use} | \`${use.imports}\` | ${kB(use.startBytes)} (**${kB(use.startGzipBytes)}**) | ` +
         `${use.goalGzipBytes === null ? '–' : `≤ ${kB(use.goalGzipBytes)}`} | ` +
         `${use.lazy.map((file) => `${shortName(file.file)} ${kB(file.gzipBytes)}`).join(', ') || '–'} |`,
+    );
+  for (const use of report.uses)
+    lines.push(
+      '',
+      `Start chunk of ${use.use}, by source module (minified bytes before gzip, bundled from src/): ` +
+        use.largestModules.map((module) => `${module.module.replace(/^src\//, '')} ${kB(module.bytes)}`).join(', '),
     );
   const fileRow = (file: FileSize): string =>
     `| \`${shortName(file.file)}\` | ${kB(file.bytes)} | ${kB(file.gzipBytes)} |`;
