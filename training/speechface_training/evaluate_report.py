@@ -247,6 +247,15 @@ def issue9_markdown(rows: Sequence[dict], *, synthetic_voices: Sequence[str], po
     for row in rows:
         s1, rest, back, spread = row["s1"] or {}, row["rest_residual_percent_mns0"], row["return_s"], row["spread"]
         worst_return = "never" if back["never_returned_voices"] else _number(back["worst"], 2)
+        rest_text = "–" if rest["median"] is None else f"{rest['median']:.1f} / {rest['worst']:.1f}"
+        return_text = (
+            "–"
+            if not (back["median"] is not None or back["never_returned_voices"])
+            else (f"{_number(back['median'], 2)} / {worst_return}")
+        )
+        width_text = f"{_number(row['rounding_width_auc'])} / {_number(row['rounding_protrusion_auc'])}"
+        if row["rounding_width_auc"] is None and row["rounding_protrusion_auc"] is None:
+            width_text = "–"
         spread_text = "–"
         if spread:
             ratio = _number(spread["mean_ratio_max_min"], 2)
@@ -255,9 +264,7 @@ def issue9_markdown(rows: Sequence[dict], *, synthetic_voices: Sequence[str], po
         lines.append(
             f"| {row['predictor']} | {opening} "
             f"| {_number(s1.get('mouth_width_r'))} | {_number(s1.get('error_square'))} "
-            f"| {_number(rest['median'], 1)} / {_number(rest['worst'], 1)} "
-            f"| {_number(back['median'], 2)} / {worst_return} | {_number(row['labiodental_auc'])} "
-            f"| {_number(row['rounding_width_auc'])} / {_number(row['rounding_protrusion_auc'])} | {spread_text} |"
+            f"| {rest_text} | {return_text} | {_number(row['labiodental_auc'])} | {width_text} | {spread_text} |"
         )
     columns = [*synthetic_voices, *pools]
     lines += [
@@ -279,3 +286,18 @@ def issue9_markdown(rows: Sequence[dict], *, synthetic_voices: Sequence[str], po
                 cells.append(f"{cell['auc']:.3f} / {depth}")
         lines.append(f"| {row['predictor']} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
+
+
+def unseen_markdown(unseen: dict) -> str:
+    """The report's issue-9 section from evaluate's `data.unseen` (description, voices, pools, closure, issue9)."""
+    from speechface_training.closure_eval import format_closure_markdown
+
+    voices, pools = unseen["voices"], unseen["pools"]
+    return (
+        "\n## Issue 9 table: unseen data only (unseen.py, closure.py)\n\n"
+        + "".join(f"- {line}\n" for line in unseen["description"])
+        + "\n"
+        + issue9_markdown(unseen["issue9"], synthetic_voices=voices, pools=pools)
+        + "\n### Closure and rest per held-out voice and pool\n\n"
+        + format_closure_markdown(unseen["closure"], [*voices, *pools])
+    )

@@ -165,15 +165,10 @@ def _run(args: argparse.Namespace) -> int:
             markdown.write(f"\n## Closure and rest on Festival voices {voices} (closure.py)\n\n")
             markdown.write(format_closure_markdown(closure))
     if unseen is not None:
-        from speechface_training.closure_eval import format_closure_markdown
-        from speechface_training.evaluate_report import issue9_markdown
+        from speechface_training.evaluate_report import unseen_markdown
 
         with open(paths[0], "a", encoding="utf-8") as markdown:
-            markdown.write("\n## Issue 9 table: unseen data only (unseen.py, closure.py)\n\n")
-            markdown.write("".join(f"- {line}\n" for line in unseen["description"]) + "\n")
-            markdown.write(issue9_markdown(unseen["issue9"], synthetic_voices=unseen["voices"], pools=unseen["pools"]))
-            markdown.write("\n### Closure and rest per held-out voice and pool\n\n")
-            markdown.write(format_closure_markdown(unseen["closure"], [*unseen["voices"], *unseen["pools"]]))
+            markdown.write(unseen_markdown(unseen))
     if plot_fig6(args.out / "fig6.png", scored, [*baselines[1:], *models]):
         paths.append(args.out / "fig6.png")
     for result in results:
