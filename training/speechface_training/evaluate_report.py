@@ -231,6 +231,11 @@ def issue9_rows(
                 if synthetic_pool is None
                 else synthetic_pool["rounding_protrusion_auc"],
                 "spread": spread_across_voices({v: voices[v] for v in synthetic_voices if v in voices}),
+                "spread_by_pool": {  # other pools' members speak different sentences: a looser comparison
+                    pool: spread_across_voices({v: voices[v] for v in members if v in voices})
+                    for pool, members in pools.items()
+                    if list(members) != list(synthetic_voices)
+                },
             }
         )
     return rows
@@ -266,6 +271,15 @@ def issue9_markdown(rows: Sequence[dict], *, synthetic_voices: Sequence[str], po
             f"| {_number(s1.get('mouth_width_r'))} | {_number(s1.get('error_square'))} "
             f"| {rest_text} | {return_text} | {_number(row['labiodental_auc'])} | {width_text} | {spread_text} |"
         )
+    for row in rows:
+        for pool, spread in (row.get("spread_by_pool") or {}).items():
+            if spread:
+                lines.append(
+                    f"\n{row['predictor']}, {pool} ({spread['voices']}, each its own sentences): mean opening per "
+                    f"speaker {spread['mean_fap_min']:.0f} – {spread['mean_fap_max']:.0f} FAP units "
+                    f"({_number(spread['mean_ratio_max_min'], 2)}), 5-95 % range {spread['range_5_95_fap_min']:.0f} – "
+                    f"{spread['range_5_95_fap_max']:.0f}."
+                )
     columns = [*synthetic_voices, *pools]
     lines += [
         "",

@@ -264,6 +264,7 @@ def test_the_issue9_table_gives_each_predictor_its_s1_figures_closure_per_voice_
     assert live["return_s"]["never_returned_voices"] == 1 and live["return_s"]["worst"] is None
     assert live["labiodental_auc"] == 0.9  # of the pool of every synthetic voice
     assert live["spread"]["mean_ratio_max_min"] == 2.0 and energy["spread"] is None
+    assert live["spread_by_pool"] == {}  # the only pool is the synthetic voices themselves
     markdown = issue9_markdown(rows, synthetic_voices=["ked", "slt"], pools=["all"])
     assert "| live | 0.900 / 0.900 | 0.400 | 0.500 | 0.3 / 0.5 | 0.10 / never |" in markdown
     assert "| live | 0.980 / 5 % | 0.940 / 12 % | 0.960 / 8 % |" in markdown
@@ -339,3 +340,15 @@ def test_the_robustness_table_gives_each_condition_per_model_with_its_ratio_to_c
     assert "| condition | live | paper |" in markdown
     assert "| clean | 0.5000 | 0.8000 |" in markdown
     assert "| gain -20 dB | 0.6000 (1.20×) | 0.8000 (1.00×) |" in markdown
+
+
+def test_a_pool_of_speakers_with_their_own_sentences_gets_its_own_spread_line():
+    from speechface_training.evaluate_report import issue9_markdown, issue9_rows
+
+    closure = {"live": {"ked": _closure_row(0.98, 5.0, 0.2, 0.1, 150.0), "s1": _closure_row(0.9, 9.0, mean=100.0),
+                        "s2": _closure_row(0.9, 9.0, mean=250.0), "speakers": _closure_row(0.9, 9.0)}}  # fmt: skip
+    pools = {"speakers": ["s1", "s2"]}
+    rows = issue9_rows([], closure, synthetic_voices=["ked"], pools=pools)
+    assert rows[0]["spread_by_pool"]["speakers"]["mean_ratio_max_min"] == 2.5
+    markdown = issue9_markdown(rows, synthetic_voices=["ked"], pools=list(pools))
+    assert "live, speakers (2, each its own sentences): mean opening per speaker 100 – 250 FAP units (2.50)" in markdown
