@@ -312,6 +312,65 @@ def unseen_markdown(unseen: dict) -> str:
         + "".join(f"- {line}\n" for line in unseen["description"])
         + "\n"
         + issue9_markdown(unseen["issue9"], synthetic_voices=voices, pools=pools)
+        + "\nGoals of issue 9, on the figures above:\n\n"
+        + "".join(f"{line}\n" for line in issue9_goals(unseen["issue9"]))
         + "\n### Closure and rest per held-out voice and pool\n\n"
         + format_closure_markdown(unseen["closure"], [*voices, *pools])
     )
+
+
+GOALS = {  # issue 9: closure AUC per source's model; the others apply to both
+    "closure_auc": {"live": 0.95, "playback": 0.97},
+    "s1_mouth_opening_r": 0.92,
+    "closure_depth_percent": 15.0,
+    "rest_residual_percent_mns0": 2.0,
+    "return_s": 0.150,
+}
+
+
+def issue9_goals(rows: Sequence[dict]) -> list[str]:
+    """One line per `live*` / `playback*` row: each issue-9 goal, met or the distance left, on its row's figures."""
+    lines = []
+    for row in rows:
+        kind = next((k for k in GOALS["closure_auc"] if row["predictor"].startswith(k)), None)
+        if kind is None:
+            continue
+        parts = []
+        r = (row["s1"] or {}).get("mouth_opening_r")
+        if r is not None:
+            goal = GOALS["s1_mouth_opening_r"]
+            parts.append(f"s1 opening r {r:.3f} (≥ {goal}: " + ("met" if r >= goal else f"{goal - r:.3f} short") + ")")
+        cells = {v: c for v, c in row["closure"].items() if c["auc"] is not None}
+        if cells:
+            goal = GOALS["closure_auc"][kind]
+            met = [v for v, c in cells.items() if c["auc"] >= goal]
+            low = min(cells, key=lambda v: cells[v]["auc"])
+            parts.append(
+                f"closure AUC ≥ {goal} on {len(met)} of {len(cells)} voices/pools "
+                f"(lowest {cells[low]['auc']:.3f}, {low})"
+            )
+            depths = {v: c["depth_percent"] for v, c in cells.items() if c["depth_percent"] is not None}
+            if depths:
+                goal = GOALS["closure_depth_percent"]
+                deep = [v for v, d in depths.items() if d <= goal]
+                high = max(depths, key=depths.get)
+                parts.append(
+                    f"depth ≤ {goal:.0f} % on {len(deep)} of {len(depths)} (largest {depths[high]:.0f} %, {high})"
+                )
+        worst = row["rest_residual_percent_mns0"]["worst"]
+        if worst is not None:
+            goal = GOALS["rest_residual_percent_mns0"]
+            parts.append(
+                f"rest residual worst {worst:.1f} % MNS0 (≤ {goal:.0f} %: "
+                + ("met" if worst <= goal else "missed")
+                + ")"
+            )
+        back = row["return_s"]
+        if back["median"] is not None or back["never_returned_voices"]:
+            goal = GOALS["return_s"]
+            worst_back = back["worst"]
+            met = worst_back is not None and worst_back <= goal
+            text = "never on some voice" if worst_back is None else f"worst {worst_back:.2f} s"
+            parts.append(f"return to 2 % {text} (≤ {goal:.2f} s: " + ("met" if met else "missed") + ")")
+        lines.append(f"- {row['predictor']}: " + "; ".join(parts) + ".")
+    return lines

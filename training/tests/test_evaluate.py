@@ -352,3 +352,25 @@ def test_a_pool_of_speakers_with_their_own_sentences_gets_its_own_spread_line():
     assert rows[0]["spread_by_pool"]["speakers"]["mean_ratio_max_min"] == 2.5
     markdown = issue9_markdown(rows, synthetic_voices=["ked"], pools=list(pools))
     assert "live, speakers (2, each its own sentences): mean opening per speaker 100 – 250 FAP units (2.50)" in markdown
+
+
+def test_the_goal_lines_hold_live_and_playback_to_their_own_closure_auc_and_skip_other_models():
+    from speechface_training.evaluate_report import issue9_goals, issue9_rows
+
+    def closure():
+        return {"ked": _closure_row(0.96, 5.0, 0.2, 0.1, 150.0), "slt": _closure_row(0.975, 20.0, 3.0, None, 300.0)}
+
+    s1 = {"clips": 3, "error_square": 0.5, "mouth_opening_r": {"mean": 0.93, "median": 0.93},
+          "mouth_width_r": {"mean": 0.4, "median": 0.4}}  # fmt: skip
+    results = [{"name": name, "splits": {"test": s1}} for name in ("live", "playback")]
+    table = {"live": closure(), "playback": closure(), "default": closure()}
+    lines = issue9_goals(issue9_rows(results, table, synthetic_voices=["ked", "slt"], pools={}))
+    assert len(lines) == 2
+    live, playback = lines
+    assert "s1 opening r 0.930 (≥ 0.92: met)" in live
+    assert (
+        "closure AUC ≥ 0.95 on 2 of 2" in live
+        and "closure AUC ≥ 0.97 on 1 of 2 voices/pools (lowest 0.960, ked)" in playback
+    )
+    assert "depth ≤ 15 % on 1 of 2 (largest 20 %, slt)" in live
+    assert "rest residual worst 3.0 % MNS0 (≤ 2 %: missed)" in live and "never on some voice" in live
