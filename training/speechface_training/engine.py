@@ -139,6 +139,17 @@ def run_tasks(
             yield index, function(job)
 
 
+def in_order(results: Iterator[tuple[int, Any]]) -> Iterator[tuple[int, Any]]:
+    """`run_tasks`'s results in job order: each as soon as it and every job before it are done."""
+    waiting: dict[int, Any] = {}
+    following = 0
+    for index, result in results:
+        waiting[index] = result
+        while following in waiting:
+            yield following, waiting.pop(following)
+            following += 1
+
+
 def _import_ray():
     try:
         import ray

@@ -24,6 +24,7 @@ from speechface_training.engine import EngineSettings  # noqa: E402
 from speechface_training.feature_fill import fill_feature_cache  # noqa: E402
 from speechface_training.features import extract_features_at_rate  # noqa: E402
 from speechface_training.features.config import preset_config  # noqa: E402
+from speechface_training.golden import SPEECH_WAV  # noqa: E402
 from speechface_training.prepare import prepare_folder  # noqa: E402
 from speechface_training.video import load_prepared_clip, read_manifest  # noqa: E402
 
@@ -153,3 +154,15 @@ def test_a_ray_feature_fill_writes_the_entries_train_computes(serial_prepared, t
         extract=lambda resampled: extract_features_at_rate(resampled, config),
     )
     np.testing.assert_array_equal(ray_cache.load("b", "clean"), np.asarray(expected, dtype=np.float32))
+
+
+def test_features_of_audio_files_under_ray_print_and_write_what_the_serial_run_does(tmp_path, capsys):
+    broken = tmp_path / "broken.wav"
+    broken.write_bytes(b"not audio")
+    files = [str(SPEECH_WAV), str(broken)]
+    assert main(["features", *files, "--out", str(tmp_path / "serial")]) == 1
+    serial = capsys.readouterr().out
+    assert main(["features", *files, "--out", str(tmp_path / "ray"), "--engine", "ray"]) == 1
+    assert capsys.readouterr().out == serial
+    written = SPEECH_WAV.stem + ".features.json"
+    assert (tmp_path / "ray" / written).read_text() == (tmp_path / "serial" / written).read_text()
