@@ -1,21 +1,26 @@
-// Messages between the capture AudioWorklet and the main thread. Audio travels in transferred Float32Arrays
-// from a fixed pool: the main thread sends each buffer back when done, so the audio thread never allocates.
+// Messages between the capture AudioWorklet and its reader (the analysis Worker, or the main thread). Audio travels
+// as copies: each message carries its own Float32Array (structured clone), so the reader owns what it gets and
+// nothing comes back; the audio thread reuses one preallocated chunk buffer and allocates nothing per block.
 
 export const CAPTURE_PROCESSOR_NAME = 'speechface-capture';
 
 export interface CaptureProcessorOptions {
   /** The model's sample rate, Hz: the worklet resamples the context's rate to it. */
   targetRateHz: number;
-  /** Samples per message at the target rate (the framing delay: chunkSamples / targetRateHz seconds). */
-  chunkSamples: number;
-  /** Buffers in the pool; more than in flight at once (a few). */
-  poolSize: number;
+  /**
+   * Target-rate samples per message, in order: message k holds `chunkSamples[k]`; after the last entry the entries
+   * from `repeatFrom` on repeat. The reader sets them so that each chunk ends where the model's next output frame
+   * becomes complete (one message per output frame, none waiting for samples that complete nothing).
+   */
+  chunkSamples: number[];
+  /** Index into `chunkSamples` of the entry the plan repeats from, once it has run out. */
+  repeatFrom: number;
 }
 
 export type CaptureMessage =
   | {
       kind: 'audio';
-      /** `[chunkSamples]` mono samples at the target rate; transferred, send it back with a 'recycle'. */
+      /** Mono samples at the target rate, `[chunkSamples[k]]`; a copy the reader keeps. */
       samples: Float32Array;
       /** Index of `samples[0]` since capture started, target-rate samples. */
       firstSample: number;
@@ -23,12 +28,9 @@ export type CaptureMessage =
       captureStartTime: number;
       /** AudioContext time (s) when this message was posted. */
       postedAtTime: number;
-      /** Buffers the worklet had to allocate because the pool was empty (0 in a healthy run). */
-      poolMisses: number;
     }
   | { kind: 'flushed'; samples: Float32Array; firstSample: number; captureStartTime: number };
 
 export type CaptureCommand =
-  | { kind: 'recycle'; buffer: Float32Array }
   /** Posts what is buffered (a short last chunk, with the resampler's tail) and starts a new capture. */
-  | { kind: 'flush' };
+  { kind: 'flush' };

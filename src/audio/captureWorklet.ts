@@ -1,7 +1,9 @@
 // The capture AudioWorklet: mixes its input to mono, resamples it to the model's rate (the library's streaming
-// resampler, the same code as offline analysis) and posts fixed-size chunks to the main thread. Everything is
-// allocated in the constructor; buffers are transferred and come back through the port, so `process()` allocates
-// nothing while the pool lasts (a miss allocates once and is counted, never drops audio).
+// resampler, the same code as offline analysis) and posts chunks to its reader, each of the length the reader's plan
+// gives (one per model output frame, ending where that frame becomes complete). Everything is allocated in the
+// constructor: each post copies the chunk into the message (structured clone, a few kB), so no buffer comes back and
+// `process()` allocates nothing of its own. One message per output frame, not per 10 ms: posting and waking the
+// reader cost more than the copy (the analysis Worker's profile, README "Benchmarks").
 import { StreamingResampler } from './resample/StreamingResampler.ts';
 import {
   CAPTURE_PROCESSOR_NAME,
@@ -28,8 +30,14 @@ const MAX_QUANTUM = 1024;
 
 class CaptureProcessor extends AudioWorkletProcessor {
   private readonly resampler: StreamingResampler;
-  private readonly chunkSamples: number;
-  private readonly pool: Float32Array[] = [];
+  private readonly plan: readonly number[];
+  private readonly repeatFrom: number;
+  /** Index into `plan` of the chunk being filled. */
+  private planIndex = 0;
+  /** Samples the chunk being filled takes: `plan[planIndex]`. */
+  private chunkSamples: number;
+  /** Preallocated chunk buffers, one per distinct length of the plan (a view of a whole buffer clones only it). */
+  private readonly chunks = new Map<number, Float32Array>();
   private mono = new Float32Array(MAX_QUANTUM);
   /** `mono` viewed at the last block length: a view made once per length, not once per block. */
   private monoView = this.mono.subarray(0, RENDER_QUANTUM);
@@ -40,21 +48,19 @@ class CaptureProcessor extends AudioWorkletProcessor {
   private captureStartTime = -1;
   /** Context-rate frames processed since capture started (input and silence blocks alike). */
   private framesSinceStart = 0;
-  private poolMisses = 0;
 
   constructor(options: { processorOptions: unknown }) {
     super();
-    const { targetRateHz, chunkSamples, poolSize } = options.processorOptions as CaptureProcessorOptions;
+    const { targetRateHz, chunkSamples, repeatFrom } = options.processorOptions as CaptureProcessorOptions;
     this.resampler = new StreamingResampler(sampleRate, targetRateHz);
-    this.chunkSamples = chunkSamples;
+    this.plan = chunkSamples;
+    this.repeatFrom = repeatFrom;
+    for (const length of chunkSamples) if (!this.chunks.has(length)) this.chunks.set(length, new Float32Array(length));
+    this.chunkSamples = chunkSamples[0]!;
+    this.chunk = this.chunks.get(this.chunkSamples)!;
     this.resampled = new Float32Array(this.resampler.maxOutputLength(MAX_QUANTUM) + this.resampler.maxFlushLength());
-    for (let i = 0; i < poolSize; i += 1) this.pool.push(new Float32Array(chunkSamples));
-    this.chunk = this.takeBuffer();
     this.port.onmessage = (event: MessageEvent<CaptureCommand>) => {
-      const command = event.data;
-      if (command.kind === 'recycle') {
-        if (command.buffer.length === this.chunkSamples) this.pool.push(command.buffer);
-      } else if (command.kind === 'flush') this.flush();
+      if (event.data.kind === 'flush') this.flush();
     };
   }
 
@@ -128,11 +134,17 @@ class CaptureProcessor extends AudioWorkletProcessor {
       firstSample: this.firstSample,
       captureStartTime: this.captureStartTime,
       postedAtTime: currentTime,
-      poolMisses: this.poolMisses,
     };
-    this.port.postMessage(message, [this.chunk.buffer]);
+    this.port.postMessage(message); // copied: `chunk` is ours again at once
     this.firstSample += this.chunkSamples;
-    this.chunk = this.takeBuffer();
+    this.nextChunk(this.planIndex + 1 < this.plan.length ? this.planIndex + 1 : this.repeatFrom);
+  }
+
+  /** Starts filling chunk `planIndex` of the plan. */
+  private nextChunk(planIndex: number): void {
+    this.planIndex = planIndex;
+    this.chunkSamples = this.plan[planIndex]!;
+    this.chunk = this.chunks.get(this.chunkSamples)!;
     this.filled = 0;
   }
 
@@ -149,7 +161,7 @@ class CaptureProcessor extends AudioWorkletProcessor {
     };
     this.port.postMessage(message, [samples.buffer]);
     this.resampler.reset();
-    this.filled = 0;
+    this.nextChunk(0);
     this.firstSample = 0;
     this.captureStartTime = -1;
     this.framesSinceStart = 0;
@@ -158,13 +170,6 @@ class CaptureProcessor extends AudioWorkletProcessor {
   private viewOfLength(length: number): Float32Array {
     if (this.monoView.length !== length) this.monoView = this.mono.subarray(0, length);
     return this.monoView;
-  }
-
-  private takeBuffer(): Float32Array {
-    const buffer = this.pool.pop();
-    if (buffer) return buffer;
-    this.poolMisses += 1;
-    return new Float32Array(this.chunkSamples);
   }
 }
 

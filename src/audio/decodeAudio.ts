@@ -2,14 +2,25 @@
 // mixed down to mono for the analysis.
 import { SpeechFaceError } from '../errors.ts';
 
-/** A whole recording: an `AudioBuffer`, or bytes / a `Blob` / a URL of any format the browser decodes. */
-export type BufferAudio = AudioBuffer | ArrayBuffer | Blob | string | URL;
+/**
+ * A whole recording: an `AudioBuffer`, or the bytes of an encoded file (`ArrayBuffer`, `Uint8Array`: what `fetch`,
+ * `FileReader` and Node's `readFile` give) / a `Blob` / a URL, in any format the browser decodes.
+ */
+export type BufferAudio = AudioBuffer | ArrayBuffer | Uint8Array | Blob | string | URL;
 
 export async function decodeBufferAudio(context: BaseAudioContext, audio: BufferAudio): Promise<AudioBuffer> {
   if (typeof AudioBuffer !== 'undefined' && audio instanceof AudioBuffer) return audio;
   let bytes: ArrayBuffer;
   if (audio instanceof ArrayBuffer)
     bytes = audio.slice(0); // decodeAudioData detaches its argument
+  else if (audio instanceof Uint8Array)
+    bytes = audio.slice().buffer; // a copy of just its bytes (a view may be part of a larger or shared buffer)
+  else if (ArrayBuffer.isView(audio))
+    throw new SpeechFaceError(
+      'UNSUPPORTED_INPUT',
+      `bufferSource got a ${audio.constructor.name}: it takes the bytes of an encoded file (ArrayBuffer or ` +
+        'Uint8Array); for PCM samples make an AudioBuffer (context.createBuffer, then copyToChannel) or use pushSource',
+    );
   else if (typeof Blob !== 'undefined' && audio instanceof Blob) bytes = await audio.arrayBuffer();
   else if (typeof audio === 'string' || audio instanceof URL) {
     const url = String(audio);
@@ -24,7 +35,11 @@ export async function decodeBufferAudio(context: BaseAudioContext, audio: Buffer
     if (!response.ok)
       throw new SpeechFaceError('UNSUPPORTED_INPUT', `fetching the audio ${url} gave HTTP ${response.status}`);
     bytes = await response.arrayBuffer();
-  } else throw new SpeechFaceError('UNSUPPORTED_INPUT', 'bufferSource takes an AudioBuffer, ArrayBuffer, Blob or URL');
+  } else
+    throw new SpeechFaceError(
+      'UNSUPPORTED_INPUT',
+      'bufferSource takes an AudioBuffer, ArrayBuffer, Uint8Array, Blob or URL',
+    );
   try {
     return await context.decodeAudioData(bytes);
   } catch (error) {

@@ -23,14 +23,15 @@ export type AnalysisCommand =
       timeoutSeconds: number;
     }
   /**
-   * Live capture `id`: `port` is the capture worklet's (its CaptureMessages arrive there, its 'recycle' commands
-   * go back through it); frames are stamped on the capture clock (the message's captureStartTime).
+   * Live capture `id`: `port` is the capture worklet's (its CaptureMessages arrive there, one per output frame);
+   * frames are stamped on the capture clock (the message's captureStartTime).
    */
   | { kind: 'live-start'; id: number; port: MessagePort; speech: SpeechActivityOptions }
   /**
-   * A whole recording `id`, its `channels` (`[channels][samples]` at `sampleRateHz`, mixed to mono and clipped to
-   * ±1 there, block by block, as `monoSamples` does): analysed in blocks (the first `firstBlockSamples`, then
-   * `blockSamples` at a time), each block's frames posted as soon as they are ready, times from sample 0.
+   * A whole recording `id` of `totalSamples` samples per channel (default: all of `channels`), its first part
+   * `channels` (`[channels][samples]` at `sampleRateHz`, mixed to mono and clipped to ±1 there as `monoSamples`
+   * does), the rest in 'append's: analysed in blocks (the first `firstBlockSamples`, then `blockSamples` at a time),
+   * each block's frames posted as soon as they are ready, times from sample 0.
    */
   | {
       kind: 'analyse';
@@ -39,8 +40,11 @@ export type AnalysisCommand =
       sampleRateHz: number;
       firstBlockSamples: number;
       blockSamples: number;
+      totalSamples?: number;
       speech: SpeechActivityOptions;
     }
+  /** The next part of recording `id` (`[channels][samples]`, in order after the parts before it). */
+  | { kind: 'append'; id: number; channels: Float32Array[] }
   /** Stops job `id` (a live capture's port is closed; an analysis stops after its current block). */
   | { kind: 'stop'; id: number };
 

@@ -40,6 +40,9 @@ self.onmessage = (event) => {
     case 'analyse':
       void analyse(command);
       return;
+    case 'append':
+      recordings.get(command.id)?.(command.channels);
+      return;
     case 'stop':
       jobs.get(command.id)?.();
       jobs.delete(command.id);
@@ -109,7 +112,7 @@ function startLive(id: number, port: MessagePort, speech: SpeechActivityOptions)
     const postedAtTime = message.kind === 'audio' ? message.postedAtTime : Number.NaN;
     let chunk: AnalysedChunk;
     try {
-      chunk = analyse(message, port);
+      chunk = analyse(message);
     } catch (error) {
       post(failure(id, error));
       return;
@@ -133,36 +136,61 @@ function startLive(id: number, port: MessagePort, speech: SpeechActivityOptions)
   });
 }
 
-/** A whole recording in blocks: each block's frames and speech events posted as soon as they are ready. */
+/** Recordings still arriving: where each one's next part goes. */
+const recordings = new Map<number, (channels: Float32Array[]) => void>();
+
+/**
+ * A whole recording in blocks: each block's frames and speech events posted as soon as they are ready. Its parts
+ * arrive in order (the first with the command, the rest in 'append's); a block waits for the part that ends it.
+ */
 async function analyse(command: Extract<AnalysisCommand, { kind: 'analyse' }>): Promise<void> {
-  const { id, channels, sampleRateHz, firstBlockSamples, blockSamples } = command;
-  const length = channels[0]?.length ?? 0;
+  const { id, sampleRateHz, firstBlockSamples, blockSamples } = command;
+  const length = command.totalSamples ?? command.channels[0]?.length ?? 0;
   let stopped = false;
-  jobs.set(id, () => (stopped = true));
+  let arrived = (): void => undefined;
+  jobs.set(id, () => {
+    stopped = true;
+    arrived();
+  });
+  // The recording mixed to mono and clipped as each part comes (audio/decodeAudio.ts monoSamples: float32 sums,
+  // divided by the channel count).
+  const samples = new Float32Array(length);
+  let received = 0;
+  const add = (channels: Float32Array[]): void => {
+    const count = Math.min(length - received, channels[0]?.length ?? 0);
+    if (count <= 0) return;
+    const part = samples.subarray(received, received + count);
+    part.set(channels[0]!.subarray(0, count));
+    for (let c = 1; c < channels.length; c += 1) {
+      const channel = channels[c]!;
+      for (let i = 0; i < count; i += 1) part[i]! += channel[i]!;
+    }
+    for (let i = 0; i < count; i += 1) part[i] = Math.max(-1, Math.min(1, part[i]! / channels.length));
+    received += count;
+    arrived();
+  };
+  const waitFor = (end: number): Promise<void> =>
+    new Promise((resolve) => {
+      arrived = () => {
+        if (received < end && !stopped) return;
+        arrived = () => undefined;
+        resolve();
+      };
+      arrived();
+    });
   try {
+    if (command.channels.length > 0) add(command.channels);
+    recordings.set(id, add);
     const activity = new SpeechActivityDetector(sampleRateHz, command.speech);
-    // The recording mixed to mono block by block (audio/decodeAudio.ts monoSamples, in place in channel 0).
-    const samples = channels[0] ?? new Float32Array(0);
-    const mixed = (start: number, end: number): Float32Array => {
-      const block = samples.subarray(start, end);
-      if (channels.length === 1) {
-        for (let i = 0; i < block.length; i += 1) block[i] = Math.max(-1, Math.min(1, block[i]!));
-        return block;
-      }
-      for (let c = 1; c < channels.length; c += 1) {
-        const channel = channels[c]!;
-        for (let i = 0; i < block.length; i += 1) block[i]! += channel[start + i]!;
-      }
-      const scale = 1 / channels.length;
-      for (let i = 0; i < block.length; i += 1) block[i] = Math.max(-1, Math.min(1, block[i]! * scale));
-      return block;
-    };
-    const blocks = function* (): Generator<Float32Array> {
+    const blocks = async function* (): AsyncGenerator<Float32Array> {
       let start = 0;
       let size = firstBlockSamples;
       while (start < length && !stopped) {
-        yield mixed(start, Math.min(length, start + size));
-        start += size;
+        const end = Math.min(length, start + size);
+        await waitFor(end);
+        if (stopped) return;
+        yield samples.subarray(start, end);
+        start = end;
         size = blockSamples;
       }
     };
@@ -209,5 +237,6 @@ async function analyse(command: Extract<AnalysisCommand, { kind: 'analyse' }>): 
     if (!stopped) post(failure(id, error));
   } finally {
     jobs.delete(id);
+    recordings.delete(id);
   }
 }

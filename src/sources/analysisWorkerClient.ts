@@ -13,6 +13,11 @@ export interface AnalysisJob {
   stop(): void;
 }
 
+/** A recording's analysis: `append` sends its next part (`[channels][samples]`, transferred), in order. */
+export interface RecordingJob extends AnalysisJob {
+  append(channels: Float32Array[]): void;
+}
+
 export interface AnalysisWorkerInit {
   model: WorkerModelSource;
   wasmPaths: string | { wasm?: string; mjs?: string } | undefined;
@@ -118,18 +123,30 @@ export class AnalysisWorker {
     return this.job(id);
   }
 
-  /** Analyses a recording's `channels` (transferred: the caller keeps no view of them) in blocks. */
+  /**
+   * Analyses a recording in blocks: `channels` (transferred: the caller keeps no view of them) is all of it, or its
+   * first part when `blocks.totalSamples` says more follows through the job's `append`.
+   */
   analyse(
     channels: Float32Array[],
     sampleRateHz: number,
-    blocks: { firstBlockSamples: number; blockSamples: number },
+    blocks: { firstBlockSamples: number; blockSamples: number; totalSamples?: number },
     speech: SpeechActivityOptions,
     onReply: (reply: AnalysisJobReply) => void,
-  ): AnalysisJob {
+  ): RecordingJob {
     const id = this.open(onReply);
     const transfer = channels.map((channel) => channel.buffer);
     this.send({ kind: 'analyse', id, channels, sampleRateHz, ...blocks, speech }, transfer);
-    return this.job(id);
+    return {
+      ...this.job(id),
+      append: (part) => {
+        if (this.replies.has(id))
+          this.send(
+            { kind: 'append', id, channels: part },
+            part.map((channel) => channel.buffer),
+          );
+      },
+    };
   }
 
   terminate(): void {

@@ -25,6 +25,8 @@ const DEFAULT_START_DELAY_SECONDS = 0.05;
 export const FIRST_BLOCK_SECONDS = 0.5;
 /** Audio per analysis block after the first (worker path), seconds: each analysed at tens of times real time. */
 export const LATER_BLOCK_SECONDS = 2;
+/** Audio per part sent to the worker after the first block, seconds (a copy of about 2 MB per channel at 48 kHz). */
+const PART_SECONDS = 10;
 
 export function bufferSource(audio: BufferAudio, options: { startDelaySeconds?: number } = {}): SoundBufferSource {
   const startDelaySeconds = options.startDelaySeconds ?? DEFAULT_START_DELAY_SECONDS;
@@ -74,6 +76,7 @@ function playAnalysingAhead(
   let job: AnalysisJob | undefined;
   const release = (): void => {
     job?.stop();
+    job = undefined;
     stopNode(node);
   };
   return new Promise<Connection>((resolve, reject) => {
@@ -97,13 +100,27 @@ function playAnalysingAhead(
       sink.addFrames(reply.frames);
       sink.addSpeechEvents(reply.speechEvents);
     };
+    const length = buffer.length;
     const blocks = {
       firstBlockSamples: Math.max(1, Math.round(FIRST_BLOCK_SECONDS * rate)),
       blockSamples: Math.round(LATER_BLOCK_SECONDS * rate),
+      totalSamples: length,
     };
-    // Copies of the channels (a memcpy each; the mixdown is the worker's): the AudioBuffer keeps playing its own.
-    const channels = Array.from({ length: buffer.numberOfChannels }, (_, c) => buffer.getChannelData(c).slice());
-    job = analysis.analyse(channels, rate, blocks, wiring.speech, onReply);
+    // Copies of the channels (the mixdown is the worker's): the AudioBuffer keeps playing its own. The first block
+    // goes at once; the rest follows in parts of PART_SECONDS, one per task, so that no copy of the whole file (57 MB
+    // for 5 minutes of stereo 48 kHz) holds up the start or blocks the page.
+    const part = (start: number, end: number): Float32Array[] =>
+      Array.from({ length: buffer.numberOfChannels }, (_, c) => buffer.getChannelData(c).slice(start, end));
+    const recording = analysis.analyse(part(0, blocks.firstBlockSamples), rate, blocks, wiring.speech, onReply);
+    job = recording;
+    const partSamples = Math.round(PART_SECONDS * rate);
+    const sendFrom = (start: number): void => {
+      if (start >= length || job === undefined) return;
+      const end = Math.min(length, start + partSamples);
+      recording.append(part(start, end));
+      setTimeout(() => sendFrom(end), 0);
+    };
+    setTimeout(() => sendFrom(blocks.firstBlockSamples), 0);
   });
 }
 

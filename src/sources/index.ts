@@ -1,6 +1,7 @@
 // Source wiring: one module per source kind (descriptor + how it is opened), the live capture they share, and the
 // interface they deliver through. Imports audio/ and inference/, never the face (docs/DEVELOPING.md).
 export * from './bufferSource.ts';
+export * from './captureChunkPlan.ts';
 export * from './connection.ts';
 export * from './frameSink.ts';
 export * from './liveCapture.ts';

@@ -1,6 +1,7 @@
 // A live input (microphone, MediaStream, media element) through the capture AudioWorklet into the FAP stream.
-// The audio thread captures, resamples and frames; features and the model run on chunks of about 10 ms in the
-// analysis worker, fed by the worklet directly (or on the main thread where there is no worker); the main thread
+// The audio thread captures, resamples and frames; features and the model run on chunks of one output frame each
+// (captureChunkPlan.ts: each ends where its frame becomes complete) in the analysis worker, fed by the worklet
+// directly (or on the main thread where there is no worker); the main thread
 // takes in the frames and measures how late each one is.
 import { CAPTURE_PROCESSOR_NAME, type CaptureMessage, type CaptureProcessorOptions } from '../audio/captureProtocol.ts';
 import { checkResamplerRate } from '../audio/resample/resamplerDesign.ts';
@@ -10,6 +11,7 @@ import type { LoadedModel } from '../inference/loadModel.ts';
 import { DEFAULT_LOAD_TIMEOUT_SECONDS, withTimeout } from '../inference/withTimeout.ts';
 import type { AnalysisWorker } from './analysisWorkerClient.ts';
 import type { SourceWiring } from './connection.ts';
+import { captureChunkPlan } from './captureChunkPlan.ts';
 import type { AnalysedChunk } from './liveChunks.ts';
 
 const loadedWorklets = new WeakMap<BaseAudioContext, Map<string, Promise<void>>>();
@@ -45,18 +47,15 @@ export function loadCaptureWorklet(
 /** Seconds from a capture message's posting to its frames beyond which they do not count in the measured delay. */
 const MAX_CHUNK_WAIT_SECONDS = 0.25;
 
-/** Samples per worklet message at the model's rate: whole hops, about 10 ms. */
-export function captureChunkSamples(model: LoadedModel): number {
-  const { hopSamples, sampleRateHz } = model.timing;
-  return hopSamples * Math.max(1, Math.round((0.01 * sampleRateHz) / hopSamples));
-}
-
-/** Seconds between a sound at the input and the earliest moment its FAP frame can exist, before processing. */
+/**
+ * Seconds between a sound at the input and the earliest moment its FAP frame can exist, before processing: the
+ * model's look-ahead, the resampler's delay and one render quantum (the worklet's chunks end where frames complete,
+ * so framing adds no wait of its own).
+ */
 export function liveAlgorithmicSeconds(model: LoadedModel, contextRateHz: number): number {
   const resampler = new StreamingResampler(contextRateHz, model.timing.sampleRateHz);
-  const chunkSeconds = captureChunkSamples(model) / model.timing.sampleRateHz;
   const quantumSeconds = 128 / contextRateHz;
-  return model.sidecar.lookaheadSeconds + resampler.latencySeconds + chunkSeconds + quantumSeconds;
+  return model.sidecar.lookaheadSeconds + resampler.latencySeconds + quantumSeconds;
 }
 
 export class LiveCapture {
@@ -81,8 +80,7 @@ export class LiveCapture {
     const mainThread = analysis ? undefined : await import('./mainThreadAnalysis.ts');
     const processorOptions: CaptureProcessorOptions = {
       targetRateHz: model.timing.sampleRateHz,
-      chunkSamples: captureChunkSamples(model),
-      poolSize: 16,
+      ...captureChunkPlan(model.timing),
     };
     const node = new AudioWorkletNode(context, CAPTURE_PROCESSOR_NAME, {
       numberOfInputs: 1,
@@ -149,7 +147,7 @@ function analyseOnMainThread(
     const postedAt = message.kind === 'audio' ? message.postedAtTime : context.currentTime;
     let chunk: AnalysedChunk;
     try {
-      chunk = analyse(message, node.port);
+      chunk = analyse(message);
     } catch (error) {
       sink.reportError(error);
       return;

@@ -1,7 +1,7 @@
 // One live capture's analysis, chunk by chunk, as the capture worklet posts them: the FAP stream starts on the
-// capture clock at the first chunk, features are computed at once, inference in order; each buffer goes back to the
-// worklet's pool. The same code runs in the analysis worker and, where there is none, on the main thread.
-import type { CaptureCommand, CaptureMessage } from '../audio/captureProtocol.ts';
+// capture clock at the first chunk, features are computed at once, inference in order. The same code runs in the
+// analysis worker and, where there is none, on the main thread.
+import type { CaptureMessage } from '../audio/captureProtocol.ts';
 import { SpeechActivityDetector, type SpeechActivityOptions, type SpeechEvent } from '../audio/speechActivity.ts';
 import { createFapStream } from '../inference/analyzeAudio.ts';
 import type { ModelFrame } from '../inference/fapStream.ts';
@@ -14,18 +14,15 @@ export interface AnalysedChunk {
   speechEvents: SpeechEvent[];
 }
 
-/**
- * The analyser of one live capture: call it with each CaptureMessage in order; `port` is where the worklet takes
- * its buffers back. Throws what the feature code throws (then the chunk's buffer is not recycled).
- */
+/** The analyser of one live capture: call it with each CaptureMessage in order. Throws what the feature code throws. */
 export function liveChunkAnalyser(
   model: LoadedModel,
   speech: SpeechActivityOptions,
-): (message: CaptureMessage, port: MessagePort) => AnalysedChunk {
+): (message: CaptureMessage) => AnalysedChunk {
   const stream = createFapStream(model);
   const activity = new SpeechActivityDetector(model.timing.sampleRateHz, speech);
   let started = false;
-  return (message, port) => {
+  return (message) => {
     if (!started) {
       // Sample 0 of the stream is this message's first sample: chunks posted before the port reached its reader
       // (a worker) may not have arrived, and the clock must not shift by what was missed.
@@ -34,10 +31,6 @@ export function liveChunkAnalyser(
     }
     const frames = stream.push(message.samples); // features now, synchronously; inference in order
     const speechEvents = activity.push(message.samples, stream.startTime);
-    if (message.kind === 'audio') {
-      const recycle: CaptureCommand = { kind: 'recycle', buffer: message.samples };
-      port.postMessage(recycle, [message.samples.buffer]);
-    }
     return { frames, speechEvents };
   };
 }

@@ -1,5 +1,6 @@
 // The analysis worker in real Chromium: the frames it computes off the main thread equal the main thread's, for a
-// whole recording analysed in blocks (bufferSource's path, and SpeechFace playing it through bufferSource) and for
+// whole recording analysed in blocks (sent whole, or as bufferSource sends it: its first block, then parts; and
+// SpeechFace playing it through bufferSource) and for
 // live capture chunks arriving on a MessagePort as the worklet posts them (the microphone's path), with the shipped
 // default model on a speech WAV between silences.
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
@@ -28,6 +29,7 @@ describe('the analysis worker in Chromium', () => {
   let close: () => Promise<void>;
   let page: Page;
   let recording: Frames;
+  let parts: Frames;
   let live: Frames;
   let played: Frames;
   const warnings: string[] = [];
@@ -43,7 +45,7 @@ describe('the analysis worker in Chromium', () => {
     page.on('console', (message) => {
       if (message.type() === 'warning') warnings.push(message.text());
     });
-    ({ recording, live } = await page.evaluate(async (wavUrl) => {
+    ({ recording, parts, live } = await page.evaluate(async (wavUrl) => {
       const sf = window.speechface;
       const sidecarUrl = new URL('/public/models/default.json', location.href).href;
       const model = await sf.loadModel(sidecarUrl, { timeoutSeconds: Infinity });
@@ -71,13 +73,40 @@ describe('the analysis worker in Chromium', () => {
         });
       });
 
+      // The same recording sent as bufferSource sends a long one: its first block, then the rest in parts (0.7 s:
+      // parts that end inside blocks, so that a block waits for the part that completes it).
+      const workerParts = await new Promise<typeof mainRecording>((resolve, reject) => {
+        const frames: typeof mainRecording = [];
+        const blocks = {
+          firstBlockSamples: Math.round(0.5 * fileRate),
+          blockSamples: Math.round(4 * fileRate),
+          totalSamples: mono.length,
+        };
+        const job = worker.analyse(
+          [mono.slice(0, blocks.firstBlockSamples)],
+          fileRate,
+          blocks,
+          sf.DEFAULT_SPEECH_ACTIVITY,
+          (reply) => {
+            if (reply.kind === 'error') return reject(new Error(reply.problem));
+            frames.push(...reply.frames);
+            if (reply.done) resolve(frames);
+          },
+        );
+        const partSamples = Math.round(0.7 * fileRate);
+        for (let start = blocks.firstBlockSamples; start < mono.length; start += partSamples)
+          job.append([mono.slice(start, start + partSamples)]);
+      });
+
       // Live: capture chunks at the model's rate, as the worklet posts them, through a MessagePort to the worker;
       // the main thread's reference is the FAP stream fed the same chunks (what the main-thread live path does).
       const modelRate = model.timing.sampleRateHz;
       const atModelRate = (
         await new OfflineAudioContext(1, 1, modelRate).decodeAudioData(bytes.slice(0))
       ).getChannelData(0);
-      const chunkSamples = sf.captureChunkSamples(model);
+      // The capture worklet's chunks: one per output frame, each ending where its frame completes.
+      const plan = sf.captureChunkPlan(model.timing);
+      const chunkLength = (k: number) => sf.planChunkSamples(plan, k);
       const captureStartTime = 12.5;
       const reference = sf.createFapStream(model);
       reference.reset(captureStartTime);
@@ -87,8 +116,8 @@ describe('the analysis worker in Chromium', () => {
       const job = worker.live(channel.port2, sf.DEFAULT_SPEECH_ACTIVITY, (reply) => {
         if (reply.kind === 'frames') workerLive.push(...reply.frames);
       });
-      for (let start = 0; start + chunkSamples <= atModelRate.length; start += chunkSamples) {
-        const samples = atModelRate.slice(start, start + chunkSamples);
+      for (let k = 0, start = 0; start + chunkLength(k) <= atModelRate.length; start += chunkLength(k), k += 1) {
+        const samples = atModelRate.slice(start, start + chunkLength(k));
         mainLive.push(...(await reference.push(samples.slice())));
         const message = {
           kind: 'audio',
@@ -96,9 +125,8 @@ describe('the analysis worker in Chromium', () => {
           firstSample: start,
           captureStartTime,
           postedAtTime: 0,
-          poolMisses: 0,
         };
-        channel.port1.postMessage(message, [samples.buffer]);
+        channel.port1.postMessage(message);
       }
       // Guard: 60 s of page time for the worker's frames to catch up.
       const giveUp = performance.now() + 60_000;
@@ -109,6 +137,7 @@ describe('the analysis worker in Chromium', () => {
       await model.dispose();
       return {
         recording: { main: plain(mainRecording), worker: plain(workerRecording) },
+        parts: { main: plain(mainRecording), worker: plain(workerParts) },
         live: { main: plain(mainLive), worker: plain(workerLive) },
       };
     }, servedPath(wav.path)));
@@ -155,6 +184,13 @@ describe('the analysis worker in Chromium', () => {
       `recording, ${recording.main.length} frames: largest |worker − main| ${worst.toExponential(2)} FAP units`,
     );
     expect(worst).toBeLessThan(TOLERANCE);
+  });
+
+  it('gives a recording sent in parts after its first block the main thread’s frames', () => {
+    expect(parts.worker.map((frame) => [frame.index, frame.time])).toEqual(
+      parts.main.map((frame) => [frame.index, frame.time]),
+    );
+    expect(largestDifference(parts)).toBeLessThan(TOLERANCE);
   });
 
   it('plays a bufferSource with the worker by default, with the main-thread path’s frame events', () => {

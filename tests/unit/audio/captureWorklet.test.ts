@@ -1,5 +1,5 @@
 // The capture worklet's processor, run in Node inside a minimal AudioWorkletGlobalScope: what it posts must be the
-// offline resampler's output, in fixed chunks from a recycled pool, on a continuous sample clock.
+// offline resampler's output, in the chunks of its plan, on a continuous sample clock.
 import { beforeAll, describe, expect, it } from 'vitest';
 import type { CaptureMessage, CaptureProcessorOptions } from '../../../src/audio/captureProtocol.ts';
 import { resample } from '../../../src/audio/resample/resample.ts';
@@ -28,15 +28,24 @@ beforeAll(async () => {
   await import('../../../src/audio/captureWorklet.ts');
 });
 
-/** Runs `signal` through a processor in 128-frame blocks (as stereo when `stereo`), recycling every buffer. */
-function capture(signal: Float32Array, options: { recycle: boolean; stereo?: boolean; gapBlocks?: number[] }) {
-  const processor = new Capture({ processorOptions: { targetRateHz: 16000, chunkSamples: 160, poolSize: 4 } });
+/** Fixed 160-sample chunks (10 ms at 16 kHz). */
+const EVERY_160: Pick<CaptureProcessorOptions, 'chunkSamples' | 'repeatFrom'> = { chunkSamples: [160], repeatFrom: 0 };
+
+/**
+ * Runs `signal` through a processor in 128-frame blocks (as stereo when `stereo`); each message is received as a
+ * port delivers it, a structured clone taken when it is posted.
+ */
+function capture(
+  signal: Float32Array,
+  options: {
+    stereo?: boolean;
+    gapBlocks?: number[];
+    plan?: Pick<CaptureProcessorOptions, 'chunkSamples' | 'repeatFrom'>;
+  } = {},
+) {
+  const processor = new Capture({ processorOptions: { targetRateHz: 16000, ...(options.plan ?? EVERY_160) } });
   const messages: CaptureMessage[] = [];
-  processor.port.postMessage = (message) => {
-    const typed = message as CaptureMessage;
-    messages.push({ ...typed, samples: typed.samples.slice() });
-    if (options.recycle) processor.port.onmessage?.({ data: { kind: 'recycle', buffer: typed.samples } });
-  };
+  processor.port.postMessage = (message) => messages.push(structuredClone(message) as CaptureMessage);
   for (let block = 0, start = 0; start + 128 <= signal.length; block += 1) {
     if (options.gapBlocks?.includes(block)) {
       processor.process([[]]); // no input this block
@@ -49,16 +58,11 @@ function capture(signal: Float32Array, options: { recycle: boolean; stereo?: boo
   return messages;
 }
 
-function poolMisses(message: CaptureMessage): number {
-  if (message.kind !== 'audio') throw new Error(`expected an audio message, got ${message.kind}`);
-  return message.poolMisses;
-}
-
 const signal = Float32Array.from({ length: 48000 }, (_, i) => 0.5 * Math.sin((2 * Math.PI * 440 * i) / 48000));
 
 describe('the capture worklet', () => {
   it('posts the offline resampler output, in 160-sample chunks on a continuous clock', () => {
-    const messages = capture(signal, { recycle: true });
+    const messages = capture(signal);
     const offline = resample(signal, 48000, 16000);
     expect(messages.every((m) => m.kind === 'audio' && m.samples.length === 160)).toBe(true);
     messages.forEach((message, k) => {
@@ -74,24 +78,31 @@ describe('the capture worklet', () => {
   });
 
   it('mixes stereo down to the same mono', () => {
-    const mono = capture(signal, { recycle: true });
-    const stereo = capture(signal, { recycle: true, stereo: true });
+    const mono = capture(signal);
+    const stereo = capture(signal, { stereo: true });
     expect(stereo.map((m) => Array.from(m.samples))).toEqual(mono.map((m) => Array.from(m.samples)));
   });
 
-  it('reuses recycled buffers: no pool miss when the main thread sends them back', () => {
-    const messages = capture(signal, { recycle: true });
-    expect(poolMisses(messages[messages.length - 1]!)).toBe(0);
+  it('posts chunks of its plan’s lengths in turn, then repeats the plan from repeatFrom', () => {
+    const messages = capture(signal, { plan: { chunkSamples: [880, 640, 320], repeatFrom: 1 } });
+    const lengths = messages.map((message) => message.samples.length);
+    expect(lengths.slice(0, 6)).toEqual([880, 640, 320, 640, 320, 640]);
+    messages.forEach((message, k) =>
+      expect(message.firstSample).toBe(lengths.slice(0, k).reduce((sum, length) => sum + length, 0)),
+    );
   });
 
-  it('allocates (and counts) a buffer only when none comes back', () => {
-    const messages = capture(signal, { recycle: false });
-    // The pool holds 4: the first chunk and the next 3 come from it, every later one is a counted allocation.
-    expect(poolMisses(messages[messages.length - 1]!)).toBe(messages.length - 4);
+  it('posts the same samples whatever the plan: only where the chunks end differs', () => {
+    const fixed = capture(signal).flatMap((m) => Array.from(m.samples));
+    const planned = capture(signal, { plan: { chunkSamples: [880, 640], repeatFrom: 1 } }).flatMap((m) =>
+      Array.from(m.samples),
+    );
+    expect(planned.length).toBeGreaterThan(14000);
+    expect(planned).toEqual(fixed.slice(0, planned.length));
   });
 
   it('stamps sample 0 from the blocks after a first block whose currentTime was stale (early)', () => {
-    const processor = new Capture({ processorOptions: { targetRateHz: 16000, chunkSamples: 160, poolSize: 4 } });
+    const processor = new Capture({ processorOptions: { targetRateHz: 16000, ...EVERY_160 } });
     const messages: CaptureMessage[] = [];
     processor.port.postMessage = (message) => messages.push(message as CaptureMessage);
     const quantumSeconds = 128 / CONTEXT_RATE_HZ;
@@ -109,7 +120,7 @@ describe('the capture worklet', () => {
   });
 
   it('counts a block without input as silence, keeping the clock continuous', () => {
-    const withGap = capture(signal, { recycle: true, gapBlocks: [50] });
+    const withGap = capture(signal, { gapBlocks: [50] });
     const posted = withGap.flatMap((m) => Array.from(m.samples));
     // Blocks 0-49 then 128 input frames of silence then the rest: 128 / 3 samples later at 16 kHz.
     const offline = resample(
@@ -129,7 +140,7 @@ describe('the capture worklet', () => {
     broken[5001] = -Infinity;
     broken.fill(3, 9000, 9100);
     const sanitized = broken.map((value) => (Number.isNaN(value) ? 0 : Math.max(-1, Math.min(1, value))));
-    const posted = capture(broken, { recycle: true }).flatMap((m) => Array.from(m.samples));
+    const posted = capture(broken).flatMap((m) => Array.from(m.samples));
     expect(posted.every(Number.isFinite)).toBe(true);
     const offline = resample(sanitized, 48000, 16000);
     let worst = 0;

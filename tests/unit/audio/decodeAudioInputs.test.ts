@@ -37,7 +37,29 @@ describe('decoding a bufferSource', () => {
       (caught: unknown) => caught,
     );
     expect(isSpeechFaceError(error, 'UNSUPPORTED_INPUT')).toBe(true);
-    expect((error as Error).message).toMatch(/takes an AudioBuffer, ArrayBuffer, Blob or URL/);
+    expect((error as Error).message).toMatch(/takes an AudioBuffer, ArrayBuffer, Uint8Array, Blob or URL/);
+  });
+
+  it('decodes a Uint8Array of encoded bytes as its own bytes only, not the rest of its buffer', async () => {
+    const file = new Uint8Array([9, 9, 1, 2, 3, 9]);
+    let given: number[] = [];
+    const context = {
+      decodeAudioData: async (bytes: ArrayBuffer) => {
+        given = Array.from(new Uint8Array(bytes));
+        return fakeBuffer([new Float32Array(1)]);
+      },
+    } as unknown as BaseAudioContext;
+    await decodeBufferAudio(context, file.subarray(2, 5));
+    expect(given).toEqual([1, 2, 3]);
+    expect(Array.from(file)).toEqual([9, 9, 1, 2, 3, 9]); // the caller's bytes are not detached
+  });
+
+  it('refuses a Float32Array with UNSUPPORTED_INPUT naming the fix for PCM samples', async () => {
+    const error = await decodeBufferAudio(refusingContext, new Float32Array(8) as unknown as Uint8Array).catch(
+      (caught: unknown) => caught,
+    );
+    expect(isSpeechFaceError(error, 'UNSUPPORTED_INPUT')).toBe(true);
+    expect((error as Error).message).toMatch(/got a Float32Array.*make an AudioBuffer.*or use pushSource/);
   });
 
   it('mixes 8 channels to their average, clipped to full scale', () => {
