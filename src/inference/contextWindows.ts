@@ -1,10 +1,8 @@
 // Context windows: the model input for output frame n is the normalised feature frames c_n − past … c_n + future,
 // indices clamped to the frames that exist (edge frames repeat). Batch and streaming give identical windows.
-import { centreFeatureFrame, readyOutputFrameCount, type WindowTiming } from './windowTiming.ts';
+import { centreFeatureFrame, readyOutputFrameCount, windowFrameCount, type WindowTiming } from './windowTiming.ts';
 
-export function windowFrameCount(timing: WindowTiming): number {
-  return timing.pastFrames + 1 + timing.futureFrames;
-}
+export { windowFrameCount };
 
 /**
  * Writes the window of output frame `outputFrame` into `target` at `targetOffset`: `[windowFrames, dimension]`.

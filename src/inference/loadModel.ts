@@ -3,7 +3,7 @@
 import { SpeechFaceError } from '../errors.ts';
 import { createDecoder, type Decoder } from './decode.ts';
 import { readFeatureTiming } from './readFeatureTiming.ts';
-import { type WindowTiming } from './windowTiming.ts';
+import { windowFrameCount, type WindowTiming } from './windowTiming.ts';
 import type * as Ort from 'onnxruntime-web/wasm';
 import { applyOnnxRuntimeOptions, type OnnxRuntimeModule, type OnnxRuntimeOptions } from './onnxRuntimeModule.ts';
 import {
@@ -13,8 +13,7 @@ import {
   probeOrtRuntimeFiles,
 } from './onnxRuntimeFiles.ts';
 import { checkSidecarSize, checkSidecarTextSize, parseSidecar, type ModelSidecar } from './sidecar.ts';
-import { parseSmoothing, type MovingAverage } from './smoothing.ts';
-import { windowFrameCount } from './contextWindows.ts';
+import { parseSmoothing, type MovingAverage } from './smoothingConfig.ts';
 import { modelFeatureConfig } from './modelFeatureConfig.ts';
 import { DEFAULT_LOAD_TIMEOUT_SECONDS, withTimeout } from './withTimeout.ts';
 

@@ -2,30 +2,9 @@
 // 1. at the model rate, a centred moving average over `movingAverageFrames` decoded frames (edges repeat);
 // 2. at render time, linear interpolation between consecutive smoothed frames (see FapTimeline).
 import { createFapValues, type FapValues } from '../fap/fapFrame.ts';
-import { SpeechFaceError } from '../errors.ts';
-import type { SmoothingConfig } from './sidecar.ts';
+import { parseSmoothing, type MovingAverage } from './smoothingConfig.ts';
 
-export interface MovingAverage {
-  /** Odd count of model frames averaged around each frame; 1 = none. */
-  frames: number;
-}
-
-/** Reads the sidecar's smoothing; `kind: "none"` is the identity. Throws MODEL_INCOMPATIBLE for anything else. */
-export function parseSmoothing(config: SmoothingConfig): MovingAverage {
-  if (config.kind === 'none') return { frames: 1 };
-  if (config.kind !== 'linear_interpolation')
-    throw new SpeechFaceError(
-      'MODEL_INCOMPATIBLE',
-      `smoothing.kind "${config.kind}" is not implemented by this runtime`,
-    );
-  const frames = config.parameters.movingAverageFrames ?? 1;
-  if (typeof frames !== 'number' || !Number.isInteger(frames) || frames < 1 || frames % 2 === 0)
-    throw new SpeechFaceError(
-      'MODEL_INCOMPATIBLE',
-      `smoothing.movingAverageFrames must be an odd integer >= 1, got ${JSON.stringify(frames)}`,
-    );
-  return { frames };
-}
+export { parseSmoothing, type MovingAverage };
 
 /** Model frames after frame n that smoothed frame n needs. */
 export function smoothingLookaheadFrames(smoothing: MovingAverage): number {

@@ -68,3 +68,8 @@ export function readyOutputFrameCount(frameCount: number, timing: WindowTiming):
 export function windowLookaheadSeconds(timing: WindowTiming): number {
   return (timing.futureFrames * timing.hopSamples + timing.windowSamples / 2) / timing.sampleRateHz;
 }
+
+/** Feature frames per context window: past + 1 + future. */
+export function windowFrameCount(timing: WindowTiming): number {
+  return timing.pastFrames + 1 + timing.futureFrames;
+}
