@@ -124,6 +124,7 @@ def librispeech_corpora(
 ) -> tuple[dict[str, VoiceCorpus], list[str], list[str]]:
     """The `test`-split speakers of the LibriSpeech folder `root`, aligned into `alignments_dir` (resumable):
     ({speaker: corpus}, the utterances that gave nothing, a description line)."""
+    from speechface_training.atomic import write_text_atomic
     from speechface_training.phones.corpora import align_cached, librispeech_phones
     from speechface_training.phones.timing import read_phone_tsv
 
@@ -133,12 +134,15 @@ def librispeech_corpora(
     files = files[:max_utterances] if max_utterances else files
     if not files:
         raise UnseenSetError(f"UNSEEN_LIBRISPEECH_EMPTY: no .flac of a test-split speaker under {root}")
-    _, _, failures = align_cached(
-        [(path.stem, partial(librispeech_phones, path)) for path in files],
-        alignments_dir,
-        desc="align",
-        progress=progress,
-    )
+    # An utterance pocketsphinx failed on is marked NAME.failed (with the reason) and not tried again on resume.
+    failed = [path for path in files if (alignments_dir / f"{path.stem}.failed").is_file()]
+    todo = [path for path in files if path not in failed]
+    items = [(path.stem, partial(librispeech_phones, path)) for path in todo]
+    _, _, failures = align_cached(items, alignments_dir, desc="align", progress=progress)
+    for failure in failures:
+        name, _, reason = failure.partition(": ")
+        write_text_atomic(alignments_dir / f"{name}.failed", reason + "\n")
+    failures += [f"{path.stem}: {(alignments_dir / f'{path.stem}.failed').read_text().strip()}" for path in failed]
     corpora: dict[str, list] = {}
     for path in files:
         tsv = alignments_dir / f"{path.stem}.tsv"
