@@ -4,8 +4,7 @@
 // directly (or on the main thread where there is no worker); the main thread
 // takes in the frames and measures how late each one is.
 import { CAPTURE_PROCESSOR_NAME, type CaptureMessage, type CaptureProcessorOptions } from '../audio/captureProtocol.ts';
-import { checkResamplerRate } from '../audio/resample/resamplerDesign.ts';
-import { StreamingResampler } from '../audio/resample/StreamingResampler.ts';
+import { checkResamplerRate, resamplerLatencySeconds } from '../audio/resample/resamplerDesign.ts';
 import { SpeechFaceError } from '../errors.ts';
 import type { LoadedModel } from '../inference/loadModel.ts';
 import { DEFAULT_LOAD_TIMEOUT_SECONDS, withTimeout } from '../inference/withTimeout.ts';
@@ -53,9 +52,9 @@ const MAX_CHUNK_WAIT_SECONDS = 0.25;
  * so framing adds no wait of its own).
  */
 export function liveAlgorithmicSeconds(model: LoadedModel, contextRateHz: number): number {
-  const resampler = new StreamingResampler(contextRateHz, model.timing.sampleRateHz);
+  const resamplerSeconds = resamplerLatencySeconds(contextRateHz, model.timing.sampleRateHz);
   const quantumSeconds = 128 / contextRateHz;
-  return model.sidecar.lookaheadSeconds + resampler.latencySeconds + quantumSeconds;
+  return model.sidecar.lookaheadSeconds + resamplerSeconds + quantumSeconds;
 }
 
 export class LiveCapture {

@@ -196,3 +196,15 @@ export function designResamplerFilter(
   }
   return { fromHz, toHz, inputStep, phaseDenominator, halfTaps, phaseCount, exactPhases, coefficients, cutoffHz };
 }
+
+/**
+ * Seconds a resampler from `fromHz` to `toHz` delays its input (its filter's half length; 0 at equal rates): what
+ * `StreamingResampler.latencySeconds` says, without building one.
+ */
+export function resamplerLatencySeconds(
+  fromHz: number,
+  toHz: number,
+  spec: ResamplerSpec = DEFAULT_RESAMPLER_SPEC,
+): number {
+  return fromHz === toHz ? 0 : designResamplerFilter(fromHz, toHz, spec).halfTaps / fromHz;
+}
