@@ -34,6 +34,11 @@ describe('SpeechFace options', () => {
     expect(String(error)).toMatch(/INVALID_OPTIONS: options.loadTimeoutSeconds must be seconds > 0/);
   });
 
+  it("refuses an onnxRuntimeUrl that is not a URL, naming onnxruntime-web's module", async () => {
+    const error = await rejection(SpeechFace.create({ model: 'm.json', onnxRuntimeUrl: 'http://[not a host' }));
+    expect(String(error)).toMatch(/INVALID_OPTIONS: options.onnxRuntimeUrl must be a URL \(onnxruntime-web's ort.wasm/);
+  });
+
   it("fails with MODEL_LOAD_FAILED naming the URL, never hangs, when onnxruntime-web's .wasm answers 404", async () => {
     const server = await startStubServer((_, response) => response.writeHead(404).end('not found'));
     try {
