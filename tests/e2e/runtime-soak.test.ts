@@ -2,7 +2,8 @@
 // 1000 SpeechFace create → connect → dispose cycles, and minutes of TTS streaming driven faster than real time by
 // an OfflineAudioContext (tests/e2e/streamingSoak.ts). Heap is not time: the bounds are on bytes left after GC,
 // generous against a leak of one frame buffer per cycle; face-versus-sound drift comes from the audio schedule.
-// The 30-minute stream is `npm run bench:soak` (scripts/bench-soak.ts).
+// And a minute of capture chunks through the analysis Worker's live path (tests/e2e/workerSoakRun.ts), the Worker's
+// heap read the same way. The 30-minute streams are `npm run bench:soak` and `npm run bench:soak -- --worker`.
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { BrowserContext, Page } from 'playwright-core';
 import type { ViteDevServer } from 'vite';
@@ -10,6 +11,7 @@ import { launchChromium } from './browser.ts';
 import { ENERGY_JAW_MODEL, servedPath, startRuntimeServer } from './runtime-server.ts';
 import { measureHeap, openRuntimePage, type HeapUsage } from './runtimeTestPage.ts';
 import { describeSoak, runStreamingSoak } from './streamingSoakRun.ts';
+import { describeWorkerSoak, runWorkerSoak } from './workerSoakRun.ts';
 
 const MB = 1024 * 1024;
 
@@ -102,6 +104,23 @@ describe('long runs in Chromium', () => {
     // Heap after GC: flat from the first 30 s to the end.
     expect(summary.heapEndMB - summary.heapStartMB).toBeLessThan(2);
     expect(summary.heapMaxMB - summary.heapStartMB).toBeLessThan(4);
+    expect(pageErrors).toEqual([]);
+  });
+
+  it('streams a minute of capture chunks through the analysis Worker with every frame back and its heap flat', async () => {
+    const summary = await runWorkerSoak(browser, page, { sidecarUrl: modelUrl, totalSeconds: 60, segmentSeconds: 15 });
+    console.log(`worker soak: ${describeWorkerSoak(summary)}`);
+    // One frame per capture chunk (the chunk plan ends each chunk where a frame completes), none lost or doubled.
+    expect(summary.frames).toBe(summary.expectedFrames);
+    expect(summary.frames).toBeGreaterThanOrEqual(60 * 25 - 5);
+    // The energy→jaw model opened the jaw inside the bursts and kept it shut in the silences.
+    expect(summary.openInBursts).toBeGreaterThanOrEqual(summary.bursts);
+    expect(summary.maxJawInSilence).toBeLessThan(5);
+    // Heap after GC: flat from the first 15 s to the end, in the Worker and on the page (measured: +0.04 MB in the
+    // Worker and +0.02 MB on the page from 10 s to 20 s of audio).
+    expect(summary.workerHeapEndMB - summary.workerHeapStartMB).toBeLessThan(0.5);
+    expect(summary.workerHeapMaxMB - summary.workerHeapStartMB).toBeLessThan(1);
+    expect(summary.pageHeapEndMB - summary.pageHeapStartMB).toBeLessThan(0.5);
     expect(pageErrors).toEqual([]);
   });
 });
