@@ -2,9 +2,9 @@
 
 The unseen set, the s1 test split and the robustness conditions run every model over hundreds of utterances; a model
 that did not change (the shipped `default` and `paper`) need not run again when a new one is added. An entry is
-keyed by the SHA-256 of the model (its sidecar JSON and every ONNX file it names) and of the audio (float64 samples
-and the rate), so any change to either misses; each is one .npz written atomically, and one that does not load is
-computed again. Set by `use_cache(folder)`; off (every call predicts) until then.
+keyed by the SHA-256 of the model (its sidecar JSON less `metrics`, and every ONNX file it names) and of the audio
+(float64 samples and the rate), so any change to either misses; each is one .npz written atomically, and one that
+does not load is computed again. Set by `use_cache(folder)`; off (every call predicts) until then.
 """
 
 from __future__ import annotations
@@ -29,9 +29,9 @@ def use_cache(folder: Path | None) -> None:
 def _model_key(sidecar_path: str, modified_ns: int) -> str:
     digest = hashlib.sha256()
     path = Path(sidecar_path)
-    sidecar_bytes = path.read_bytes()
-    digest.update(sidecar_bytes)
-    sidecar = json.loads(sidecar_bytes)
+    sidecar = json.loads(path.read_bytes())
+    # `metrics` (evaluation figures, runtime cost, written by export --evaluation) does not change a prediction.
+    digest.update(json.dumps({k: v for k, v in sidecar.items() if k != "metrics"}, sort_keys=True).encode())
     for name in (sidecar.get("modelFile"), (sidecar.get("sequence") or {}).get("modelFile")):
         if name:  # a file the runtime does not read (the sequence model) may be absent
             named = path.parent / name

@@ -323,6 +323,10 @@ def test_a_cached_prediction_is_reused_until_the_model_or_the_audio_changes(tmp_
         prediction_cache.predict(sidecar, samples * 0.5, 16000.0)
         assert len(calls) == 2  # other audio
         changed = json.loads(sidecar.read_text())
+        changed["metrics"] = {"split": "test", "errorSquare": 0.5}  # figures written beside the model
+        sidecar.write_text(json.dumps(changed))
+        prediction_cache.predict(sidecar, samples, 16000.0)
+        assert len(calls) == 2
         changed["name"] = "renamed"
         sidecar.write_text(json.dumps(changed))
         prediction_cache.predict(sidecar, samples, 16000.0)
