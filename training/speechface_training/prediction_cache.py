@@ -2,9 +2,9 @@
 
 The unseen set, the s1 test split and the robustness conditions run every model over hundreds of utterances; a model
 that did not change (the shipped `default` and `paper`) need not run again when a new one is added. An entry is
-keyed by the SHA-256 of the model (its sidecar JSON less `metrics`, and every ONNX file it names) and of the audio
-(float64 samples and the rate), so any change to either misses; each is one .npz written atomically, and one that
-does not load is computed again. Set by `use_cache(folder)`; off (every call predicts) until then.
+keyed by the SHA-256 of the model (its sidecar JSON less `DESCRIPTIVE_FIELDS`, and the ONNX files it names) and of
+the audio (float64 samples and the rate), so any change to either misses; each is one .npz written atomically, and
+one that does not load is computed again. Set by `use_cache(folder)`; off (every call predicts) until then.
 """
 
 from __future__ import annotations
@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 _CACHE_DIR: Path | None = None
+DESCRIPTIVE_FIELDS = frozenset({"name", "modelFile", "metrics", "training", "createdBy"})
 
 
 def use_cache(folder: Path | None) -> None:
@@ -30,8 +31,11 @@ def _model_key(sidecar_path: str, modified_ns: int) -> str:
     digest = hashlib.sha256()
     path = Path(sidecar_path)
     sidecar = json.loads(path.read_bytes())
-    # `metrics` (evaluation figures, runtime cost, written by export --evaluation) does not change a prediction.
-    digest.update(json.dumps({k: v for k, v in sidecar.items() if k != "metrics"}, sort_keys=True).encode())
+    # What describes a model but changes no prediction: its name, file names, provenance and figures (export
+    # --evaluation writes `metrics`), so a model exported again under another name still hits.
+    described = {k: v for k, v in sidecar.items() if k not in DESCRIPTIVE_FIELDS}
+    described["sequence"] = {k: v for k, v in (sidecar.get("sequence") or {}).items() if k != "modelFile"}
+    digest.update(json.dumps(described, sort_keys=True).encode())
     for name in (sidecar.get("modelFile"), (sidecar.get("sequence") or {}).get("modelFile")):
         if name:  # a file the runtime does not read (the sequence model) may be absent
             named = path.parent / name

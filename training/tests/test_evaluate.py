@@ -330,7 +330,11 @@ def test_a_cached_prediction_is_reused_until_the_model_or_the_audio_changes(tmp_
         changed["name"] = "renamed"
         sidecar.write_text(json.dumps(changed))
         prediction_cache.predict(sidecar, samples, 16000.0)
-        assert len(calls) == 3  # another model file
+        assert len(calls) == 2  # the same model under another name
+        changed["smoothing"] = {"kind": "linear_interpolation", "movingAverageFrames": 3}
+        sidecar.write_text(json.dumps(changed))
+        prediction_cache.predict(sidecar, samples, 16000.0)
+        assert len(calls) == 3  # another model
     finally:
         prediction_cache.use_cache(None)
 
