@@ -61,8 +61,11 @@ def _cell(value: Any) -> str:
 
 
 def unseen_table(summary: dict[str, Any]) -> list[str]:
-    """Markdown lines of the summary's headline table: {"table": {"columns": [...], "rows": [{name, values}]}} or
-    {"figures": {model: {metric: value}}} (t9-ready.json's form); [] when it has neither."""
+    """Markdown lines of the summary's headline table: its "headline_markdown" as written (t9-eval-done.json),
+    {"table": {"columns": [...], "rows": [{name, values}]}}, or {"figures": {model: {metric: value}}}
+    (t9-ready.json's form); [] when it has none of them."""
+    if isinstance(summary.get("headline_markdown"), str):
+        return summary["headline_markdown"].rstrip("\n").split("\n")
     table = summary.get("table")
     if isinstance(table, dict) and "columns" in table and "rows" in table:
         columns = list(table["columns"])
@@ -82,8 +85,24 @@ def unseen_table(summary: dict[str, Any]) -> list[str]:
     return []
 
 
-def ship(source_json: Path, name: str, out: Path, *, summary: dict[str, Any] | None, limits: list[str]) -> Path:
-    """Copies the model into `out` as NAME.*, writes its card; returns the card's path."""
+def _renamed(line: str, renames: dict[str, str]) -> str:
+    for old, new in renames.items():
+        line = line.replace(old, new)
+    return line
+
+
+def ship(
+    source_json: Path,
+    name: str,
+    out: Path,
+    *,
+    summary: dict[str, Any] | None,
+    limits: list[str],
+    renames: dict[str, str] | None = None,
+) -> Path:
+    """Copies the model into `out` as NAME.*, writes its card (the summary's table with `renames` applied, e.g.
+    the exported stems to the shipped names); returns the card's path."""
+    renames = renames or {}
     sidecar = read_sidecar(source_json).json
     files = {source_json.parent / sidecar["modelFile"]: out / f"{name}.onnx"}
     if "sequence" in sidecar:
@@ -99,7 +118,7 @@ def ship(source_json: Path, name: str, out: Path, *, summary: dict[str, Any] | N
     json_path = out / f"{name}.json"
     write_text_atomic(json_path, sidecar_json_text(shipped_sidecar(dict(sidecar), name)))
     card = write_model_card(json_path, limits=limits)
-    table = unseen_table(summary or {})
+    table = [_renamed(line, renames) for line in unseen_table(summary or {})]
     if table:
         text = card.read_text(encoding="utf-8")
         where = summary.get("source", "the issue-9 evaluation") if summary else ""
@@ -124,11 +143,14 @@ def main() -> None:
     parser.add_argument("--name", required=True, choices=sorted(LIMITS), help="the shipped name")
     parser.add_argument("--out", type=Path, default=Path("public/models"))
     parser.add_argument("--summary", type=Path, help="a JSON with the headline table (t9-eval-done.json)")
+    parser.add_argument("--rename", action="append", default=[], metavar="OLD=NEW",
+                        help="a predictor's name in the summary's table and the name to show (repeatable)")  # fmt: skip
     args = parser.parse_args()
     summary = json.loads(args.summary.read_text(encoding="utf-8")) if args.summary else None
     if summary is not None:
         summary.setdefault("source", f"`{args.summary.name}`")
-    card = ship(args.sidecar, args.name, args.out, summary=summary, limits=LIMITS[args.name])
+    renames = dict(pair.split("=", 1) for pair in args.rename)
+    card = ship(args.sidecar, args.name, args.out, summary=summary, limits=LIMITS[args.name], renames=renames)
     print(f"shipped {args.sidecar} as {args.out / args.name}.{{json,onnx}}; card {card}")
 
 
