@@ -194,6 +194,7 @@ async function analyse(command: Extract<AnalysisCommand, { kind: 'analyse' }>): 
         size = blockSamples;
       }
     };
+    let answered = false;
     let pendingEvents: SpeechEvent[] = [];
     let analysedSamples = 0;
     const speechOf = (upTo: number): void => {
@@ -206,7 +207,9 @@ async function analyse(command: Extract<AnalysisCommand, { kind: 'analyse' }>): 
       // Speech events up to the samples whose frames are out (the frames lag their samples by the look-ahead).
       const end = frames.length > 0 ? Math.round(frames[frames.length - 1]!.time * sampleRateHz) : 0;
       speechOf(Math.min(length, end));
-      if (frames.length > 0 || pendingEvents.length > 0) {
+      // The first block is always answered (its reply starts the playback that sends the later parts).
+      if (frames.length > 0 || pendingEvents.length > 0 || !answered) {
+        answered = true;
         post({
           kind: 'frames',
           id,

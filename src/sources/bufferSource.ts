@@ -5,7 +5,7 @@
 import { decodeBufferAudio, monoSamples, type BufferAudio } from '../audio/decodeAudio.ts';
 import { SpeechActivityDetector } from '../audio/speechActivity.ts';
 import { SpeechFaceError } from '../errors.ts';
-import type { AnalysisJob, AnalysisJobReply, AnalysisWorker } from './analysisWorkerClient.ts';
+import type { AnalysisJobReply, AnalysisWorker, RecordingJob } from './analysisWorkerClient.ts';
 import type { Connection, SourceWiring } from './connection.ts';
 
 /** A recording to play with its face (not `BufferSource`: that name is the DOM's ArrayBuffer-or-view type). */
@@ -73,11 +73,29 @@ function playAnalysingAhead(
   node.buffer = buffer;
   node.connect(context.destination);
   let startTime: number | undefined;
-  let job: AnalysisJob | undefined;
+  let job: RecordingJob | undefined;
   const release = (): void => {
     job?.stop();
     job = undefined;
     stopNode(node);
+  };
+  const blocks = {
+    firstBlockSamples: Math.max(1, Math.round(FIRST_BLOCK_SECONDS * rate)),
+    blockSamples: Math.round(LATER_BLOCK_SECONDS * rate),
+    totalSamples: buffer.length,
+  };
+  // Copies of the channels (the mixdown is the worker's): the AudioBuffer keeps playing its own. The first block goes
+  // at once; the rest once playback is scheduled, in parts of PART_SECONDS, one per task: no copy of the whole file
+  // (57 MB for 5 minutes of stereo 48 kHz) holds up the start or blocks the page, and the worker analyses the first
+  // block before it mixes any later part.
+  const part = (start: number, end: number): Float32Array[] =>
+    Array.from({ length: buffer.numberOfChannels }, (_, c) => buffer.getChannelData(c).slice(start, end));
+  const partSamples = Math.round(PART_SECONDS * rate);
+  const sendFrom = (start: number): void => {
+    if (start >= buffer.length || job === undefined) return;
+    const end = Math.min(buffer.length, start + partSamples);
+    job.append(part(start, end));
+    setTimeout(() => sendFrom(end), 0);
   };
   return new Promise<Connection>((resolve, reject) => {
     const onReply = (reply: AnalysisJobReply): void => {
@@ -94,33 +112,14 @@ function playAnalysingAhead(
         node.onended = () => sink.sourceEnded();
         node.start(startTime);
         resolve({ mode: 'playback', release });
+        sendFrom(blocks.firstBlockSamples);
       }
       for (const frame of reply.frames) frame.time += startTime;
       for (const event of reply.speechEvents) event.time += startTime;
       sink.addFrames(reply.frames);
       sink.addSpeechEvents(reply.speechEvents);
     };
-    const length = buffer.length;
-    const blocks = {
-      firstBlockSamples: Math.max(1, Math.round(FIRST_BLOCK_SECONDS * rate)),
-      blockSamples: Math.round(LATER_BLOCK_SECONDS * rate),
-      totalSamples: length,
-    };
-    // Copies of the channels (the mixdown is the worker's): the AudioBuffer keeps playing its own. The first block
-    // goes at once; the rest follows in parts of PART_SECONDS, one per task, so that no copy of the whole file (57 MB
-    // for 5 minutes of stereo 48 kHz) holds up the start or blocks the page.
-    const part = (start: number, end: number): Float32Array[] =>
-      Array.from({ length: buffer.numberOfChannels }, (_, c) => buffer.getChannelData(c).slice(start, end));
-    const recording = analysis.analyse(part(0, blocks.firstBlockSamples), rate, blocks, wiring.speech, onReply);
-    job = recording;
-    const partSamples = Math.round(PART_SECONDS * rate);
-    const sendFrom = (start: number): void => {
-      if (start >= length || job === undefined) return;
-      const end = Math.min(length, start + partSamples);
-      recording.append(part(start, end));
-      setTimeout(() => sendFrom(end), 0);
-    };
-    setTimeout(() => sendFrom(blocks.firstBlockSamples), 0);
+    job = analysis.analyse(part(0, blocks.firstBlockSamples), rate, blocks, wiring.speech, onReply);
   });
 }
 
