@@ -5,6 +5,24 @@ import type { ModelFrame } from '../inference/fapStream.ts';
 /** Seconds and FAP values rounded for text: 1 µs and 1e-4 FAP units, far below what a face can show. */
 export const round = (value: number, digits: number): number => Number(value.toFixed(digits)) + 0; // + 0: no "-0"
 
+/**
+ * `String(round(value, digits))` without the number in between (the CSV's hot path): `toFixed`'s text with its
+ * trailing zeros (and point) dropped, "-0" as "0". The same text wherever it has at most 15 significant digits
+ * (|value| < 10^(15 − digits)): a double prints as the shortest decimal that reads back as it, and no two such
+ * decimals read back as the same double. Elsewhere (and NaN, ±∞) it is `String(round(value, digits))` itself.
+ */
+export function roundedText(value: number, digits: number): string {
+  if (!(Math.abs(value) < 10 ** (15 - digits))) return String(round(value, digits));
+  const fixed = value.toFixed(digits);
+  let end = fixed.length;
+  if (digits > 0) {
+    while (fixed.charCodeAt(end - 1) === 48) end -= 1; // '0'
+    if (fixed.charCodeAt(end - 1) === 46) end -= 1; // '.'
+  }
+  const text = end === fixed.length ? fixed : fixed.slice(0, end);
+  return text === '-0' ? '0' : text;
+}
+
 export interface FramesMeta {
   model: string;
   frameRateHz: number;
@@ -53,7 +71,10 @@ export function csvText(faps: readonly number[]): FrameText {
     head: `${['time', ...faps.map((fap) => `fap${fap}`)].join(',')}\n`,
     rows: (frames) =>
       frames
-        .map((frame) => `${[round(frame.time, 6), ...faps.map((fap) => round(frame.values[fap]!, 4))].join(',')}\n`)
+        .map(
+          (frame) =>
+            `${[roundedText(frame.time, 6), ...faps.map((fap) => roundedText(frame.values[fap]!, 4))].join(',')}\n`,
+        )
         .join(''),
     tail: '',
   };
