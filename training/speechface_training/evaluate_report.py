@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -329,10 +330,11 @@ GOALS = {  # issue 9: closure AUC per source's model; the others apply to both
 
 
 def issue9_goals(rows: Sequence[dict]) -> list[str]:
-    """One line per `live*` / `playback*` row: each issue-9 goal, met or the distance left, on its row's figures."""
+    """One line per row whose name has the word live or playback: each issue-9 goal, met or the distance left."""
     lines = []
     for row in rows:
-        kind = next((k for k in GOALS["closure_auc"] if row["predictor"].startswith(k)), None)
+        words = re.split(r"[-_ .]", row["predictor"])  # live, ship-live, playback-trunk-e20, ...
+        kind = next((k for k in GOALS["closure_auc"] if k in words), None)
         if kind is None:
             continue
         parts = []

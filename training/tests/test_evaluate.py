@@ -370,8 +370,8 @@ def test_the_goal_lines_hold_live_and_playback_to_their_own_closure_auc_and_skip
 
     s1 = {"clips": 3, "error_square": 0.5, "mouth_opening_r": {"mean": 0.93, "median": 0.93},
           "mouth_width_r": {"mean": 0.4, "median": 0.4}}  # fmt: skip
-    results = [{"name": name, "splits": {"test": s1}} for name in ("live", "playback")]
-    table = {"live": closure(), "playback": closure(), "default": closure()}
+    results = [{"name": name, "splits": {"test": s1}} for name in ("live", "ship-playback")]
+    table = {"live": closure(), "ship-playback": closure(), "default": closure()}
     lines = issue9_goals(issue9_rows(results, table, synthetic_voices=["ked", "slt"], pools={}))
     assert len(lines) == 2
     live, playback = lines
