@@ -44,10 +44,13 @@ export async function main(runs = 3, options: { threadCostOnly?: boolean; liveOn
   if (options.liveOnly) return;
   for (const line of formatThreadCost(await measureThreadCost())) console.log(line);
   const start = await measurePlaybackStart();
+  const worker = [...start.startMs.worker].sort((a, b) => a - b);
   console.log(
-    `bufferSource of a ${start.fileSeconds} s file, connect() to its first sample played: with the worker ` +
-      `${start.startMs.worker.toFixed(0)} ms (${start.startMs.workerFirst.toFixed(0)} ms at the first connect, ` +
-      `which starts the worker), on the main thread ${start.startMs.main.toFixed(0)} ms (goal ≤ 100)`,
+    `bufferSource of a ${start.fileSeconds} s stereo file, connect() to its first sample played: with the worker ` +
+      `median ${percentile(worker, 0.5).toFixed(0)} ms (${worker[0]!.toFixed(0)}–${worker[worker.length - 1]!.toFixed(0)} ` +
+      `over ${worker.length} connects; ${start.startMs.workerFirst.toFixed(0)} ms at the first connect, which starts ` +
+      `the worker), on the main thread ${start.startMs.main.toFixed(0)} ms (goal ≤ 100; load average ` +
+      `${os.loadavg()[0]!.toFixed(2)})`,
   );
 }
 

@@ -247,18 +247,21 @@ export function formatThreadCost(figures: ThreadCostFigures): string[] {
 }
 
 export interface PlaybackStartFigures {
-  /** Length of the file played, s. */
+  /** Length of the file played (stereo, at the context's rate), s. */
   fileSeconds: number;
   /**
-   * From calling `connect(bufferSource(file))` to its first sample's scheduled play time, ms: on the main thread, and
-   * with the worker at the first connect (which starts the worker) and at the next.
+   * From calling `connect(bufferSource(file))` to its first sample's scheduled play time, ms: on the main thread, with
+   * the worker at the first connect (which starts the worker), and at each of the `WORKER_CONNECTS` connects after it.
    */
-  startMs: Record<'main' | 'worker' | 'workerFirst', number>;
+  startMs: { main: number; workerFirst: number; worker: number[] };
 }
 
+/** Connects of the worker path after the first, each disconnected after a pause (their start varies with load). */
+const WORKER_CONNECTS = 5;
+
 /**
- * How long a long file (the speech WAV repeated to `fileSeconds`, as an AudioBuffer) takes to start playing after
- * `connect()`, with the analysis worker and on the main thread, in one headless Chromium.
+ * How long a long file (the speech WAV repeated to `fileSeconds` in both channels of an AudioBuffer) takes to start
+ * playing after `connect()`, with the analysis worker and on the main thread, in one headless Chromium.
  */
 export async function measurePlaybackStart(fileSeconds = 300): Promise<PlaybackStartFigures> {
   const wav = speechBetweenSilences(0.5);
@@ -269,30 +272,37 @@ export async function measurePlaybackStart(fileSeconds = 300): Promise<PlaybackS
     await page.goto(`${url}tests/e2e/runtime-page.html`, { waitUntil: 'domcontentloaded', timeout: 180_000 });
     await page.waitForFunction(() => window.pageReady === true, undefined, { timeout: 180_000 });
     const startMs = await page.evaluate(
-      async ({ wavUrl, fileSeconds }) => {
+      async ({ wavUrl, fileSeconds, workerConnects }) => {
         const { SpeechFace, bufferSource } = window.speechface;
-        const result: Record<string, number> = {};
+        const result = { main: NaN, workerFirst: NaN, worker: [] as number[] };
         for (const analysisThread of ['worker', 'main'] as const) {
           const speech = await SpeechFace.create({ analysisThread, loadTimeoutSeconds: Infinity });
           const context = speech.context;
           const clip = await context.decodeAudioData(await (await fetch(wavUrl)).arrayBuffer());
-          const file = context.createBuffer(1, Math.round(fileSeconds * context.sampleRate), context.sampleRate);
-          const samples = file.getChannelData(0);
+          const file = context.createBuffer(2, Math.round(fileSeconds * context.sampleRate), context.sampleRate);
           const source = clip.getChannelData(0);
-          for (let offset = 0; offset < samples.length; offset += source.length)
-            samples.set(source.subarray(0, Math.min(source.length, samples.length - offset)), offset);
-          const connects = analysisThread === 'worker' ? ['workerFirst', 'worker'] : ['main'];
-          for (const name of connects) {
+          for (let channel = 0; channel < 2; channel += 1) {
+            const samples = file.getChannelData(channel);
+            for (let offset = 0; offset < samples.length; offset += source.length)
+              samples.set(source.subarray(0, Math.min(source.length, samples.length - offset)), offset);
+          }
+          const connects = analysisThread === 'worker' ? 1 + workerConnects : 1;
+          for (let n = 0; n < connects; n += 1) {
             const before = window.scheduledStarts.length;
             const calledAt = context.currentTime;
             await speech.connect(bufferSource(file));
-            result[name] = ((window.scheduledStarts[before]?.when ?? NaN) - calledAt) * 1000;
+            const ms = ((window.scheduledStarts[before]?.when ?? NaN) - calledAt) * 1000;
+            if (analysisThread === 'main') result.main = ms;
+            else if (n === 0) result.workerFirst = ms;
+            else result.worker.push(ms);
+            await new Promise((resolve) => setTimeout(resolve, 1500));
+            await speech.disconnect();
           }
           await speech.dispose();
         }
-        return result as Record<'main' | 'worker' | 'workerFirst', number>;
+        return result;
       },
-      { wavUrl: servedPath(wav.path), fileSeconds },
+      { wavUrl: servedPath(wav.path), fileSeconds, workerConnects: WORKER_CONNECTS },
     );
     return { fileSeconds, startMs };
   } finally {
