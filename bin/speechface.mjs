@@ -14,13 +14,25 @@ import { createNodeIo } from './nodeIo.mjs';
 // before onnxruntime-web loads (loadCli imports it).
 setFlagsFromString('--liftoff-only');
 
+/** The CLI module and what to release after it ran: a source checkout keeps Vite's server open until then, because
+ * the CLI imports some of its modules lazily (a closed module runner cannot load them). */
 async function loadCli() {
   const source = fileURLToPath(new URL('../src/cli/index.ts', import.meta.url));
-  if (!existsSync(source)) return import(new URL('../dist/cli.js', import.meta.url).href);
-  const { runnerImport } = await import('vite');
-  const { module } = await runnerImport(source, { configFile: false, logLevel: 'error' });
-  return module;
+  if (!existsSync(source)) return { cli: await import(new URL('../dist/cli.js', import.meta.url).href), close() {} };
+  const { createServer } = await import('vite');
+  const server = await createServer({
+    configFile: false,
+    logLevel: 'error',
+    appType: 'custom',
+    server: { middlewareMode: true, hmr: false, watch: null, ws: false },
+    optimizeDeps: { noDiscovery: true, include: [] },
+  });
+  return { cli: await server.ssrLoadModule(source), close: () => server.close() };
 }
 
-const { runCli } = await loadCli();
-process.exitCode = await runCli(process.argv.slice(2), createNodeIo());
+const { cli, close } = await loadCli();
+try {
+  process.exitCode = await cli.runCli(process.argv.slice(2), createNodeIo());
+} finally {
+  await close();
+}
