@@ -11,6 +11,10 @@ export default defineConfig({
           name: 'unit',
           include: ['tests/unit/**/*.test.ts'],
           environment: 'node',
+          // Vitest's 5 s default is a wall-clock bound: under load 20+ on 2 cores, tests that load a model, a lazy
+          // chunk or a custom element's first frame took longer (defineElement, speechfaceLifecycle) and failed.
+          testTimeout: 30_000,
+          hookTimeout: 60_000,
         },
       },
       {
