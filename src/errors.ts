@@ -39,6 +39,8 @@ export const SPEECHFACE_ERROR_FIXES = {
   UNKNOWN_VISEME_OR_EXPRESSION: 'use a viseme 0-14 (VISEMES) or an expression 0-6 / name (EXPRESSIONS)',
   NO_MORPH_TARGETS: 'pass a glTF scene with morph targets named as ARKit, VRM or Oculus do, or give morphTargetNames',
   FACE_DISPOSED: 'create a new face or binding: this one was disposed',
+  AVATAR_LOAD_FAILED:
+    'check that the avatar URL is right and served, and that the file is glTF/GLB (a VRM needs `configure({ gltfLoaderPlugins })`)',
   WEBGL_UNAVAILABLE:
     "turn on WebGL 2 (the browser's hardware acceleration setting; a headless browser needs a GPU or SwiftShader), or show the face in a browser that has it",
 } as const;

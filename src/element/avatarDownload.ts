@@ -34,7 +34,7 @@ async function download(url: string, signal: AbortSignal): Promise<ArrayBuffer> 
     if (!response.ok) throw new Error(`HTTP ${response.status} ${response.statusText}`.trim());
     return await response.arrayBuffer();
   } catch (error) {
-    throw new SpeechFaceError('UNSUPPORTED_INPUT', `the avatar ${url} could not be downloaded (${String(error)})`, {
+    throw new SpeechFaceError('AVATAR_LOAD_FAILED', `the avatar ${url} could not be downloaded (${String(error)})`, {
       cause: error,
     });
   }

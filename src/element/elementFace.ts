@@ -76,7 +76,7 @@ async function avatarFace(
   try {
     gltf = await loader.parseAsync(bytes, LoaderUtils.extractUrlBase(url));
   } catch (error) {
-    throw new SpeechFaceError('UNSUPPORTED_INPUT', `the avatar ${url} could not be loaded as glTF (${String(error)})`, {
+    throw new SpeechFaceError('AVATAR_LOAD_FAILED', `the avatar ${url} could not be loaded as glTF (${String(error)})`, {
       cause: error,
     });
   }

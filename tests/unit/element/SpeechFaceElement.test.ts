@@ -78,6 +78,32 @@ describe('<speech-face> avatar loading', () => {
   });
 });
 
+describe('<speech-face> with an avatar it cannot load', () => {
+  /** The first error other than the fake page's missing WebGL, with `fetch` answering every request by `respond`. */
+  async function avatarError(respond: () => Response): Promise<SpeechFaceError> {
+    vi.stubGlobal('fetch', async () => respond());
+    const element = await createElement();
+    const error = nextEvent<SpeechFaceError>(element, 'error', (reported) => reported.code !== 'WEBGL_UNAVAILABLE');
+    element.setAttribute('avatar', AVATAR_URL);
+    element.connectedCallback();
+    return error;
+  }
+
+  it('fires AVATAR_LOAD_FAILED naming the URL and the HTTP status when the download fails', async () => {
+    const reported = await avatarError(() => new Response('missing', { status: 404, statusText: 'Not Found' }));
+    expect(reported.code).toBe('AVATAR_LOAD_FAILED');
+    expect(reported.message).toContain(AVATAR_URL);
+    expect(reported.message).toContain('HTTP 404');
+    expect(reported.message).toContain(`Fix: ${SPEECHFACE_ERROR_FIXES.AVATAR_LOAD_FAILED}.`);
+  });
+
+  it('fires AVATAR_LOAD_FAILED when the file is not glTF', async () => {
+    const reported = await avatarError(() => new Response(new Uint8Array([1, 2, 3, 4, 5, 6, 7, 8])));
+    expect(reported.code).toBe('AVATAR_LOAD_FAILED');
+    expect(reported.message).toMatch(/could not be loaded as glTF/);
+  });
+});
+
 describe('<speech-face> without WebGL', () => {
   it('fires an error event with WEBGL_UNAVAILABLE, naming WebGL and the fix, instead of throwing', async () => {
     const element = await createElement();
