@@ -76,9 +76,13 @@ async function avatarFace(
   try {
     gltf = await loader.parseAsync(bytes, LoaderUtils.extractUrlBase(url));
   } catch (error) {
-    throw new SpeechFaceError('AVATAR_LOAD_FAILED', `the avatar ${url} could not be loaded as glTF (${String(error)})`, {
-      cause: error,
-    });
+    throw new SpeechFaceError(
+      'AVATAR_LOAD_FAILED',
+      `the avatar ${url} could not be loaded as glTF (${String(error)})`,
+      {
+        cause: error,
+      },
+    );
   }
   const { root, binding, update } = bindGltfAvatar(gltf, url, idle);
   const facing = binding.convention === 'vrm0' ? -1 : 1; // VRM 0.x models face -z
