@@ -7,16 +7,7 @@ import {
   parseIdleAttribute,
   parseUrlAttribute,
 } from '../../../src/element/attributes.ts';
-
-/** The error `action` throws (the test fails when it throws none). */
-function thrown(action: () => unknown): unknown {
-  try {
-    action();
-  } catch (error) {
-    return error;
-  }
-  throw new Error('expected a throw');
-}
+import { thrown } from '../thrown.ts';
 
 describe('<speech-face> attributes', () => {
   it('keeps idle life on unless the idle attribute says off', () => {

@@ -15,6 +15,7 @@ import { mediaStreamSource } from '../../../src/sources/mediaStreamSource.ts';
 import { microphoneSource } from '../../../src/sources/microphoneSource.ts';
 import { pushSource } from '../../../src/sources/pushSource.ts';
 import { modelKindOf, type SpeechSource } from '../../../src/sources/speechSource.ts';
+import { thrown } from '../thrown.ts';
 
 /** Two shipped models, one per kind, as the library ships them once `live` and `playback` are its defaults. */
 const TWO_SHIPPED: ShippedModels = {
@@ -22,15 +23,6 @@ const TWO_SHIPPED: ShippedModels = {
   defaults: { live: 'live', playback: 'playback' },
   source: (name) => ({ sidecarUrl: `https://lib.test/models/${name}.json` }),
 };
-
-function thrown(run: () => unknown): unknown {
-  try {
-    run();
-  } catch (error) {
-    return error;
-  }
-  throw new Error('expected a throw');
-}
 
 describe('resolveModelChoice', () => {
   it('gives each kind its shipped default when no model is named', () => {
