@@ -145,8 +145,6 @@ export class SpeechFace {
   /** The kind of the source connected last (`live` before the first connect). */
   private currentKind: ModelKind = 'live';
   private readonly views: Map<LoadedModel, ModelView>;
-  private timeline: FapTimeline;
-  private output: SpeechOutputFrame;
   private readonly speechOptions: SpeechActivityOptions;
   private readonly workletUrl: string;
   private readonly loadTimeoutSeconds: number;
@@ -183,7 +181,6 @@ export class SpeechFace {
         },
       ]),
     );
-    ({ timeline: this.timeline, output: this.output } = this.views.get(models.live)!);
     this.speechOptions = options.speech;
     this.workletUrl = options.workletUrl;
     this.loadTimeoutSeconds = options.loadTimeoutSeconds;
@@ -194,6 +191,16 @@ export class SpeechFace {
   /** The model of the source connected last (the `live` model before the first connect); see `models`. */
   get model(): LoadedModel {
     return this.models[this.currentKind];
+  }
+
+  /** The current model's frames on the clock. */
+  private get timeline(): FapTimeline {
+    return this.views.get(this.model)!.timeline;
+  }
+
+  /** The current model's frame that `update` returns. */
+  private get output(): SpeechOutputFrame {
+    return this.views.get(this.model)!.output;
   }
 
   /**
@@ -273,10 +280,9 @@ export class SpeechFace {
     const generation = ++this.connectGeneration;
     await this.ensureRunning();
     if (generation !== this.connectGeneration) return; // a later connect/disconnect/dispose won
-    // The source's kind picks its model, and the timeline and output frame of that model's FAPs and rate.
+    // The source's kind picks its model, and so the timeline and output frame of that model's FAPs and rate.
     const kind = modelKindOf(source);
     this.currentKind = kind;
-    ({ timeline: this.timeline, output: this.output } = this.views.get(this.models[kind])!);
     const connection = await openSource(source, this.wiring(generation, kind));
     if (generation !== this.connectGeneration || this.currentState === 'disposed') {
       connection.release(); // a later connect/disconnect/dispose won
