@@ -6,6 +6,8 @@ Data (each utterance × its augmented copies, features cached by dataset.Feature
   pocketsphinx alignment (`align --grid`, TSV per clip) where one exists; silences from GRID's own word timings
   (`align/CLIP.align`, units of 1/25000 s) for every clip.
 - Train-side synthetic voices (`synthesize`: VOICE/ID.wav + ID.tsv with exact phone times): phone classes; no FAPs.
+- Recorded speech without video (the LibriSpeech train speakers, `align --librispeech --splits train`): the same,
+  its confident phones only (frames in a gap of the TSV are unknown: no phone loss, no closure or rest pull).
 
 Loss per output frame n (standardised FAP units, like `default`):
 - FAP regression on s1 frames with a tracked face, weight 1 + `closure_weight` inside /p b m/ (the tracked lips
@@ -356,8 +358,12 @@ def train_phonetic(
     voices_dir: Path,
     voices: list[str],
     cache_dir: Path | None = None,
+    recorded: dict[str, list[tuple[Path, list[PhoneSegment]]]] | None = None,
 ) -> dict:
-    """One training run; writes checkpoint.pt, run.json and loss.png into `out_dir`, returns run.json's dict."""
+    """One training run; writes checkpoint.pt, run.json and loss.png into `out_dir`, returns run.json's dict.
+
+    `recorded`: corpora of recorded speech with phones (name → (audio path, phones)), e.g. the LibriSpeech train
+    speakers (phones/corpora.librispeech_train_corpus): used as the synthetic voices are, without a per-voice cap."""
     from speechface_training import features as features_package
     from speechface_training.features.config import feature_lookahead_seconds, feature_names, preset_config
     from speechface_training.phones.festival import load_voice_corpus
@@ -393,6 +399,7 @@ def train_phonetic(
     augmentations = [Augmentation(), *draw_augmentations(config.augmented_copies, seed=config.seed + 1)]
     voice_augmentations = [Augmentation(), *draw_augmentations(config.voice_augmented_copies, seed=config.seed + 7)]
     corpora = {v: load_voice_corpus(voices_dir, v)[: config.max_voice_utterances] for v in voices}
+    corpora.update(recorded or {})
     for voice, corpus in corpora.items():
         if not corpus:
             raise DatasetError(f"no synthesised utterances of {voice} in {voices_dir}: run `synthesize` first")

@@ -146,3 +146,39 @@ def test_the_phonetic_command_refuses_a_held_out_voice(tmp_path, capsys):
                  "--voices", "kal_diphone", "flite-slt"])  # fmt: skip
     assert code == 2
     assert "flite-slt is a held-out voice" in capsys.readouterr().out
+
+
+def _librispeech_folder(tmp_path, names):
+    import soundfile
+
+    from speechface_training.phones.timing import write_phone_tsv
+
+    audio, alignments = tmp_path / "librispeech", tmp_path / "alignments"
+    alignments.mkdir()
+    for name in names:
+        folder = audio / name.split("-")[0]
+        folder.mkdir(parents=True, exist_ok=True)
+        soundfile.write(str(folder / f"{name}.flac"), np.zeros(1600), 16000)
+        write_phone_tsv(alignments / f"{name}.tsv", [PhoneSegment(0.0, 0.05, "SIL"), PhoneSegment(0.07, 0.1, "M")])
+    return audio, alignments
+
+
+def test_librispeech_train_alignments_become_a_corpus_of_audio_and_confident_phones(tmp_path):
+    from speechface_training.phones.corpora import librispeech_train_corpus
+
+    audio, alignments = _librispeech_folder(tmp_path, ["26-495-0002", "19-198-0000"])  # train speakers
+    corpus = librispeech_train_corpus(audio, alignments)
+    assert [path.name for path, _ in corpus] == ["19-198-0000.flac", "26-495-0002.flac"]
+    assert [s.phone for s in corpus[0][1]] == ["SIL", "M"]  # the gap 0.05-0.07 s stays unknown
+    assert classes_at(corpus[0][1], np.array([0.06]))[0] == UNKNOWN
+
+
+def test_the_phonetic_command_refuses_librispeech_alignments_of_a_test_speaker(tmp_path, capsys):
+    from speechface_training.cli import main
+
+    audio, alignments = _librispeech_folder(tmp_path, ["19-198-0000", "40-222-0001"])  # 40: a test speaker
+    code = main(["phonetic", "--design", "trunk", "--prepared", str(tmp_path), "--out", str(tmp_path / "run"),
+                 "--voices", "kal_diphone", "--librispeech", str(audio),
+                 "--librispeech-alignments", str(alignments)])  # fmt: skip
+    assert code == 2
+    assert "outside the train split (40)" in capsys.readouterr().out

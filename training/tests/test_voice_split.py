@@ -52,3 +52,14 @@ def test_held_out_festival_voices_exist_for_the_closure_table():
 def test_an_unlisted_voice_is_refused():
     with pytest.raises(KeyError, match="voice_split.py"):
         split_of("flite", "unknown")
+
+
+def test_no_train_voice_is_a_variant_of_a_held_out_voice_or_variant():
+    held_out = [entry.voice for entry in SYNTHETIC_VOICES if entry.corpus == "espeak-ng" and entry.split == "held-out"]
+    held_bases = {voice.split("+")[0] for voice in held_out if "+" not in voice}
+    held_variants = {voice.split("+")[1] for voice in held_out if "+" in voice}
+    train = [entry.voice for entry in SYNTHETIC_VOICES if entry.corpus == "espeak-ng" and entry.split == "train"]
+    assert any("+" in voice for voice in train)  # the female variants
+    for voice in train:
+        base, _, variant = voice.partition("+")
+        assert base not in held_bases and variant not in held_variants, voice

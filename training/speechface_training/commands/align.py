@@ -30,7 +30,8 @@ def _add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--max-clips", type=int, default=None, help="align at most this many clips")
     add_engine_arguments(parser)  # --grid / --librispeech: --engine, --workers, --ray-address
     parser.add_argument("--splits", nargs="+", default=None, metavar="SPLIT",
-                        help="--grid: only clips of these splits of DIR/split.tsv (e.g. train val)")  # fmt: skip
+                        help="--grid: only clips of these splits of DIR/split.tsv (e.g. train val); "
+                             "--librispeech: only speakers of these splits of phones/voice_split.py")  # fmt: skip
 
 
 def grid_clips(grid_dir: Path, splits: list[str] | None) -> list[Path]:
@@ -43,6 +44,16 @@ def grid_clips(grid_dir: Path, splits: list[str] | None) -> list[Path]:
     with open(grid_dir / "split.tsv", encoding="utf-8", newline="") as handle:
         wanted = {row["clip"] for row in csv.DictReader(handle, delimiter="\t") if row["split"] in splits}
     return [clip for clip in clips if clip.stem in wanted]
+
+
+def librispeech_files(root: Path, splits: list[str] | None) -> list[Path]:
+    """ROOT's *.flac by name; with `splits`, only those whose speaker phones/voice_split.py puts in one of them."""
+    from speechface_training.phones.voice_split import librispeech_split
+
+    files = sorted(root.rglob("*.flac"), key=lambda path: path.name)
+    if splits is None:
+        return files
+    return [path for path in files if librispeech_split(path.stem.split("-")[0]) in splits]
 
 
 def _festival_check(args: argparse.Namespace) -> None:
@@ -102,7 +113,7 @@ def _run(args: argparse.Namespace) -> int:
             items = [(c.stem, partial(grid_clip_phones, c, args.grid / "align" / f"{c.stem}.align")) for c in clips]
             jobs.append(("grid-s1", items))
         if args.librispeech is not None:
-            files = sorted(args.librispeech.rglob("*.flac"))[: args.max_clips]
+            files = librispeech_files(args.librispeech, args.splits)[: args.max_clips]
             jobs.append(("librispeech", [(f.stem, partial(librispeech_phones, f)) for f in files]))
         for name, items in jobs:
             started = time.monotonic()

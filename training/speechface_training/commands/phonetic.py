@@ -49,6 +49,9 @@ def _add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="voice folders of --voices-dir (kal_diphone, flite-awb, espeak-ng-en-us, ...) or "
                              "train (Festival's train voices); each a train voice of voice_split.py")  # fmt: skip
     parser.add_argument("--voices-dir", type=Path, default=DEFAULT_VOICES_DIR, help="`synthesize` output folder")
+    parser.add_argument("--librispeech", type=Path, default=None, help="LibriSpeech folder (.flac) of the alignments")
+    parser.add_argument("--librispeech-alignments", type=Path, default=None,
+                        help="`align --librispeech DIR --splits train` TSVs: train speakers only")  # fmt: skip
     parser.add_argument("--patience", type=int, default=4, help="epochs without a better s1 validation loss")
     parser.add_argument("--voice-augmented-copies", type=int, default=2, help="perturbed copies per utterance")
     parser.add_argument("--max-voice-utterances", type=int, help="only the first N utterances of each voice")
@@ -73,6 +76,18 @@ def _run(args: argparse.Namespace) -> int:
         if split != "train":
             print(f"phonetic: {voice} is a {split} voice (phones/voice_split.py): train only on train voices")
             return 2
+    recorded = {}
+    if (args.librispeech is None) != (args.librispeech_alignments is None):
+        print("phonetic: give --librispeech and --librispeech-alignments together")
+        return 2
+    if args.librispeech is not None:
+        from speechface_training.phones.corpora import librispeech_train_corpus
+
+        try:
+            recorded["librispeech"] = librispeech_train_corpus(args.librispeech, args.librispeech_alignments)
+        except ValueError as error:
+            print(f"phonetic: {error}")
+            return 2
     offsets = args.phone_offsets or ((0,) if args.design == "trunk" else (-8, 0, 4, 8))
     config = PhoneticTrainConfig(
         architecture=args.design,
@@ -91,7 +106,7 @@ def _run(args: argparse.Namespace) -> int:
     try:
         run = train_phonetic(config, args.prepared, args.out, alignments_dir=args.alignments,
                              grid_align_dir=args.grid_align, voices_dir=args.voices_dir,
-                             voices=voices, cache_dir=args.cache)  # fmt: skip
+                             voices=voices, cache_dir=args.cache, recorded=recorded)  # fmt: skip
     except DatasetError as error:
         print(f"phonetic: {error}")
         return 2

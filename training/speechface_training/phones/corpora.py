@@ -77,6 +77,29 @@ def librispeech_phones(audio_path: Path) -> list[PhoneSegment]:
     return recognised_confident_phones(samples, sample_rate_hz)
 
 
+def librispeech_train_corpus(root: Path, alignments_dir: Path) -> list[tuple[Path, list[PhoneSegment]]]:
+    """(flac path, confident phones) of every `align --librispeech` TSV in `alignments_dir` whose audio is under
+    `root`, in name order: the LibriSpeech corpus of `phonetic` (gaps in a TSV stay unknown).
+
+    Raises ValueError naming the speakers when a TSV is of a speaker that phones/voice_split.py does not put in
+    `train` (the val and test speakers are for tuning and the unseen table), or when its audio is missing."""
+    from speechface_training.phones.timing import read_phone_tsv
+    from speechface_training.phones.voice_split import librispeech_split
+
+    audio = {path.stem: path for path in Path(root).rglob("*.flac")}
+    tsvs = sorted(Path(alignments_dir).glob("*.tsv"))
+    not_train = sorted({t.stem.split("-")[0] for t in tsvs if librispeech_split(t.stem.split("-")[0]) != "train"})
+    if not_train:
+        shown = ", ".join(not_train[:5])
+        raise ValueError(f"{alignments_dir} has alignments of LibriSpeech speakers outside the train split "
+                         f"({shown}): align only `--splits train` into the training folder")  # fmt: skip
+    missing = [t.stem for t in tsvs if t.stem not in audio]
+    if missing:
+        raise ValueError(f"no audio under {root} for {len(missing)} alignments ({missing[0]}, ...): "
+                         "give the LibriSpeech folder they were aligned from")  # fmt: skip
+    return [(audio[t.stem], read_phone_tsv(t)) for t in tsvs]
+
+
 def _align_one(aligner: Callable[[], list[PhoneSegment]]) -> tuple[list[PhoneSegment] | None, str | None]:
     """Task: (segments, None), or (None, the reason) when pocketsphinx refuses the clip."""
     from speechface_training.phones.sphinx import AlignmentError

@@ -3,8 +3,10 @@
 - GRID s1: its clips keep the split of `split.tsv` beside the data (one speaker; the face side learns from it).
 - LibriSpeech sample: each speaker by a hash of the speaker id: SHA-256 of "librispeech:ID", first 8 hex digits
   mod 100: < 80 train, < 90 val, else test. Stable across machines and runs, independent of the file order.
-- Synthetic voices: named below, train or held-out. A speaker behind two engines (Festival's and flite's `kal`,
-  `slt`) sits on one side. MBROLA voices are held-out only: never train or tune on them.
+- Synthetic voices: named below, train or held-out (espeak-ng's female variants f1, f2, f4 of its train voices
+  en-us and en-gb train; f3, the variant of the held-out en-us+f3, is on no base a train voice). A speaker behind
+  two engines (Festival's and flite's `kal`, `slt`) sits on one side. MBROLA voices are held-out only: never
+  train or tune on them.
 
 `write_voice_split` writes the whole table (reference/voice-split.tsv, checked by a test to equal what this module
 says); `split_of` answers for one voice.
@@ -44,6 +46,19 @@ SYNTHETIC_VOICES: tuple[VoiceEntry, ...] = (
     VoiceEntry("espeak-ng", "en-gb", "train", "pocketsphinx-aligned", "formant synthesis"),
     VoiceEntry("espeak-ng", "en-gb-scotland", "train", "pocketsphinx-aligned", "formant synthesis"),
     VoiceEntry("espeak-ng", "en-us+f3", "held-out", "pocketsphinx-aligned", "formant synthesis, female variant"),
+    # female train variants (issue 9): f1, f2, f4 of the train bases en-us and en-gb. Not f3 on any base (the
+    # variant of the held-out en-us+f3) and no variant of the held-out en-gb-x-rp: a judgement call, kept away.
+    *(
+        VoiceEntry(
+            "espeak-ng",
+            f"{base}+{variant}",
+            "train",
+            "pocketsphinx-aligned",
+            f"formant synthesis, female variant {variant} of the train voice {base}",
+        )  # fmt: skip
+        for base in ("en-us", "en-gb")
+        for variant in ("f1", "f2", "f4")
+    ),
     VoiceEntry("espeak-ng", "en-gb-x-rp", "held-out", "pocketsphinx-aligned", "formant synthesis"),
     VoiceEntry("mbrola", "any (us1, us2, us3, en1, ...)", "held-out", "exact", "evaluation only: never train or tune"),
 )
