@@ -27,18 +27,19 @@ import soundfile
 import torch
 from scipy.signal import resample_poly
 
+from speechface_training.golden import shipped_sidecars
 from speechface_training.runtime import predict_faps
 
 ROOT = Path(__file__).resolve().parents[1]
 GRID_WAV = "tests/fixtures/audio/grid-s1-bbaf3s.wav"
 GRID_44K_WAV = "tests/fixtures/audio/grid-s1-bbaf3s-44k-stereo-24bit.wav"
-# (model sidecar, input WAV), paths from the repository root: the cases of tests/unit/cli/runCli.test.ts.
+# (model sidecar, input WAV), paths from the repository root: the cases of tests/unit/cli/runCli.test.ts, the
+# fixture models and every shipped model (each model sidecar in public/models, found there, on the GRID clip).
 CLI_CASES = (
     ("tests/fixtures/models/random-default.json", GRID_WAV),
     ("tests/fixtures/models/random-default.json", GRID_44K_WAV),
     ("tests/fixtures/models/random-paper.json", GRID_WAV),
-    ("public/models/default.json", GRID_WAV),
-    ("public/models/paper.json", GRID_WAV),
+    *((path.relative_to(ROOT).as_posix(), GRID_WAV) for path in shipped_sidecars(ROOT / "public" / "models")),
 )
 CLI_GOLDEN_DECIMALS = 6  # FAP units; the parity tolerances are 2e-4 and above
 

@@ -13,6 +13,10 @@ Signals (all deterministic):
   sine-sweep   1 s exponential sweep 100 Hz → 0.45·fs, amplitude 0.5
   clipped      the speech clip from 0.7 s to 1.7 s, gain ×4, hard-clipped to [−1, 1]
 
+Shipped models (`shipped-<name>-<signal>.json`): every model sidecar in public/models, run by the reference runtime on
+the `speech` and `silence` signals of its preset (`write_shipped_goldens`; the `golden` command writes them too), so
+the parity tests of both suites cover whatever ships, found in the folder, not named by hand.
+
 Other fixture files (`model-*.json`, written by `export --model-goldens`) may share the folder.
 """
 
@@ -50,6 +54,13 @@ ABSOLUTE_TOLERANCE = 1e-4
 
 REPOSITORY_ROOT = Path(__file__).resolve().parents[2]
 SPEECH_WAV = REPOSITORY_ROOT / "tests" / "fixtures" / "audio" / "grid-s1-bbaf3s.wav"
+SHIPPED_MODELS_DIR = REPOSITORY_ROOT / "public" / "models"
+SHIPPED_GOLDEN_SIGNALS: tuple[str, ...] = ("speech", "silence")
+SHIPPED_GOLDEN_PREFIX = "shipped-"
+# The trained models' FAPs reach ~2600 units: float32 sums in another order (onnxruntime-web's wasm kernels against
+# MLAS, the batch against the sequence model) differ there by ~5e-4 units, so the absolute term is 2e-3 FAP units
+# (invisible on a face); the relative term is the feature goldens'.
+SHIPPED_FAP_TOLERANCE = {"relative": 1e-4, "absolute": 2e-3}
 
 
 def encode_array(values: np.ndarray) -> dict[str, Any]:
@@ -162,3 +173,59 @@ def read_golden(path: Path) -> dict[str, Any]:
     for key in ("samples", "raw", "causalNormalized", "globalNormalized"):
         record[key] = decode_array(record[key])
     return record
+
+
+def shipped_sidecars(models_dir: Path = SHIPPED_MODELS_DIR) -> list[Path]:
+    """Every model sidecar in the shipped models' folder (a `*.json` whose `format` is "speechface-model"), by name."""
+    found = []
+    for path in sorted(Path(models_dir).glob("*.json")):
+        try:
+            if json.loads(path.read_text(encoding="utf-8")).get("format") == "speechface-model":
+                found.append(path)
+        except (ValueError, AttributeError):
+            continue
+    return found
+
+
+def shipped_golden_file_name(model_name: str, signal_name: str) -> str:
+    """`shipped-<model>-<signal>.json`."""
+    return f"{SHIPPED_GOLDEN_PREFIX}{model_name}-{signal_name}.json"
+
+
+def compute_shipped_golden(sidecar_path: Path, signal_name: str, *, golden_dir: Path) -> dict[str, Any]:
+    """A shipped model's golden on one signal: `export.compute_model_golden` on the feature golden of its preset,
+    without the input windows and the decoded frames (hundreds of KiB for a long context; the FAP frames from the
+    samples check the whole pipeline), with `modelPath` (from the repository root) and SHIPPED_FAP_TOLERANCE."""
+    from speechface_training.export import compute_model_golden
+
+    preset = json.loads(Path(sidecar_path).read_text(encoding="utf-8"))["preset"]
+    feature_golden = Path(golden_dir) / golden_file_name(preset, signal_name)
+    if not feature_golden.is_file():
+        raise FeatureError("MISSING_FIXTURE", f"{feature_golden} not found: the feature goldens come first")
+    record = compute_model_golden(Path(sidecar_path), feature_golden)
+    for key in ("windows", "decoded"):
+        record.pop(key, None)
+    resolved = Path(sidecar_path).resolve()
+    try:
+        record["modelPath"] = resolved.relative_to(REPOSITORY_ROOT).as_posix()
+    except ValueError:
+        record["modelPath"] = resolved.as_posix()
+    record["generator"] = "python -m speechface_training golden --out tests/fixtures/golden"
+    record["tolerance"] = {**record["tolerance"], "windowsAndFapsFromSamples": dict(SHIPPED_FAP_TOLERANCE)}
+    return record
+
+
+def write_shipped_goldens(out_dir: Path, *, models_dir: Path = SHIPPED_MODELS_DIR) -> list[Path]:
+    """`shipped-<model>-<signal>.json` for every shipped sidecar and SHIPPED_GOLDEN_SIGNALS, from the feature
+    goldens in `out_dir`; removes the `shipped-*.json` of models that no longer ship. Returns the paths written."""
+    written = []
+    for sidecar_path in shipped_sidecars(models_dir):
+        for signal_name in SHIPPED_GOLDEN_SIGNALS:
+            record = compute_shipped_golden(sidecar_path, signal_name, golden_dir=out_dir)
+            path = Path(out_dir) / shipped_golden_file_name(sidecar_path.stem, signal_name)
+            write_json_atomic(path, record)
+            written.append(path)
+    for stale in sorted(Path(out_dir).glob(f"{SHIPPED_GOLDEN_PREFIX}*.json")):
+        if stale not in written:
+            stale.unlink()
+    return written

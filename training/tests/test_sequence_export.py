@@ -9,7 +9,7 @@ import onnxruntime
 import pytest
 
 from speechface_training import export
-from speechface_training.golden import decode_array
+from speechface_training.golden import decode_array, shipped_sidecars
 from speechface_training.sequence_export import (
     SEQUENCE_TOLERANCE,
     max_sequence_batch_difference,
@@ -43,7 +43,19 @@ def test_sequence_model_gives_the_golden_outputs_of_the_batch_model(signal):
     assert np.max(np.abs(outputs - expected) / scale) <= SEQUENCE_TOLERANCE
 
 
-@pytest.mark.parametrize("name", ["public/models/default", "tests/fixtures/models/random-default"])
+# Every shipped sidecar that names a sequence model (found in public/models, not named here) and the fixture's.
+SEQUENCE_SIDECARS = [
+    path.relative_to(ROOT).with_suffix("").as_posix()
+    for path in shipped_sidecars()
+    if "sequence" in json.loads(path.read_text())
+] + ["tests/fixtures/models/random-default"]
+
+
+def test_the_shipped_default_model_has_a_sequence_model():
+    assert "public/models/default" in SEQUENCE_SIDECARS
+
+
+@pytest.mark.parametrize("name", SEQUENCE_SIDECARS)
 def test_committed_sequence_model_equals_its_batch_model(name):
     sidecar = json.loads((ROOT / f"{name}.json").read_text())
     folder = (ROOT / name).parent

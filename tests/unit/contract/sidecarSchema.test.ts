@@ -81,9 +81,10 @@ function mutated(mutation: Mutation): unknown {
 }
 
 describe('the sidecar schema and the runtime validation', () => {
-  it('accept the shipped models and the exported fixture models', () => {
-    for (const path of ['public/models/default.json', 'public/models/paper.json']) {
-      expect(sidecarFiles).toContain(path);
+  it('accept every shipped model and the exported fixture models', () => {
+    const shipped = sidecarFiles.filter((path) => path.startsWith('public/models/'));
+    expect(shipped).toEqual(expect.arrayContaining(['public/models/default.json', 'public/models/paper.json']));
+    for (const path of shipped) {
       expect(conforms(readJson(path), SCHEMA), path).toBe(true);
       expect(runtimeAccepts(readJson(path)), path).toBe(true);
     }
