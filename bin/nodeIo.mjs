@@ -30,14 +30,14 @@ export function runProcess(command, args, env = process.env) {
 
 /** The CLI's I/O on this machine. */
 export function createNodeIo({ env = process.env } = {}) {
-  const defaultModel = [`${root}public/models/default.json`, `${root}dist/models/default.json`].find((path) =>
-    existsSync(path),
-  );
+  // The shipped models: public/models in a source checkout, dist/models in the installed package. Without --model
+  // the CLI loads the playback kind's default from here (src/cli/runCli.ts, cliModelPath).
+  const modelsFolder = [`${root}public/models`, `${root}dist/models`].find((path) => existsSync(path));
   return {
     stdout: (text) => void process.stdout.write(text),
     stderr: (text) => void process.stderr.write(text),
     stderrIsTerminal: process.stderr.isTTY === true,
-    defaultModel: defaultModel ?? `${root}public/models/default.json`,
+    modelsFolder: modelsFolder ?? `${root}public/models`,
     readFile: async (path) => new Uint8Array(await readFile(path)),
     // The input is read in blocks as it is analysed: bounded memory for hour-long files.
     openFile: async (path) => {

@@ -26,13 +26,28 @@ import { createTestHook, recordHistory, recordSpeechEvent, speakingAt, type Demo
 
 const EXPRESSIONS = ['joy', 'sadness', 'anger', 'fear', 'disgust', 'surprise'] as const;
 /**
- * The shipped models, relative to the page (so the built site works from a sub-path); `?model=URL` (a sidecar on
- * this site) tries your own in place of the default.
+ * The model switch: "Default" is the runtime's own choice (no `model` option: each kind of source gets its shipped
+ * default, a live model for the microphone and videos, a playback model for samples and files), or `?model=URL` (a
+ * sidecar on this site) tries your own for every source; "paper" by URL, relative to the page (so the built site
+ * works from a sub-path).
  */
-const MODEL_URLS: Record<string, string> = {
-  default: new URLSearchParams(location.search).get('model') ?? './models/default.json',
-  paper: './models/paper.json',
+const ownModel = new URLSearchParams(location.search).get('model');
+const MODEL_CHOICES: Record<string, { model?: string }> = {
+  default: ownModel === null ? {} : { model: ownModel },
+  paper: { model: './models/paper.json' },
 };
+
+/** The readout of the loaded models: one line where one model serves every source, else each kind's. */
+function describeModels(models: SpeechFace['models']): string {
+  const lookahead = (model: SpeechFace['model']): string => `${Math.round(model.sidecar.lookaheadSeconds * 1000)} ms`;
+  const rate = `${models.live.sidecar.output.frameRateHz} frames/s`;
+  if (models.live === models.playback)
+    return `${models.live.sidecar.name}, ${rate}, look-ahead ${lookahead(models.live)}`;
+  return (
+    `${models.live.sidecar.name} for live sources (look-ahead ${lookahead(models.live)}), ` +
+    `${models.playback.sidecar.name} for playback (${lookahead(models.playback)}), ${rate}`
+  );
+}
 
 const hook = createTestHook();
 const stageStatus = element<HTMLElement>('#stage-status');
@@ -82,15 +97,15 @@ function setSource(source: DemoSource): void {
 }
 
 async function loadModel(name: string): Promise<void> {
-  const url = MODEL_URLS[name];
-  if (!url) throw new Error(`no model named ${name}`);
+  const choice = MODEL_CHOICES[name];
+  if (!choice) throw new Error(`no model named ${name}`);
   setInputsEnabled(false);
   say(`Loading the ${name} model…`);
   const previous = speech;
   speech = null;
   await previous?.dispose();
   setSource('none');
-  const next = await SpeechFace.create({ model: url });
+  const next = await SpeechFace.create(choice);
   next.on('frame', (frame) => {
     hook.modelFrames += 1;
     recordHistory(hook.modelHistory, {
@@ -113,10 +128,7 @@ async function loadModel(name: string): Promise<void> {
   next.on('error', (error: SpeechFaceError) => say(error.message));
   speech = next;
   hook.model = name;
-  const sidecar = next.model.sidecar;
-  readout.model.textContent = `${sidecar.name}, ${sidecar.output.frameRateHz} frames/s, look-ahead ${Math.round(
-    sidecar.lookaheadSeconds * 1000,
-  )} ms`;
+  readout.model.textContent = describeModels(next.models);
   setInputsEnabled(true);
   say('');
 }

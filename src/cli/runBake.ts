@@ -17,7 +17,7 @@ import { bakeAudioPath, type BakeArguments } from './bakeArguments.ts';
 import { exportGlb } from './bakeGlb.ts';
 import { isWav } from './audioFormat.ts';
 import { ProgressBar } from './progressBar.ts';
-import { fail, loadCliModel, openAudio, type CliIo } from './runCli.ts';
+import { cliModelPath, fail, loadCliModel, openAudio, type CliIo } from './runCli.ts';
 
 /** Runs a parsed `bake`; resolves with the exit code (0 written, 1 failed). */
 export async function runBake(args: BakeArguments, io: CliIo): Promise<number> {
@@ -26,7 +26,7 @@ export async function runBake(args: BakeArguments, io: CliIo): Promise<number> {
   try {
     // The avatar first: a bad one fails in a moment, before the audio is analysed.
     face = args.avatar === undefined ? await defaultHead(args.idle) : await avatarFace(io, args.avatar, args.idle);
-    model = await loadCliModel(io, args.model ?? io.defaultModel);
+    model = await loadCliModel(io, cliModelPath(io, args.model));
     const { frames, samples, sampleRateHz } = await analyzeWhole(io, model, args.input);
     const frameRateHz = model.sidecar.output.frameRateHz;
     const clip = bakeAnimationClip(face, frames, frameRateHz, 'speech');

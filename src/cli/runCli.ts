@@ -6,6 +6,7 @@ import { memoryByteReader, readWavBlocks, readWavLayout, type ByteReader } from 
 import { SpeechFaceError } from '../errors.ts';
 import { analyzeBlocks, type AnalyzeOptions } from '../inference/analyzeAudio.ts';
 import { loadModel, type LoadedModel } from '../inference/loadModel.ts';
+import { DEFAULT_MODEL_NAMES } from '../inference/modelChoice.ts';
 import { checkSidecarSize } from '../inference/sidecar.ts';
 import { VERSION } from '../version.ts';
 import { AUDIO_FILE_EXTENSIONS, describeFormat, extensionOf, isWav } from './audioFormat.ts';
@@ -26,8 +27,14 @@ import { ProgressBar } from './progressBar.ts';
 export interface CliIo {
   stdout(text: string): void;
   stderr(text: string): void;
-  /** Sidecar used when --model is not given. */
-  defaultModel: string;
+  /** Sidecar used when --model is not given; absent: the playback kind's shipped model in `modelsFolder`. */
+  defaultModel?: string;
+  /**
+   * The shipped models' folder (bin/nodeIo.mjs: public/models in a checkout, dist/models in the package): without
+   * --model and `defaultModel` the CLI loads `DEFAULT_MODEL_NAMES.playback` from it, the model the runtime gives a
+   * sound it has whole (docs/api-runtime.md, "Which model a source gets").
+   */
+  modelsFolder?: string;
   readFile(path: string): Promise<Uint8Array>;
   /** Opens the input for reading in blocks; without it the input is read whole with `readFile`. */
   openFile?(path: string): Promise<ByteReader & { close(): Promise<void> }>;
@@ -70,7 +77,7 @@ export async function runCli(argv: readonly string[], io: CliIo): Promise<number
   }
   let model: LoadedModel;
   try {
-    model = await loadCliModel(io, parsed.model ?? io.defaultModel);
+    model = await loadCliModel(io, cliModelPath(io, parsed.model));
   } catch (error) {
     return fail(io, error);
   }
@@ -118,6 +125,15 @@ export async function runCli(argv: readonly string[], io: CliIo): Promise<number
 export function fail(io: CliIo, error: unknown): 1 {
   io.stderr(`speechface: ${error instanceof Error ? error.message : String(error)}\n`);
   return 1;
+}
+
+/** The sidecar the CLI loads: `--model`, else `io.defaultModel`, else the playback default in `io.modelsFolder`. */
+export function cliModelPath(io: CliIo, given: string | undefined): string {
+  if (given !== undefined) return given;
+  if (io.defaultModel !== undefined) return io.defaultModel;
+  if (io.modelsFolder === undefined)
+    throw new SpeechFaceError('MODEL_LOAD_FAILED', 'no model to load: no --model, and no shipped models folder');
+  return `${io.modelsFolder.replace(/\/$/, '')}/${DEFAULT_MODEL_NAMES.playback}.json`;
 }
 
 export async function loadCliModel(io: CliIo, modelPath: string): Promise<LoadedModel> {

@@ -1,6 +1,7 @@
 // The demo site starts cleanly: its face and default model load with no console error and no request leaving the
 // origin; its controls are reachable with the keyboard; it fits a phone's screen.
 import { describe, expect, it } from 'vitest';
+import { DEFAULT_MODEL_NAMES } from '../../src/inference/modelChoice.ts';
 import { watchPage } from './browser.ts';
 import { readHook, useDemoSession, waitForDemoReady } from './demoPage.ts';
 
@@ -16,7 +17,9 @@ describe('the demo site', () => {
     const hook = await readHook(page);
     expect(hook.model).toBe('default');
     expect(hook.face).toBe('mpeg4');
-    expect(await page.textContent('#readout-model')).toContain('default');
+    // "Default" is the runtime's own choice: the shipped default of each kind of source.
+    const readout = await page.textContent('#readout-model');
+    for (const name of Object.values(DEFAULT_MODEL_NAMES)) expect(readout).toContain(name);
     expect(await page.locator('#samples button').count()).toBeGreaterThanOrEqual(6);
     expect(problems.errors).toEqual([]);
     expect(problems.foreignRequests).toEqual([]);

@@ -1,7 +1,7 @@
 import { readFile } from 'node:fs/promises';
-import { mkdtempSync, readFileSync } from 'node:fs';
+import { copyFileSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
-import { dirname, join } from 'node:path';
+import { basename, dirname, join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { decodeWav } from '../../../src/audio/wavFile.ts';
 import { runCli } from '../../../src/cli/runCli.ts';
@@ -9,6 +9,7 @@ import { parseArguments } from '../../../src/cli/parseArguments.ts';
 import { createFapValues } from '../../../src/fap/fapFrame.ts';
 import { clampToFapLimits } from '../../../src/fap/fapLimits.ts';
 import { analyzeAudio } from '../../../src/inference/analyzeAudio.ts';
+import { DEFAULT_MODEL_NAMES } from '../../../src/inference/modelChoice.ts';
 import { loadModel } from '../../../src/inference/loadModel.ts';
 import { captureIo } from './captureIo.ts';
 
@@ -35,6 +36,9 @@ interface ReferenceTrack {
 const REFERENCE = JSON.parse(readFileSync(join(root, 'tests/fixtures/golden/cli-reference.json'), 'utf8')) as {
   cases: ReferenceTrack[];
 };
+
+/** The reference's tracks of the shipped models (public/models/) on the GRID clip. */
+const SHIPPED_CASES = REFERENCE.cases.filter((track) => track.model.startsWith('public/models/'));
 
 function referenceTrack(model: string, input: string): ReferenceTrack {
   const found = REFERENCE.cases.find((track) => join(root, track.model) === model && join(root, track.input) === input);
@@ -84,9 +88,11 @@ describe('speechface analyze', () => {
     ['default preset, 16 kHz mono 16-bit', 2e-4, GRID_WAV, MODEL],
     ['default preset, 44.1 kHz stereo 24-bit', 0.1, GRID_44K_WAV, MODEL],
     ['paper preset, 16 kHz → 8040 Hz', 1e-3, GRID_WAV, PAPER_MODEL],
-    // The shipped, trained models (public/models/): FAPs up to ~2600 units, so float32 rounding reaches ~5e-4.
-    ['shipped default model', 2e-3, GRID_WAV, join(root, 'public/models/default.json')],
-    ['shipped paper model', 1e-3, GRID_WAV, join(root, 'public/models/paper.json')],
+    // Every shipped, trained model (the reference's cases in public/models/, found there by make-test-fixtures.py):
+    // FAPs up to ~2600 units, so float32 rounding reaches ~5e-4.
+    ...SHIPPED_CASES.map(
+      (track) => [`shipped ${basename(track.model, '.json')} model`, 2e-3, GRID_WAV, join(root, track.model)] as const,
+    ),
   ] as const) {
     it(`gives the Python reference runtime's FAPs on a GRID clip (${label})`, async () => {
       const io = capture();
@@ -133,6 +139,20 @@ describe('speechface analyze', () => {
     expect(await runCli(['analyze', join(folder, 'nope.wav'), '--model', MODEL], io)).toBe(1);
     expect(io.err).toMatch(/UNSUPPORTED_INPUT: the input .*nope\.wav does not exist/);
     expect(io.out).toBe('');
+  });
+
+  it("loads the playback kind's shipped model from the models folder when no model is given", async () => {
+    // A models folder whose playback default is the fixture model: its CSV is the one --model gives.
+    const models = mkdtempSync(join(tmpdir(), 'speechface-models-'));
+    const sidecar = JSON.parse(readFileSync(MODEL, 'utf8')) as { modelFile: string; sequence: { modelFile: string } };
+    writeFileSync(join(models, `${DEFAULT_MODEL_NAMES.playback}.json`), JSON.stringify(sidecar));
+    for (const file of [sidecar.modelFile, sidecar.sequence.modelFile])
+      copyFileSync(join(dirname(MODEL), file), join(models, file));
+    const folderIo = captureIo(join(folder, 'unused.json'), { defaultModel: undefined, modelsFolder: models });
+    expect(await runCli(['analyze', GRID_WAV], folderIo)).toBe(0);
+    const given = capture();
+    expect(await runCli(['analyze', GRID_WAV, '--model', MODEL], given)).toBe(0);
+    expect(folderIo.out).toBe(given.out);
   });
 
   it('reports a missing default model with MODEL_LOAD_FAILED', async () => {
