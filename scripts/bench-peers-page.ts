@@ -5,9 +5,12 @@
 //
 // - `harness`: plays and samples, nothing else (its CPU is subtracted from the others').
 // - `energy`: the RMS of the last 1024 samples an AnalyserNode saw (the energy envelope).
-// - `live`, `paper`: speechface's default or paper model on the live path: the clip's sound goes to a
-//   MediaStreamAudioDestinationNode whose stream `mediaStreamSource` captures, as a WebRTC call or a microphone
-//   would; `update(deltaTime)` at every frame, mouth opening −(FAP 4 + FAP 5) (training's `evaluate`).
+// - `live`, `paper`: speechface's live model (what it picks for a live source) or the paper model on the live path:
+//   the clip's sound goes to a MediaStreamAudioDestinationNode whose stream `mediaStreamSource` captures, as a WebRTC
+//   call or a microphone would; `update(deltaTime)` at every frame, mouth opening −(FAP 4 + FAP 5) (training's
+//   `evaluate`).
+// - `playback`: speechface's playback model (what it picks for a sound it has whole) on `bufferSource`: the library
+//   analyses the clip ahead and plays it itself, in sync with the face; the clip's start is the time it scheduled.
 // - `wawa`: wawa-lipsync's `processAudio()` at every frame, on its own context and analyser (what `connectAudio`
 //   wires); its one current viseme drives 15 Oculus viseme weights, the current one eased towards 1 and the others
 //   towards 0 (a lerp of 0.25 per 60 Hz frame, as an avatar's morph targets follow it).
@@ -19,10 +22,11 @@
 import { HeadAudio } from '@met4citizen/headaudio/modules/headaudio.mjs';
 import { Lipsync } from 'wawa-lipsync';
 import { VISEMES, VISEME_PRESETS } from '../src/fap/visemes.ts';
+import { bufferSource } from '../src/sources/bufferSource.ts';
 import { mediaStreamSource } from '../src/sources/mediaStreamSource.ts';
 import { SpeechFace } from '../src/speechface.ts';
 
-export type MethodName = 'harness' | 'energy' | 'live' | 'paper' | 'wawa' | 'headaudio';
+export type MethodName = 'harness' | 'energy' | 'live' | 'paper' | 'playback' | 'wawa' | 'headaudio';
 
 export interface BenchClip {
   id: string;
@@ -41,6 +45,11 @@ interface Method {
   readonly context: AudioContext;
   /** Where a clip's source node connects (the method's input, heard through the speakers). */
   connect(source: AudioNode): void;
+  /**
+   * Plays a clip itself (a method that plays what it animates), resolving with the context time its first sample
+   * plays; absent: the page plays each clip into `connect`.
+   */
+  playClip?(buffer: AudioBuffer): Promise<number>;
   /** The mouth opening to show now; `deltaSeconds` since the last call. */
   mouth(deltaSeconds: number): number;
   dispose(): Promise<void>;
@@ -50,6 +59,13 @@ const HEADAUDIO_WORKLET = '/node_modules/@met4citizen/headaudio/dist/headworklet
 const HEADAUDIO_MODEL = '/node_modules/@met4citizen/headaudio/dist/model-en-mixed.bin';
 const PAPER_MODEL = '/public/models/paper.json';
 const WAWA_LERP_PER_FRAME = 0.25; // at 60 Hz
+/** The `when` of the last AudioBufferSourceNode.start on this page: where `bufferSource` scheduled its clip. */
+let lastStartWhen = NaN;
+const originalStart = AudioBufferSourceNode.prototype.start;
+AudioBufferSourceNode.prototype.start = function (this: AudioBufferSourceNode, when?: number, ...rest: number[]) {
+  lastStartWhen = when ?? this.context.currentTime;
+  return originalStart.call(this, when, ...rest);
+};
 /** Oculus names as wawa-lipsync and HeadAudio spell them, in speechface's viseme order. */
 const OCULUS_NAMES = VISEMES.map(
   (viseme) => `viseme_${({ ih: 'I', oh: 'O', ou: 'U' } as Record<string, string>)[viseme.name] ?? viseme.name}`,
@@ -130,6 +146,21 @@ async function createMethod(name: MethodName): Promise<Method> {
         () => speech.dispose(),
       );
     }
+    case 'playback': {
+      const speech = await SpeechFace.create({ audioContext: context, loadTimeoutSeconds: Infinity });
+      const mouth = (deltaSeconds: number): number => {
+        const frame = speech.update(deltaSeconds);
+        return -((frame.values[4] ?? 0) + (frame.values[5] ?? 0));
+      };
+      return {
+        ...plain(mouth, undefined, () => speech.dispose()),
+        playClip: async (buffer) => {
+          lastStartWhen = NaN;
+          await speech.connect(bufferSource(buffer));
+          return lastStartWhen;
+        },
+      };
+    }
     case 'headaudio': {
       await context.audioWorklet.addModule(HEADAUDIO_WORKLET);
       const node = new HeadAudio(context, { parameterData: { vadGateActiveDb: -40, vadGateInactiveDb: -60 } });
@@ -172,10 +203,15 @@ async function play(gapSeconds: number): Promise<MouthTrack[]> {
   if (!current) throw new Error('setUp first');
   const tracks: MouthTrack[] = [];
   for (const buffer of buffers) {
-    const source = new AudioBufferSourceNode(current.context, { buffer });
-    current.connect(source);
-    const when = current.context.currentTime + 0.05;
-    source.start(when);
+    let source: AudioBufferSourceNode | undefined;
+    let when: number;
+    if (current.playClip) when = await current.playClip(buffer);
+    else {
+      source = new AudioBufferSourceNode(current.context, { buffer });
+      current.connect(source);
+      when = current.context.currentTime + 0.05;
+      source.start(when);
+    }
     const track: MouthTrack = { times: [], opening: [] };
     await new Promise<void>((resolve) => {
       let last = performance.now();
@@ -193,7 +229,7 @@ async function play(gapSeconds: number): Promise<MouthTrack[]> {
       };
       requestAnimationFrame(tick);
     });
-    source.disconnect();
+    source?.disconnect();
     tracks.push(track);
   }
   return tracks;

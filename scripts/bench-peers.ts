@@ -39,8 +39,9 @@ const CLOCK_TICKS_PER_SECOND = 100; // USER_HZ of /proc/PID/stat on Linux
 
 const METHODS: readonly { name: MethodName; label: string }[] = [
   { name: 'harness', label: 'harness (plays, samples nothing)' },
-  { name: 'live', label: 'speechface `live` (default model, live path)' },
+  { name: 'live', label: 'speechface `live` (live model, live path)' },
   { name: 'paper', label: 'speechface `paper` (2003 method, live path)' },
+  { name: 'playback', label: 'speechface `playback` (playback model, bufferSource)' },
   { name: 'energy', label: 'energy envelope (AnalyserNode RMS)' },
   { name: 'wawa', label: 'wawa-lipsync 0.0.2' },
   { name: 'headaudio', label: '@met4citizen/headaudio 0.1.0' },
