@@ -1,7 +1,7 @@
 // A sidecar larger than SIDECAR_MAX_BYTES (1 MiB, docs/contract.md) is refused with MODEL_LOAD_FAILED before it is
 // parsed, however it comes: fetched by URL, given as text, or read by the CLI. Each oversized sidecar here is a real,
 // valid sidecar padded with trailing spaces, so only its size can refuse it.
-import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { mkdtempSync, readdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { afterEach, describe, expect, it, vi } from 'vitest';
@@ -42,8 +42,10 @@ describe('the sidecar size cap', () => {
     const cap = /^SIDECAR_MAX_BYTES = ([\d_]+)$/m.exec(python)?.[1];
     expect(Number(cap?.replaceAll('_', ''))).toBe(SIDECAR_MAX_BYTES);
     expect(SIDECAR_MAX_BYTES).toBe(1024 * 1024);
-    for (const name of ['default', 'paper'])
-      expect(readFileSync(join(root, `public/models/${name}.json`)).byteLength).toBeLessThan(SIDECAR_MAX_BYTES / 10);
+    const shipped = readdirSync(join(root, 'public/models')).filter((name) => name.endsWith('.json'));
+    expect(shipped).toEqual(expect.arrayContaining(['default.json', 'paper.json']));
+    for (const name of shipped)
+      expect(readFileSync(join(root, `public/models/${name}`)).byteLength, name).toBeLessThan(SIDECAR_MAX_BYTES / 10);
   });
 
   it('refuses a fetched sidecar one byte over it with MODEL_LOAD_FAILED naming the URL, without parsing it', async () => {

@@ -1,7 +1,7 @@
 // The capture worklet's chunk plan for the shipped models' timings: every chunk ends exactly where an output frame
 // becomes complete (one sample earlier it is not), so framing adds no wait, and the feature code emits the frames
 // the plan counts on at those sample counts.
-import { readFileSync } from 'node:fs';
+import { readdirSync, readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import { createModelFeatures } from '../../../src/inference/modelFeatures.ts';
 import { parseSidecar, type ModelSidecar } from '../../../src/inference/sidecar.ts';
@@ -9,9 +9,10 @@ import { readFeatureTiming } from '../../../src/inference/readFeatureTiming.ts';
 import { featureFrameCount, readyOutputFrameCount, type WindowTiming } from '../../../src/inference/windowTiming.ts';
 import { captureChunkPlan, planChunkSamples } from '../../../src/sources/captureChunkPlan.ts';
 
+const shippedPath = (name: string): URL => new URL(`../../../public/models/${name}.json`, import.meta.url);
+
 function shipped(name: string): { sidecar: ModelSidecar; timing: WindowTiming } {
-  const path = new URL(`../../../public/models/${name}.json`, import.meta.url);
-  const sidecar = parseSidecar(JSON.parse(readFileSync(path, 'utf8')), name);
+  const sidecar = parseSidecar(JSON.parse(readFileSync(shippedPath(name), 'utf8')), name);
   const timing = {
     ...readFeatureTiming(sidecar.features),
     pastFrames: sidecar.context.pastFrames,
@@ -33,8 +34,21 @@ function chunkEnds(timing: WindowTiming, count: number): number[] {
   return ends;
 }
 
+/** Every shipped model (each model sidecar in public/models, found there). */
+const SHIPPED_NAMES = readdirSync(new URL('../../../public/models/', import.meta.url))
+  .filter((file) => file.endsWith('.json'))
+  .map((file) => file.slice(0, -'.json'.length))
+  .filter(
+    (name) =>
+      (JSON.parse(readFileSync(shippedPath(name), 'utf8')) as { format?: string }).format === 'speechface-model',
+  );
+
 describe('the capture chunk plan', () => {
-  for (const name of ['default', 'paper']) {
+  it('is checked on the shipped default and paper models at least', () => {
+    expect(SHIPPED_NAMES).toEqual(expect.arrayContaining(['default', 'paper']));
+  });
+
+  for (const name of SHIPPED_NAMES) {
     it(`ends every chunk where one more ${name} output frame is complete, and not a sample earlier`, () => {
       const { timing } = shipped(name);
       let frames = 0;
