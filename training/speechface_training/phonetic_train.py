@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -86,6 +86,7 @@ class PhoneticTrainConfig:
     patience_epochs: int = 4  # early stopping on the s1 validation FAP loss
     augmented_copies: int = 1  # perturbed copies per s1 clip besides the clean one
     voice_augmented_copies: int = 2  # perturbed copies per synthetic utterance (speed = vocal-tract length, ...)
+    voice_speed_factors: tuple[float, ...] | None = None  # the copies' speed factors (else the draws'), e.g. 1.25
     phone_weight: float = 0.3  # weight of the phone-class cross entropy
     closure_weight: float = 3.0  # extra FAP-loss weight of s1 frames inside /p b m/
     constraint_weight: float = 1.0  # weight of the closure/rest pulls on voices without video
@@ -348,6 +349,18 @@ def phone_accuracy(model: PhoneticNet, items: list[Batchable]) -> float | None:
     return right / total if total else None
 
 
+def voice_augmentations_of(config: PhoneticTrainConfig) -> list[Augmentation]:
+    """The clean take and the perturbed copies of every utterance without video (seeded draws; with
+    `voice_speed_factors`, each copy's speed factor replaced, its other perturbations as drawn)."""
+    drawn = draw_augmentations(config.voice_augmented_copies, seed=config.seed + 7)
+    if config.voice_speed_factors is not None:
+        if len(config.voice_speed_factors) != len(drawn):
+            raise DatasetError(f"{len(config.voice_speed_factors)} voice speed factors for {len(drawn)} voice "
+                               "copies (--voice-augmented-copies): give one a copy")  # fmt: skip
+        drawn = [replace(a, speed_factor=speed) for a, speed in zip(drawn, config.voice_speed_factors, strict=True)]
+    return [Augmentation(), *drawn]
+
+
 def train_phonetic(
     config: PhoneticTrainConfig,
     prepared_dir: Path,
@@ -397,7 +410,7 @@ def train_phonetic(
 
     cache = FeatureCache(cache_dir or prepared_dir.parent / "cache", features_json)
     augmentations = [Augmentation(), *draw_augmentations(config.augmented_copies, seed=config.seed + 1)]
-    voice_augmentations = [Augmentation(), *draw_augmentations(config.voice_augmented_copies, seed=config.seed + 7)]
+    voice_augmentations = voice_augmentations_of(config)
     corpora = {v: load_voice_corpus(voices_dir, v)[: config.max_voice_utterances] for v in voices}
     corpora.update(recorded or {})
     for voice, corpus in corpora.items():

@@ -182,3 +182,22 @@ def test_the_phonetic_command_refuses_librispeech_alignments_of_a_test_speaker(t
                  "--librispeech-alignments", str(alignments)])  # fmt: skip
     assert code == 2
     assert "outside the train split (40)" in capsys.readouterr().out
+
+
+def test_voice_speed_factors_replace_the_copies_speeds_and_keep_their_other_perturbations():
+    from dataclasses import replace
+
+    from speechface_training.phonetic_train import voice_augmentations_of
+
+    drawn = voice_augmentations_of(PhoneticTrainConfig())
+    chosen = voice_augmentations_of(PhoneticTrainConfig(voice_speed_factors=(1.25, 0.85)))
+    assert [a.speed_factor for a in chosen] == [1.0, 1.25, 0.85]
+    assert all(replace(c, speed_factor=d.speed_factor) == d for c, d in zip(chosen, drawn, strict=True))
+
+
+def test_a_voice_speed_factor_count_unlike_the_copies_is_refused():
+    from speechface_training.dataset import DatasetError
+    from speechface_training.phonetic_train import voice_augmentations_of
+
+    with pytest.raises(DatasetError, match="2 voice copies"):
+        voice_augmentations_of(PhoneticTrainConfig(voice_speed_factors=(1.25,)))

@@ -23,6 +23,11 @@ def _integers(text: str) -> tuple[int, ...]:
     return tuple(int(part) for part in text.split(","))
 
 
+def _floats(text: str) -> tuple[float, ...]:
+    """'1.25,0.85' → (1.25, 0.85) (--voice-speeds)."""
+    return tuple(float(part) for part in text.split(","))
+
+
 def voice_folder_split(folder: str) -> str:
     """The split (phones/voice_split.py) of a `synthesize` voice folder: ENGINE-VOICE for flite and espeak-ng,
     the bare voice name for Festival. Raises KeyError for a voice the split does not name."""
@@ -54,6 +59,9 @@ def _add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="`align --librispeech DIR --splits train` TSVs: train speakers only")  # fmt: skip
     parser.add_argument("--patience", type=int, default=4, help="epochs without a better s1 validation loss")
     parser.add_argument("--voice-augmented-copies", type=int, default=2, help="perturbed copies per utterance")
+    parser.add_argument("--voice-speeds", type=_floats, default=None,
+                        help="speed factor of each perturbed voice copy, e.g. 1.25,0.85 (> 1: a shorter vocal "
+                             "tract, higher pitch); default: the seeded draws (1.08, 0.85)")  # fmt: skip
     parser.add_argument("--max-voice-utterances", type=int, help="only the first N utterances of each voice")
     parser.add_argument("--closure-weight", type=float, default=3.0, help="extra FAP weight inside /p b m/")
     parser.add_argument("--phone-weight", type=float, default=0.3, help="weight of the phone cross entropy")
@@ -98,6 +106,7 @@ def _run(args: argparse.Namespace) -> int:
         epochs=args.epochs,
         patience_epochs=args.patience,
         voice_augmented_copies=args.voice_augmented_copies,
+        voice_speed_factors=args.voice_speeds,
         phone_weight=args.phone_weight,
         closure_weight=args.closure_weight,
         max_voice_utterances=args.max_voice_utterances,
