@@ -10,6 +10,7 @@ import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { BrowserContext } from 'playwright-core';
 import { buildDemo, launchChromium, startStaticServer, watchPage, type StaticServer } from './browser.ts';
 import { speechBetweenSilences } from './demoFixtures.ts';
+import { DEFAULT_MODEL_NAMES } from '../../src/inference/modelChoice.ts';
 import { historySince, pageSeconds, readHook, waitForDemoReady, waitForMouthOpening } from './demoPage.ts';
 
 /** Where the site is mounted, as a static host serves a project's pages. */
@@ -70,8 +71,10 @@ describe('the built demo on a plain static file server', () => {
     expect(problems.foreignRequests).toEqual([]);
     expect(problems.errors).toEqual([]);
     expect(server.requests.filter((path) => !path.startsWith(SUB_PATH))).toEqual([]);
+    // The runtime's own choice (the demo's "Default"): each kind's shipped model.
+    const shipped = [...new Set(Object.values(DEFAULT_MODEL_NAMES))].join('|');
     for (const file of [
-      /\/models\/default[.\w]*\.onnx$/,
+      new RegExp(`/models/(${shipped})[.\\w]*\\.onnx$`),
       /\/assets\/ort-wasm-simd-threaded-[\w-]+\.wasm$/,
       /captureWorklet/,
     ])

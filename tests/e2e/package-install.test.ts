@@ -14,6 +14,7 @@ import {
   type StaticServer,
 } from './browser.ts';
 import { SPEECH_SAMPLE } from './demoFixtures.ts';
+import { DEFAULT_MODEL_NAMES } from '../../src/inference/modelChoice.ts';
 import {
   ELEMENT_APP_FILES,
   drawsOnAndOffScreen,
@@ -66,9 +67,12 @@ describe('the packed package in a fresh Vite + three.js app', () => {
     await plainServer?.close();
   });
 
-  it('ships ESM, type declarations, the worklet and the default model', () => {
-    for (const file of ['dist/index.js', 'dist/index.d.ts', 'dist/models/default.json', 'dist/models/default.onnx'])
-      expect(app.packedFiles).toContain(file);
+  it('ships ESM, type declarations, the worklet and the default models', () => {
+    const models = [...new Set(['default', ...Object.values(DEFAULT_MODEL_NAMES)])].flatMap((name) => [
+      `dist/models/${name}.json`,
+      `dist/models/${name}.onnx`,
+    ]);
+    for (const file of ['dist/index.js', 'dist/index.d.ts', ...models]) expect(app.packedFiles).toContain(file);
     expect(app.packedFiles.some((file) => /^dist\/[^/]*[Ww]orklet[^/]*\.js$/.test(file))).toBe(true);
     expect(app.packedFiles.some((file) => file.startsWith('src/') || file.startsWith('tests/'))).toBe(false);
   });
@@ -126,15 +130,14 @@ describe('the packed package in a fresh Vite + three.js app', () => {
     const listened = await listenAndStop(page); // the capture worklet, found next to dist/ without a bundler
     expect(listened).toMatchObject({ stateListening: 'listening', stateAfter: 'ready', errors: [] });
     expect(listened.widestMouth, 'widest mouth opening from the microphone, MNS/1024').toBeGreaterThan(40);
-    // Both sources' frames came from the analysis Worker, which imported onnxruntime-web from the import map's URL
-    // that the page resolved for it: the page's own session ran no inference.
+    // Every source's frames, el.tts (a push source) too, came from the analysis Worker, which imported
+    // onnxruntime-web from the import map's URL that the page resolved for it: the page's own session ran no
+    // inference.
+    expectSpeakingElement(await runSpeakingElement(page, { ttsUrl: './hello.wav' }), 'A talking face');
     expect(workers.some((url) => url.endsWith('/speechface/dist/analysisWorker.js'))).toBe(true);
     const mainThreadRuns = (): Promise<number | undefined> =>
       page.evaluate(() => (window as { __mainThreadRuns?: number }).__mainThreadRuns);
     expect(await mainThreadRuns()).toBe(0);
-    // What is counted: el.tts (a push source) is analysed on the main thread.
-    expectSpeakingElement(await runSpeakingElement(page, { ttsUrl: './hello.wav' }), 'A talking face');
-    expect(await mainThreadRuns()).toBeGreaterThan(0);
     expect(await removeElement(page)).toEqual(RELEASED);
     expect(problems.errors, `not found: ${plainServer.notFound.join(', ')}`).toEqual([]);
     expect(libraryWarnings).toEqual([]);

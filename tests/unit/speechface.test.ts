@@ -3,6 +3,7 @@ import { describe, expect, it } from 'vitest';
 import { SpeechFace } from '../../src/speechface.ts';
 import { bufferSource, mediaStreamSource, pushSource } from '../../src/index.ts';
 import { isSpeechFaceError } from '../../src/errors.ts';
+import { DEFAULT_MODEL_NAMES } from '../../src/inference/modelChoice.ts';
 import { startStubServer } from './inference/helpers/stubServer.ts';
 
 async function rejection(promise: Promise<unknown>): Promise<unknown> {
@@ -58,9 +59,12 @@ describe('SpeechFace options', () => {
     }
   }, 60_000); // generous: onnxruntime-web starts in seconds on a loaded machine
 
-  it('defaults to the shipped model next to the library code (Node cannot fetch it: a clear MODEL_LOAD_FAILED)', async () => {
+  it('defaults to the shipped models next to the library code (Node cannot fetch them: a clear MODEL_LOAD_FAILED)', async () => {
     const error = await rejection(SpeechFace.create());
-    expect(String(error)).toMatch(/MODEL_LOAD_FAILED: fetching the sidecar file:\/\/.*\/public\/models\/default\.json/);
+    const names = [...new Set(Object.values(DEFAULT_MODEL_NAMES))].join('|');
+    expect(String(error)).toMatch(
+      new RegExp(`MODEL_LOAD_FAILED: fetching the sidecar file://.*/public/models/(${names})\\.json`),
+    );
   });
 });
 
