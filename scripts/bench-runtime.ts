@@ -17,6 +17,7 @@ import { launchChromium } from '../tests/e2e/browser.ts';
 import { speechBetweenSilences } from '../tests/e2e/demoFixtures.ts';
 import { ENERGY_JAW_MODEL, servedPath, startRuntimeServer } from '../tests/e2e/runtime-server.ts';
 import { recordMicrophone, recordPlayback, type PlaybackRecord } from '../tests/e2e/runtimeRecorders.ts';
+import { formatPushLatency, measurePushLatency } from './bench-push-latency.ts';
 import { formatThreadCost, measurePlaybackStart, measureThreadCost } from './bench-thread-cost.ts';
 
 /** Face onset − heard onset, ms, and the mean render tick, ms. */
@@ -52,6 +53,7 @@ export async function main(runs = 3, options: { threadCostOnly?: boolean; liveOn
       `the worker), on the main thread ${start.startMs.main.toFixed(0)} ms (goal ≤ 100; load average ` +
       `${os.loadavg()[0]!.toFixed(2)})`,
   );
+  for (const line of formatPushLatency(await measurePushLatency())) console.log(line);
 }
 
 async function latencyFigures(runs: number, liveOnly: boolean): Promise<void> {

@@ -43,8 +43,17 @@ export type AnalysisCommand =
       totalSamples?: number;
       speech: SpeechActivityOptions;
     }
-  /** The next part of recording `id` (`[channels][samples]`, in order after the parts before it). */
+  /**
+   * An utterance `id` of a push source (TTS) at `sampleRateHz`, whose sample 0 plays at `startTime` (context
+   * seconds): its chunks come in 'append's (mono: `channels[0]`), each analysed after the one before
+   * (sources/utteranceAnalysis.ts), its frames posted per block, then a reply with `parts`; 'end' asks for its
+   * last frames (the reply with `done`).
+   */
+  | { kind: 'utterance'; id: number; sampleRateHz: number; startTime: number }
+  /** The next part of recording or utterance `id` (`[channels][samples]`, in order after the parts before it). */
   | { kind: 'append'; id: number; channels: Float32Array[] }
+  /** The end of utterance `id`. */
+  | { kind: 'end'; id: number }
   /** Stops job `id` (a live capture's port is closed; an analysis stops after its current block). */
   | { kind: 'stop'; id: number };
 
@@ -62,5 +71,7 @@ export type AnalysisReply =
       postedAtTime: number;
       /** Analysis: every frame of the recording has been posted. */
       done: boolean;
+      /** Utterance: its first `parts` appended chunks are analysed and their frames posted (after each chunk). */
+      parts?: number;
     }
   | { kind: 'error'; id: number; code: SpeechFaceErrorCode; problem: string };

@@ -6,10 +6,12 @@ import type { CaptureMessage } from '../audio/captureProtocol.ts';
 import { SpeechActivityDetector, type SpeechActivityOptions, type SpeechEvent } from '../audio/speechActivity.ts';
 import { SpeechFaceError, isSpeechFaceError } from '../errors.ts';
 import { analyzeRawBlocks, createFapStream } from '../inference/analyzeAudio.ts';
+import type { ModelFrame } from '../inference/fapStream.ts';
 import { loadModel, type LoadedModel } from '../inference/loadModel.ts';
 import type { AnalysisCommand, AnalysisReply } from './analysisProtocol.ts';
 import { importOnnxRuntime } from './workerOnnxRuntime.ts';
 import { liveChunkAnalyser, type AnalysedChunk } from './liveChunks.ts';
+import { utteranceAnalyser, type UtteranceAnalyser } from './utteranceAnalysis.ts';
 
 declare const self: {
   onmessage: ((event: MessageEvent<AnalysisCommand>) => void) | null;
@@ -40,8 +42,14 @@ self.onmessage = (event) => {
     case 'analyse':
       void analyse(command);
       return;
+    case 'utterance':
+      startUtterance(command);
+      return;
     case 'append':
       recordings.get(command.id)?.(command.channels);
+      return;
+    case 'end':
+      utteranceEnds.get(command.id)?.();
       return;
     case 'stop':
       jobs.get(command.id)?.();
@@ -136,8 +144,67 @@ function startLive(id: number, port: MessagePort, speech: SpeechActivityOptions)
   });
 }
 
-/** Recordings still arriving: where each one's next part goes. */
+/** Recordings and utterances still arriving: where each one's next part goes. */
 const recordings = new Map<number, (channels: Float32Array[]) => void>();
+/** Utterances still open: what ends each. */
+const utteranceEnds = new Map<number, () => void>();
+
+/**
+ * A push source's utterance: each appended chunk analysed after the ones before it, its frames posted per block and
+ * a reply with `parts` once it is done; 'end' posts the last frames with `done`.
+ */
+function startUtterance(command: Extract<AnalysisCommand, { kind: 'utterance' }>): void {
+  const { id } = command;
+  let analyser: UtteranceAnalyser;
+  try {
+    analyser = utteranceAnalyser(loaded(), command.sampleRateHz, command.startTime);
+  } catch (error) {
+    post(failure(id, error));
+    return;
+  }
+  let stopped = false;
+  let parts = 0;
+  const close = (): void => {
+    stopped = true;
+    recordings.delete(id);
+    utteranceEnds.delete(id);
+    jobs.delete(id);
+  };
+  const framesReply = (frames: ModelFrame[], done: boolean, parts?: number): AnalysisReply => ({
+    kind: 'frames',
+    id,
+    frames,
+    speechEvents: [],
+    processingSeconds: 0,
+    postedAtTime: 0,
+    done,
+    ...(parts !== undefined ? { parts } : {}),
+  });
+  const fail = (error: unknown): void => {
+    if (stopped) return;
+    close();
+    post(failure(id, error));
+  };
+  const stoppedNow = (): boolean => stopped;
+  recordings.set(id, (channels) => {
+    const onFrames = (frames: ModelFrame[]): void => {
+      if (!stopped && frames.length > 0) post(framesReply(frames, false));
+    };
+    analyser.push(channels[0] ?? new Float32Array(0), onFrames, stoppedNow).then(() => {
+      parts += 1;
+      if (!stopped) post(framesReply([], false, parts));
+    }, fail);
+  });
+  utteranceEnds.set(id, () => {
+    recordings.delete(id);
+    analyser.end().then((frames) => {
+      if (stopped) return;
+      close();
+      post(framesReply(frames, true));
+    }, fail);
+  });
+  jobs.set(id, close);
+}
 
 /**
  * A whole recording in blocks: each block's frames and speech events posted as soon as they are ready. Its parts

@@ -18,6 +18,11 @@ export interface RecordingJob extends AnalysisJob {
   append(channels: Float32Array[]): void;
 }
 
+/** A push source's utterance: `append` sends its next chunk (`[samples]`, transferred), `end` its end. */
+export interface UtteranceJob extends RecordingJob {
+  end(): void;
+}
+
 export interface AnalysisWorkerInit {
   model: WorkerModelSource;
   wasmPaths: string | { wasm?: string; mjs?: string } | undefined;
@@ -137,14 +142,21 @@ export class AnalysisWorker {
     const id = this.open(onReply);
     const transfer = channels.map((channel) => channel.buffer);
     this.send({ kind: 'analyse', id, channels, sampleRateHz, ...blocks, speech }, transfer);
+    return { ...this.job(id), append: this.appender(id) };
+  }
+
+  /**
+   * Analyses an utterance of a push source at `sampleRateHz` whose sample 0 plays at `startTime` (context seconds):
+   * frames on that clock per block, a reply with `parts` after each chunk, the last frames (`done`) after `end`.
+   */
+  utterance(sampleRateHz: number, startTime: number, onReply: (reply: AnalysisJobReply) => void): UtteranceJob {
+    const id = this.open(onReply);
+    this.send({ kind: 'utterance', id, sampleRateHz, startTime });
     return {
       ...this.job(id),
-      append: (part) => {
-        if (this.replies.has(id))
-          this.send(
-            { kind: 'append', id, channels: part },
-            part.map((channel) => channel.buffer),
-          );
+      append: this.appender(id),
+      end: () => {
+        if (this.replies.has(id)) this.send({ kind: 'end', id });
       },
     };
   }
@@ -161,6 +173,17 @@ export class AnalysisWorker {
     this.nextId += 1;
     this.replies.set(id, onReply);
     return id;
+  }
+
+  /** Sends job `id`'s next part (transferred) while the job runs. */
+  private appender(id: number): (part: Float32Array[]) => void {
+    return (part) => {
+      if (this.replies.has(id))
+        this.send(
+          { kind: 'append', id, channels: part },
+          part.map((channel) => channel.buffer),
+        );
+    };
   }
 
   private job(id: number): AnalysisJob {

@@ -1,17 +1,20 @@
-// The scheduler behind a connected push source (pushSource.ts): a chunk of its own with the main thread's features
-// and inference, imported when a push source connects.
-import { StreamingResampler } from '../audio/resample/StreamingResampler.ts';
+// The scheduler behind a connected push source (pushSource.ts), a chunk of its own imported when a push source
+// connects: it schedules the chunks on the context and hands each utterance's samples to its analysis, in the
+// analysis worker (workerUtterances) or on the main thread (utteranceAnalysis.ts mainThreadUtterances, a chunk of
+// its own too).
 import { SpeechActivityDetector, type SpeechActivityOptions } from '../audio/speechActivity.ts';
+import { SpeechFaceError } from '../errors.ts';
 import { checkSamples } from '../features/checkSamples.ts';
-import type { FapStream, ModelFrame } from '../inference/fapStream.ts';
 import type { LoadedModel } from '../inference/loadModel.ts';
+import type { AnalysisWorker } from './analysisWorkerClient.ts';
 import type { FrameSink } from './frameSink.ts';
-import type * as MainThreadAnalysis from './mainThreadAnalysis.ts';
+import type { StartUtterance, UtteranceAnalysis } from './utteranceAnalysis.ts';
 
 interface Utterance {
   rateHz: number;
-  resampler: StreamingResampler;
-  stream: FapStream;
+  /** Context time of its sample 0, seconds. */
+  startTime: number;
+  analysis: UtteranceAnalysis;
   activity: SpeechActivityDetector;
 }
 
@@ -22,43 +25,49 @@ export class PushPlayback {
   private utterance: Utterance | undefined;
   private readonly nodes = new Set<AudioBufferSourceNode>();
   private generation = 0;
-  private work: Promise<unknown> = Promise.resolve();
-  /** Resampling and feature extraction of what was appended, in order (see `analyse`). */
-  private analysis: Promise<void> = Promise.resolve();
+  /** Every utterance's analysis not yet ended or stopped. */
+  private readonly analyses = new Set<UtteranceAnalysis>();
+  /** Everything appended and ended so far, analysed. */
+  private analysed: Promise<void> = Promise.resolve();
 
   /**
    * @param leadSeconds how far ahead of "now" a new utterance starts playing: the model's look-ahead, so that every
    *   frame is computed before its audio is heard when chunks arrive faster than real time, plus 50 ms for what does
-   *   not depend on the model (the first chunk's features and inference, the main thread's coarse `currentTime`)
+   *   not depend on the model (the first chunk's features and inference, the trip to the analysis worker, the main
+   *   thread's coarse `currentTime`)
    */
   constructor(
     private readonly context: AudioContext,
-    private readonly model: LoadedModel,
+    model: LoadedModel,
     private readonly sink: FrameSink,
     private readonly speech: SpeechActivityOptions,
-    /** The main thread's features and inference (a chunk of its own, loaded by openPushSource). */
-    private readonly mainThread: typeof MainThreadAnalysis,
+    /** Where utterances are analysed: the analysis worker, or the main thread. */
+    private readonly startUtterance: StartUtterance,
     private readonly leadSeconds = model.sidecar.lookaheadSeconds + 0.05,
   ) {}
 
   append(samples: Float32Array, sampleRateHz: number): Promise<void> {
     checkSamples(samples, { sampleRateHz, checkRange: true, label: 'the pushed chunk' });
-    const generation = this.generation;
     const now = this.context.currentTime;
     if (this.utterance && (this.utterance.rateHz !== sampleRateHz || this.nextPlayTime < now)) this.endUtterance();
     if (!this.utterance) {
       this.nextPlayTime = Math.max(this.nextPlayTime, now + this.leadSeconds);
-      const stream = this.mainThread.createFapStream(this.model);
-      stream.reset(this.nextPlayTime);
+      const generation = this.generation;
+      const current = (): boolean => generation === this.generation;
+      const analysis = this.startUtterance(sampleRateHz, this.nextPlayTime, {
+        onFrames: (frames) => current() && this.sink.addFrames(frames),
+        onError: (error) => current() && this.sink.reportError(error),
+      });
+      this.analyses.add(analysis);
       this.utterance = {
         rateHz: sampleRateHz,
-        resampler: new StreamingResampler(sampleRateHz, this.model.timing.sampleRateHz),
-        stream,
+        startTime: this.nextPlayTime,
+        analysis,
         activity: new SpeechActivityDetector(sampleRateHz, this.speech),
       };
     }
     const utterance = this.utterance;
-    if (samples.length === 0) return this.analysis.then(() => this.work).then(() => undefined);
+    if (samples.length === 0) return this.analysed;
     const buffer = this.context.createBuffer(1, samples.length, sampleRateHz);
     buffer.getChannelData(0).set(samples);
     const node = this.context.createBufferSource();
@@ -72,13 +81,13 @@ export class PushPlayback {
     this.nodes.add(node);
     this.nextPlayTime += samples.length / sampleRateHz;
 
-    this.sink.addSpeechEvents(utterance.activity.push(samples, utterance.stream.startTime));
-    return this.analyse(utterance, buffer.getChannelData(0), generation); // our copy: the caller may reuse theirs
+    this.sink.addSpeechEvents(utterance.activity.push(samples, utterance.startTime));
+    return this.track(utterance.analysis.push(buffer.getChannelData(0))); // our copy: the caller may reuse theirs
   }
 
   flush(): Promise<void> {
     this.endUtterance();
-    return this.analysis.then(() => this.work).then(() => undefined);
+    return this.analysed;
   }
 
   interrupt(): void {
@@ -93,6 +102,8 @@ export class PushPlayback {
       node.disconnect();
     }
     this.nodes.clear();
+    for (const analysis of this.analyses) analysis.stop();
+    this.analyses.clear();
     this.utterance = undefined;
     this.nextPlayTime = 0;
     this.sink.truncateFrom(this.context.currentTime - 1); // nothing queued may still show
@@ -102,54 +113,73 @@ export class PushPlayback {
     return Math.max(0, this.nextPlayTime - this.context.currentTime);
   }
 
-  /** Ends the current utterance: the resampler's tail and the stream's last frames. */
+  /** Ends the current utterance: its analysis computes the last frames. */
   private endUtterance(): void {
     const utterance = this.utterance;
     if (!utterance) return;
     this.utterance = undefined;
-    const generation = this.generation;
-    this.queueAnalysis(async () => {
-      const tail = new Float32Array(utterance.resampler.maxFlushLength());
-      const count = utterance.resampler.flush(tail);
-      this.deliver(utterance.stream.push(tail.subarray(0, count)), generation);
-      await this.deliver(utterance.stream.flush(), generation);
-    }, generation);
-    this.sink.addSpeechEvents(utterance.activity.flush(utterance.stream.startTime));
+    const { analysis } = utterance;
+    this.track(analysis.end()).then(() => this.analyses.delete(analysis));
+    this.sink.addSpeechEvents(utterance.activity.flush(utterance.startTime));
   }
 
-  /**
-   * Resamples and analyses `samples` after everything appended before, ANALYSIS_BLOCK_SAMPLES at a time, each
-   * block's inference done before the next block's context windows are made: a chunk of any length (an hour of
-   * TTS at once) takes bounded memory besides its own samples, and frames stay in order.
-   */
-  private analyse(utterance: Utterance, samples: Float32Array, generation: number): Promise<void> {
-    const blockSamples = this.mainThread.ANALYSIS_BLOCK_SAMPLES;
-    return this.queueAnalysis(async () => {
-      for (let start = 0; start < samples.length && generation === this.generation; start += blockSamples) {
-        const block = samples.subarray(start, start + blockSamples);
-        const resampled = new Float32Array(utterance.resampler.maxOutputLength(block.length));
-        const count = utterance.resampler.process(block, resampled);
-        await this.deliver(utterance.stream.push(resampled.subarray(0, count)), generation);
+  /** `step`, which `flush()` (and an empty append) also waits for. */
+  private track(step: Promise<void>): Promise<void> {
+    const before = this.analysed;
+    this.analysed = Promise.all([before, step]).then(() => undefined);
+    return step;
+  }
+}
+
+/** Utterances analysed in the analysis worker: each chunk copied there, its frames back on the context clock. */
+export function workerUtterances(worker: AnalysisWorker): StartUtterance {
+  return (sampleRateHz, startTime, { onFrames, onError }) => {
+    /** The chunks sent, and who waits for each one's analysis (the reply with its `parts`), by number (1, 2, …). */
+    let sent = 0;
+    const waiting = new Map<number, () => void>();
+    let ended: (() => void) | undefined;
+    /** Set once the job is over (failed, ended or stopped): nothing more comes back. */
+    let closed = false;
+    const settleAll = (): void => {
+      closed = true;
+      for (const resolve of waiting.values()) resolve();
+      waiting.clear();
+      ended?.();
+      ended = undefined;
+    };
+    const job = worker.utterance(sampleRateHz, startTime, (reply) => {
+      if (reply.kind === 'error') {
+        onError(new SpeechFaceError(reply.code, reply.problem));
+        settleAll();
+        return;
       }
-    }, generation);
-  }
-
-  /** Runs `step` after the analysis queued before it, unless interrupted since; its errors go to the sink. */
-  private queueAnalysis(step: () => Promise<void>, generation: number): Promise<void> {
-    this.analysis = this.analysis
-      .then(() => (generation === this.generation ? step() : undefined))
-      .catch((error: unknown) => this.sink.reportError(error));
-    return this.analysis;
-  }
-
-  private deliver(frames: Promise<ModelFrame[]>, generation: number): Promise<void> {
-    const done = frames.then(
-      (ready) => {
-        if (generation === this.generation) this.sink.addFrames(ready);
+      if (reply.frames.length > 0) onFrames(reply.frames);
+      const parts = reply.parts ?? 0;
+      for (const [part, resolve] of waiting)
+        if (part <= parts) {
+          resolve();
+          waiting.delete(part);
+        }
+      if (reply.done) settleAll();
+    });
+    return {
+      push: (samples) =>
+        new Promise((resolve) => {
+          if (closed) return resolve();
+          sent += 1;
+          waiting.set(sent, resolve);
+          job.append([samples.slice()]); // transferred: a copy, the AudioBuffer keeps playing its own
+        }),
+      end: () =>
+        new Promise((resolve) => {
+          if (closed) return resolve();
+          ended = resolve;
+          job.end();
+        }),
+      stop: () => {
+        job.stop();
+        settleAll();
       },
-      (error: unknown) => this.sink.reportError(error),
-    );
-    this.work = this.work.then(() => done);
-    return done;
-  }
+    };
+  };
 }

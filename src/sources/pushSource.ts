@@ -53,11 +53,16 @@ function connected(source: PushSource): PushPlayback {
 export async function openPushSource(source: PushSource, wiring: SourceWiring): Promise<Connection> {
   if (!madeByPushSource.has(source))
     throw new SpeechFaceError('UNSUPPORTED_INPUT', 'a push source must come from pushSource()');
-  const [{ PushPlayback }, analysis] = await Promise.all([
+  // Analysed in the analysis worker (the playback model's: started at the first connect that needs it), else on the
+  // main thread.
+  const [{ PushPlayback, workerUtterances }, worker] = await Promise.all([
     import('./pushPlayback.ts'),
-    import('./mainThreadAnalysis.ts'),
+    wiring.analysis?.(),
   ]);
-  const playback = new PushPlayback(wiring.context, wiring.model, wiring.sink, wiring.speech, analysis);
+  const utterances = worker
+    ? workerUtterances(worker)
+    : (await import('./mainThreadAnalysis.ts')).mainThreadUtterances(wiring.model);
+  const playback = new PushPlayback(wiring.context, wiring.model, wiring.sink, wiring.speech, utterances);
   connectedPlayback.get(source)?.interrupt(); // connected to another SpeechFace before: that one stops
   connectedPlayback.set(source, playback);
   return {

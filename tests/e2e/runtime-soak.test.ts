@@ -53,7 +53,9 @@ describe('long runs in Chromium', () => {
           const chunk = new Float32Array(1600).map((_, i) => 0.3 * Math.sin(i / 5)); // 0.1 s at 16 kHz
           const states: string[] = [];
           for (let cycle = 0; cycle < cycles; cycle += 1) {
-            const speech = await SpeechFace.create({ model: { sidecar, onnx } }); // its own AudioContext, closed by dispose
+            // Its own AudioContext, closed by dispose; the main thread's analysis: each SpeechFace's analysis Worker
+            // takes about a second to start (the Worker's heap is the live soak's below).
+            const speech = await SpeechFace.create({ model: { sidecar, onnx }, analysisThread: 'main' });
             const tts = pushSource();
             await speech.connect(tts);
             await tts.append(chunk, 16000);

@@ -1,6 +1,6 @@
 // The analysis worker in real Chromium: the frames it computes off the main thread equal the main thread's, for a
 // whole recording analysed in blocks (sent whole, or as bufferSource sends it: its first block, then parts; and
-// SpeechFace playing it through bufferSource) and for
+// SpeechFace playing it through bufferSource), for the same recording pushed as TTS through pushSource, and for
 // live capture chunks arriving on a MessagePort as the worklet posts them (the microphone's path), with the shipped
 // default model on a speech WAV between silences.
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
@@ -32,6 +32,7 @@ describe('the analysis worker in Chromium', () => {
   let parts: Frames;
   let live: Frames;
   let played: Frames;
+  let pushed: Frames;
   const warnings: string[] = [];
   const wav = speechBetweenSilences(0.5);
 
@@ -158,6 +159,32 @@ describe('the analysis worker in Chromium', () => {
       };
       return { worker: await play('worker'), main: await play('main') };
     }, servedPath(wav.path));
+    // The same WAV as TTS: its samples pushed through pushSource in 0.3 s chunks (all appended before the first is
+    // analysed, then flush: one utterance), with the worker (the default) and on the main thread.
+    pushed = await page.evaluate(async (wavUrl) => {
+      const { SpeechFace, pushSource } = window.speechface;
+      const bytes = await (await fetch(wavUrl)).arrayBuffer();
+      const fileRate = 44_100;
+      const samples = (await new OfflineAudioContext(1, 1, fileRate).decodeAudioData(bytes)).getChannelData(0);
+      const push = async (analysisThread: 'worker' | 'main') => {
+        const speech = await SpeechFace.create({ analysisThread, loadTimeoutSeconds: Infinity });
+        const frames: { index: number; time: number; values: number[] }[] = [];
+        speech.on('frame', ({ index, time, values }) => frames.push({ index, time, values: [...values] }));
+        let endedAt = Infinity;
+        speech.on('sourceend', () => (endedAt = speech.context.currentTime));
+        const tts = pushSource();
+        await speech.connect(tts);
+        const chunk = Math.round(0.3 * fileRate);
+        const appended: Promise<void>[] = [];
+        for (let start = 0; start < samples.length; start += chunk)
+          appended.push(tts.append(samples.slice(start, start + chunk), fileRate));
+        await Promise.all([...appended, tts.flush()]);
+        await window.renderUntil(speech, (shown) => shown.time > endedAt);
+        await speech.dispose();
+        return frames.map((frame) => ({ ...frame, time: frame.time - frames[0]!.time }));
+      };
+      return { worker: await push('worker'), main: await push('main') };
+    }, servedPath(wav.path));
     expect(errors).toEqual([]);
   });
 
@@ -193,17 +220,24 @@ describe('the analysis worker in Chromium', () => {
     expect(largestDifference(parts)).toBeLessThan(TOLERANCE);
   });
 
-  it('plays a bufferSource with the worker by default, with the main-thread path’s frame events', () => {
+  /** SpeechFace's 'frame' events with the worker equal the main thread's: indices, times from the first, values. */
+  const expectSameFrameEvents = (frames: Frames, label: string): void => {
     expect(warnings.filter((text) => text.includes('main thread'))).toEqual([]);
-    expect(played.main.length).toBeGreaterThan(50);
-    expect(played.worker.map((frame) => [frame.index, frame.time.toFixed(6)])).toEqual(
-      played.main.map((frame) => [frame.index, frame.time.toFixed(6)]),
+    expect(frames.main.length).toBeGreaterThan(50);
+    expect(frames.worker.map((frame) => [frame.index, frame.time.toFixed(6)])).toEqual(
+      frames.main.map((frame) => [frame.index, frame.time.toFixed(6)]),
     );
-    const worst = largestDifference(played);
-    console.log(
-      `bufferSource, ${played.main.length} frames: largest |worker − main| ${worst.toExponential(2)} FAP units`,
-    );
+    const worst = largestDifference(frames);
+    console.log(`${label}, ${frames.main.length} frames: largest |worker − main| ${worst.toExponential(2)} FAP units`);
     expect(worst).toBeLessThan(TOLERANCE);
+  };
+
+  it('plays a bufferSource with the worker by default, with the main-thread path’s frame events', () => {
+    expectSameFrameEvents(played, 'bufferSource');
+  });
+
+  it('analyses a pushSource in the worker by default, with the main-thread path’s frame events', () => {
+    expectSameFrameEvents(pushed, 'pushSource');
   });
 
   it('gives live capture chunks from a MessagePort the main thread’s frames, on the capture clock', () => {
