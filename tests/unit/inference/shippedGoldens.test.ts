@@ -54,17 +54,24 @@ afterAll(async () => {
   for (const model of models.values()) await (await model).dispose();
 });
 
-/** The largest |actual − stored| beyond the golden's tolerance (≤ 0: within it) over `[frames, fapIds]`. */
-function worstExcess(frames: ModelFrame[], golden: ShippedGolden): number {
+/**
+ * The largest |actual − stored| beyond the golden's tolerance (≤ 0: within it) over `[frames, fapIds]`; logs the
+ * largest |actual − stored| itself, FAP units.
+ */
+function worstExcess(frames: ModelFrame[], golden: ShippedGolden, label: string): number {
   const expected = decodeArray(golden.faps);
   const { relative, absolute } = golden.tolerance.windowsAndFapsFromSamples;
   let worst = -Infinity;
+  let largest = 0;
   frames.forEach((frame, n) =>
     golden.fapIds.forEach((fap, k) => {
       const value = expected[n * golden.fapIds.length + k]!;
-      worst = Math.max(worst, Math.abs(frame.values[fap]! - value) - (relative * Math.abs(value) + absolute));
+      const difference = Math.abs(frame.values[fap]! - value);
+      largest = Math.max(largest, difference);
+      worst = Math.max(worst, difference - (relative * Math.abs(value) + absolute));
     }),
   );
+  console.log(`${label}: max |ts − python| = ${largest.toExponential(2)} FAP units`);
   return worst;
 }
 
@@ -90,7 +97,7 @@ describe('the shipped models against the Python reference runtime', () => {
       expect(frames.length).toBe(golden.outputFrameCount);
       const times = decodeArray(golden.times);
       frames.forEach((frame, n) => expect(frame.time).toBeCloseTo(times[n]!, 6));
-      expect(worstExcess(frames, golden)).toBeLessThanOrEqual(0);
+      expect(worstExcess(frames, golden, `${name}, whole`)).toBeLessThanOrEqual(0);
     });
 
     it(`${name}: the stream, pushed 10 ms at a time, gives the stored FAP frames`, async () => {
@@ -103,7 +110,7 @@ describe('the shipped models against the Python reference runtime', () => {
         frames.push(...(await stream.push(samples.subarray(start, start + step))));
       frames.push(...(await stream.flush()));
       expect(frames.length).toBe(golden.outputFrameCount);
-      expect(worstExcess(frames, golden)).toBeLessThanOrEqual(0);
+      expect(worstExcess(frames, golden, `${name}, streamed`)).toBeLessThanOrEqual(0);
     });
   }
 });
