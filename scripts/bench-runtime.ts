@@ -32,9 +32,18 @@ function playbackSync(record: PlaybackRecord): { errorMs: number; tickMs: number
   return { errorMs: faceMs - heardMs, tickMs: (ticks[ticks.length - 1]!.pageMs - ticks[0]!.pageMs) / ticks.length };
 }
 
-/** SpeechFaceOptions.analysisThread values, in the order the live runs interleave them. */
-const ANALYSIS_THREADS = ['worker', 'main'] as const;
-type AnalysisThread = (typeof ANALYSIS_THREADS)[number];
+/**
+ * The live paths, in the order the runs interleave them: the track read in the worker (SpeechFaceOptions.liveCapture
+ * 'auto' in Chromium), the capture worklet feeding the worker ('worklet'), and the worklet with the analysis on the
+ * main thread (analysisThread 'main').
+ */
+const LIVE_PATHS = {
+  'worker, track': { analysisThread: 'worker', liveCapture: 'auto' },
+  'worker, worklet': { analysisThread: 'worker', liveCapture: 'worklet' },
+  main: { analysisThread: 'main', liveCapture: 'worklet' },
+} as const;
+type LivePath = keyof typeof LIVE_PATHS;
+const LIVE_PATH_NAMES = Object.keys(LIVE_PATHS) as LivePath[];
 
 function percentile(sorted: readonly number[], fraction: number): number {
   return sorted[Math.min(sorted.length - 1, Math.floor(sorted.length * fraction))] ?? Number.NaN;
@@ -88,20 +97,23 @@ async function latencyFigures(runs: number, liveOnly: boolean): Promise<void> {
       }
     }
 
-    // The two analysis threads interleaved (worker, main, worker, …) in one page, so that a change of load hits both.
+    // The live paths interleaved (track, worklet, main, track, …) in one page, so that a change of load hits each.
     const live = await launchChromium({ fakeMicrophoneWav: wav.path });
-    const medians: Record<AnalysisThread, number[]> = { worker: [], main: [] };
+    const medians = Object.fromEntries(LIVE_PATH_NAMES.map((name) => [name, [] as number[]])) as Record<
+      LivePath,
+      number[]
+    >;
     try {
       const page = await openPage(live.browser);
       for (let run = 1; run <= runs; run += 1)
-        for (const analysisThread of ANALYSIS_THREADS) {
-          const record = await recordMicrophone(page, modelUrl, wav.totalSeconds * 1.5, { analysisThread });
+        for (const path of LIVE_PATH_NAMES) {
+          const record = await recordMicrophone(page, modelUrl, wav.totalSeconds * 1.5, LIVE_PATHS[path]);
           const sorted = [...record.latencies].sort((x, y) => x - y);
           const { algorithmicSeconds, processingSeconds } = record.latency;
           const throughput = record.frames.length / (record.recordedSeconds * record.frameRateHz);
-          medians[analysisThread].push(percentile(sorted, 0.5));
+          medians[path].push(percentile(sorted, 0.5));
           console.log(
-            `live microphone (${analysisThread}), run ${run} (${record.contextRateHz} Hz context, load average ` +
+            `live microphone (${path}), run ${run} (${record.contextRateHz} Hz context, load average ` +
               `${os.loadavg()[0]!.toFixed(2)}): total latency median ${percentile(sorted, 0.5)} ms, 95th percentile ` +
               `${percentile(sorted, 0.95)} ms; algorithmic ${(algorithmicSeconds * 1000).toFixed(1)} ms; processing ` +
               `${(processingSeconds * 1000).toFixed(2)} ms per chunk; ${record.frames.length} frames in ` +
@@ -111,10 +123,10 @@ async function latencyFigures(runs: number, liveOnly: boolean): Promise<void> {
     } finally {
       await live.close();
     }
-    for (const analysisThread of ANALYSIS_THREADS) {
-      const sorted = [...medians[analysisThread]].sort((x, y) => x - y);
+    for (const path of LIVE_PATH_NAMES) {
+      const sorted = [...medians[path]].sort((x, y) => x - y);
       console.log(
-        `live sound-to-mouth (${analysisThread}), median of the runs' medians ${percentile(sorted, 0.5)} ms, ` +
+        `live sound-to-mouth (${path}), median of the runs' medians ${percentile(sorted, 0.5)} ms, ` +
           `spread ${sorted[0]}–${sorted[sorted.length - 1]} ms over ${sorted.length} runs (goal ≤ 80)`,
       );
     }

@@ -1,7 +1,9 @@
 // What the live path costs, per thread, in headless Chromium: the fake microphone (a speech WAV in a loop) through
 // SpeechFace with the shipped default model and a render loop calling `update`, with features and inference in the
-// analysis worker ('worker', the default) or on the main thread ('main', the path before the worker), each against
-// a harness page that captures the same microphone and runs the same empty render loop without speechface.
+// analysis worker fed by the microphone track read there ('worker-track', the default in Chromium) or by the capture
+// worklet ('worker-worklet', `liveCapture: 'worklet'`), or on the main thread ('main', the path before the worker),
+// each against a harness page that captures the same microphone and runs the same empty render loop without
+// speechface. The modes run interleaved, `rounds` times, one fresh Chromium each, so a change of load hits all.
 // Figures only, never a pass/fail: `measureThreadCost()` and `measurePlaybackStart()` return them,
 // `node scripts/bench-runtime.mjs --thread-cost` prints them.
 //
@@ -17,10 +19,24 @@ import { launchChromium } from '../tests/e2e/browser.ts';
 import { speechBetweenSilences } from '../tests/e2e/demoFixtures.ts';
 import { servedPath, startRuntimeServer } from '../tests/e2e/runtime-server.ts';
 
-export type ThreadCostMode = 'harness' | 'main' | 'worker';
+/** The modes in the order each round runs them, and the SpeechFace options of each. */
+const MODES = {
+  harness: undefined,
+  'worker-track': { analysisThread: 'worker', liveCapture: 'auto' },
+  'worker-worklet': { analysisThread: 'worker', liveCapture: 'worklet' },
+  main: { analysisThread: 'main', liveCapture: 'worklet' },
+} as const;
+export type ThreadCostMode = keyof typeof MODES;
+type SpeechFaceMode = Exclude<ThreadCostMode, 'harness'>;
+const SPEECHFACE_MODES = (Object.keys(MODES) as ThreadCostMode[]).filter(
+  (mode): mode is SpeechFaceMode => mode !== 'harness',
+);
 
 export interface ThreadCostRun {
   mode: ThreadCostMode;
+  /** 1-based round, and the 1-minute load average when this run started. */
+  round: number;
+  loadAverage: number;
   /** Live audio captured during the measurement, s. */
   audioSeconds: number;
   /** Main-thread task time, ms per second of audio (harness included). */
@@ -36,16 +52,28 @@ export interface ThreadCostRun {
   framesPerSecond: number;
 }
 
+export interface NetThreadCost {
+  round: number;
+  /** Main-thread task time minus the round's harness, ms per second of audio, and the same by /proc. */
+  mainThreadMsPerSecond: number;
+  rendererMainCpuMsPerSecond: number;
+  /** The whole process tree minus the round's harness, % of one core. */
+  totalCpuPercent: number;
+  /**
+   * The live path's own threads, % of one core, not minus the harness (it has none of them): the analysis Worker
+   * (`renderer/DedicatedWorker`) and the capture worklet's audio thread (`renderer/Realtime AudioW`).
+   */
+  workerCpuPercent: number;
+  workletCpuPercent: number;
+}
+
 export interface ThreadCostFigures {
   /** 1-minute load average when the measurement started, and the core count. */
   loadAverage: number;
   cores: number;
   runs: ThreadCostRun[];
-  /** Per speechface mode, minus the harness: main-thread ms per second of audio and total CPU % of one core. */
-  net: Record<
-    'main' | 'worker',
-    { mainThreadMsPerSecond: number; rendererMainCpuMsPerSecond: number; totalCpuPercent: number }
-  >;
+  /** Per speechface mode, one entry per round. */
+  net: Record<SpeechFaceMode, NetThreadCost[]>;
 }
 
 const TICKS_PER_SECOND = 100; // USER_HZ on Linux
@@ -125,17 +153,19 @@ async function measureMode(
   wavPath: string,
   warmUpSeconds: number,
   measureSeconds: number,
+  round: number,
 ): Promise<ThreadCostRun> {
+  const loadAverage = os.loadavg()[0]!;
   const token = `--speechface-thread-cost=${process.pid}-${mode}-${Date.now()}`;
   const { browser, close } = await launchChromium({ fakeMicrophoneWav: wavPath, extraArgs: [token] });
   try {
     const page = await browser.newPage();
     await page.goto(`${serverUrl}tests/e2e/runtime-page.html`, { waitUntil: 'domcontentloaded', timeout: 180_000 });
     await page.waitForFunction(() => window.pageReady === true, undefined, { timeout: 180_000 });
-    await page.evaluate(async (mode) => {
+    await page.evaluate(async (options) => {
       const state = window as unknown as { benchFrames: number; benchUpdate: (deltaTime: number) => void };
       state.benchFrames = 0;
-      if (mode === 'harness') {
+      if (!options) {
         const context = new AudioContext();
         const stream = await navigator.mediaDevices.getUserMedia({ audio: true });
         const silent = context.createGain();
@@ -144,7 +174,7 @@ async function measureMode(
         state.benchUpdate = () => undefined;
       } else {
         const { SpeechFace, microphoneSource } = window.speechface;
-        const speech = await SpeechFace.create({ analysisThread: mode, loadTimeoutSeconds: Infinity });
+        const speech = await SpeechFace.create({ ...options, loadTimeoutSeconds: Infinity });
         speech.on('frame', () => (state.benchFrames += 1));
         await speech.connect(microphoneSource());
         state.benchUpdate = (deltaTime) => speech.update(deltaTime);
@@ -157,7 +187,7 @@ async function measureMode(
         requestAnimationFrame(tick);
       };
       requestAnimationFrame(tick);
-    }, mode);
+    }, MODES[mode]);
     const mainThreadSeconds = await mainThreadClock(page);
     await new Promise((resolve) => setTimeout(resolve, warmUpSeconds * 1000));
     const pids = processTree(token);
@@ -175,6 +205,8 @@ async function measureMode(
     }
     return {
       mode,
+      round,
+      loadAverage,
       audioSeconds,
       mainThreadMsPerSecond: ((task1 - task0) * 1000) / audioSeconds,
       totalCpuPercent: (100 * total) / TICKS_PER_SECOND / audioSeconds,
@@ -187,31 +219,38 @@ async function measureMode(
 }
 
 /**
- * Measures the harness, the main-thread path and the worker path, one fresh Chromium each, `measureSeconds` of live
- * audio after `warmUpSeconds`.
+ * Measures the harness and each live path, one fresh Chromium each, `measureSeconds` of live audio after
+ * `warmUpSeconds`, all of them `rounds` times in turn.
  */
 export async function measureThreadCost(
-  options: { warmUpSeconds?: number; measureSeconds?: number } = {},
+  options: { warmUpSeconds?: number; measureSeconds?: number; rounds?: number } = {},
 ): Promise<ThreadCostFigures> {
-  const { warmUpSeconds = 4, measureSeconds = 20 } = options;
+  const { warmUpSeconds = 4, measureSeconds = 20, rounds = 2 } = options;
   const wav = speechBetweenSilences(1.5);
   const loadAverage = os.loadavg()[0]!;
   const { server, url } = await startRuntimeServer();
   try {
     const runs: ThreadCostRun[] = [];
-    for (const mode of ['harness', 'main', 'worker'] as const)
-      runs.push(await measureMode(mode, url, wav.path, warmUpSeconds, measureSeconds));
-    const harness = runs[0]!;
-    const net = (mode: 'main' | 'worker') => {
-      const run = runs.find((item) => item.mode === mode)!;
-      const rendererMain = (item: ThreadCostRun): number => item.threads['renderer/chromium'] ?? 0;
-      return {
-        mainThreadMsPerSecond: run.mainThreadMsPerSecond - harness.mainThreadMsPerSecond,
-        rendererMainCpuMsPerSecond: (rendererMain(run) - rendererMain(harness)) * 10,
-        totalCpuPercent: run.totalCpuPercent - harness.totalCpuPercent,
-      };
-    };
-    return { loadAverage, cores: os.cpus().length, runs, net: { main: net('main'), worker: net('worker') } };
+    for (let round = 1; round <= rounds; round += 1)
+      for (const mode of Object.keys(MODES) as ThreadCostMode[])
+        runs.push(await measureMode(mode, url, wav.path, warmUpSeconds, measureSeconds, round));
+    const net = (mode: SpeechFaceMode): NetThreadCost[] =>
+      runs
+        .filter((run) => run.mode === mode)
+        .map((run) => {
+          const harness = runs.find((item) => item.mode === 'harness' && item.round === run.round)!;
+          const rendererMain = (item: ThreadCostRun): number => item.threads['renderer/chromium'] ?? 0;
+          return {
+            round: run.round,
+            mainThreadMsPerSecond: run.mainThreadMsPerSecond - harness.mainThreadMsPerSecond,
+            rendererMainCpuMsPerSecond: (rendererMain(run) - rendererMain(harness)) * 10,
+            totalCpuPercent: run.totalCpuPercent - harness.totalCpuPercent,
+            workerCpuPercent: run.threads['renderer/DedicatedWorker'] ?? 0,
+            workletCpuPercent: run.threads['renderer/Realtime AudioW'] ?? 0,
+          };
+        });
+    const byMode = Object.fromEntries(SPEECHFACE_MODES.map((mode) => [mode, net(mode)]));
+    return { loadAverage, cores: os.cpus().length, runs, net: byMode as ThreadCostFigures['net'] };
   } finally {
     await server.close();
   }
@@ -230,19 +269,19 @@ export function formatThreadCost(figures: ThreadCostFigures): string[] {
       .map(([name, percent]) => `${name} ${percent.toFixed(1)}`)
       .join(', ');
     lines.push(
-      `  ${run.mode}: main thread ${run.mainThreadMsPerSecond.toFixed(2)} ms/s, all threads ` +
+      `  round ${run.round} ${run.mode} (load ${run.loadAverage.toFixed(2)}): main thread ${run.mainThreadMsPerSecond.toFixed(2)} ms/s, all threads ` +
         `${run.totalCpuPercent.toFixed(1)} % of a core, ${run.framesPerSecond.toFixed(1)} frames/s over ` +
         `${run.audioSeconds.toFixed(1)} s (busiest threads, %: ${threads})`,
     );
   }
-  for (const mode of ['main', 'worker'] as const) {
-    const { mainThreadMsPerSecond, rendererMainCpuMsPerSecond, totalCpuPercent } = figures.net[mode];
-    lines.push(
-      `  ${mode} − harness: main thread ${mainThreadMsPerSecond.toFixed(2)} ms of tasks per second of audio ` +
-        `(${rendererMainCpuMsPerSecond.toFixed(1)} ms of CPU by /proc; goal ≤ 0.2), all threads ` +
-        `${totalCpuPercent.toFixed(1)} % of one core (goal ≤ 1)`,
-    );
-  }
+  for (const mode of SPEECHFACE_MODES)
+    for (const net of figures.net[mode])
+      lines.push(
+        `  round ${net.round} ${mode} − harness: main thread ${net.mainThreadMsPerSecond.toFixed(2)} ms of tasks per ` +
+          `second of audio (${net.rendererMainCpuMsPerSecond.toFixed(1)} ms of CPU by /proc; goal ≤ 0.2), all threads ` +
+          `${net.totalCpuPercent.toFixed(1)} % of one core (goal ≤ 1); the Worker ${net.workerCpuPercent.toFixed(1)} %, ` +
+          `the worklet's audio thread ${net.workletCpuPercent.toFixed(1)} %`,
+      );
   return lines;
 }
 

@@ -20,7 +20,7 @@ import { ort } from './inference/onnxRuntime.ts';
 import { DEFAULT_LOAD_TIMEOUT_SECONDS, withTimeout } from './inference/withTimeout.ts';
 import type { WorkerModelSource } from './sources/analysisProtocol.ts';
 import { AnalysisWorker } from './sources/analysisWorkerClient.ts';
-import type { Connection, SourceWiring } from './sources/connection.ts';
+import { LIVE_CAPTURE_MODES, type Connection, type LiveCaptureMode, type SourceWiring } from './sources/connection.ts';
 import type { FrameSink } from './sources/frameSink.ts';
 import { liveAlgorithmicSeconds } from './sources/liveCapture.ts';
 import { modelKindOf, openSource, type SpeechSource } from './sources/speechSource.ts';
@@ -55,6 +55,12 @@ export interface SpeechFaceOptions {
    * thread, as where there is no Worker).
    */
   analysisThread?: AnalysisThread;
+  /**
+   * How a microphone or MediaStream is captured: 'auto' (default: with `analysisThread: 'worker'` in a browser that
+   * has MediaStreamTrackProcessor, Chromium, its audio track is read in the analysis Worker, with no AudioWorklet;
+   * elsewhere the capture worklet) or 'worklet' (always the capture worklet). Media elements always use the worklet.
+   */
+  liveCapture?: LiveCaptureMode;
   /** URL of the analysis Worker module (a module worker). Default: the one bundled with the library. */
   workerUrl?: string | URL;
   /**
@@ -147,6 +153,7 @@ export class SpeechFace {
   private readonly views: Map<LoadedModel, ModelView>;
   private readonly speechOptions: SpeechActivityOptions;
   private readonly workletUrl: string;
+  private readonly liveCapture: LiveCaptureMode;
   private readonly loadTimeoutSeconds: number;
   private readonly resumeTimeoutSeconds: number;
   private disposal: Promise<void> | undefined;
@@ -183,6 +190,7 @@ export class SpeechFace {
     );
     this.speechOptions = options.speech;
     this.workletUrl = options.workletUrl;
+    this.liveCapture = options.liveCapture;
     this.loadTimeoutSeconds = options.loadTimeoutSeconds;
     this.resumeTimeoutSeconds = options.resumeTimeoutSeconds;
     context.addEventListener('statechange', this.onContextStateChange);
@@ -428,6 +436,7 @@ export class SpeechFace {
       context: this.context,
       model,
       workletUrl: this.workletUrl,
+      liveCapture: this.liveCapture,
       analysis,
       loadTimeoutSeconds: this.loadTimeoutSeconds,
       speech: this.speechOptions,
@@ -636,6 +645,7 @@ interface ValidOptions {
   models: Record<ModelKind, ModelSource>;
   workletUrl: string;
   analysisThread: AnalysisThread;
+  liveCapture: LiveCaptureMode;
   /** undefined: the worker bundled with the library. */
   workerUrl: string | undefined;
   restSeconds: number;
@@ -656,6 +666,7 @@ function validateOptions(options: SpeechFaceOptions): ValidOptions {
     'numThreads',
     'workletUrl',
     'analysisThread',
+    'liveCapture',
     'workerUrl',
     'onnxRuntimeUrl',
     'audioContext',
@@ -703,11 +714,17 @@ function validateOptions(options: SpeechFaceOptions): ValidOptions {
     fail(
       `options.analysisThread must be ${ANALYSIS_THREADS.map((name) => `"${name}"`).join(' or ')}, got ${String(analysisThread)}`,
     );
+  const liveCapture = options.liveCapture ?? 'auto';
+  if (!LIVE_CAPTURE_MODES.includes(liveCapture))
+    fail(
+      `options.liveCapture must be ${LIVE_CAPTURE_MODES.map((name) => `"${name}"`).join(' or ')}, got ${String(liveCapture)}`,
+    );
   const workerUrl = options.workerUrl === undefined ? undefined : String(options.workerUrl);
   return {
     models,
     workletUrl,
     analysisThread,
+    liveCapture,
     workerUrl,
     restSeconds,
     speech,

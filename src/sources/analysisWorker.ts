@@ -2,7 +2,6 @@
 // jobs (analysisProtocol.ts): a live capture, fed by the capture worklet straight through the worklet's transferred
 // port, and whole recordings, analysed in blocks ahead of their playback. It posts FAP frames (clamped to FAP_LIMITS
 // on the main thread, as every source's are) and speech events; the main thread keeps the timeline and the face.
-import type { CaptureMessage } from '../audio/captureProtocol.ts';
 import { SpeechActivityDetector, type SpeechActivityOptions, type SpeechEvent } from '../audio/speechActivity.ts';
 import { SpeechFaceError, isSpeechFaceError } from '../errors.ts';
 import { analyzeRawBlocks, createFapStream } from '../inference/analyzeAudio.ts';
@@ -11,6 +10,7 @@ import { loadModel, type LoadedModel } from '../inference/loadModel.ts';
 import type { AnalysisCommand, AnalysisReply } from './analysisProtocol.ts';
 import { importOnnxRuntime } from './workerOnnxRuntime.ts';
 import { liveChunkAnalyser, type AnalysedChunk } from './liveChunks.ts';
+import { listenToCapture } from './trackFrameCapture.ts';
 import { utteranceAnalyser, type UtteranceAnalyser } from './utteranceAnalysis.ts';
 
 declare const self: {
@@ -104,7 +104,10 @@ function loaded(): LoadedModel {
   return model;
 }
 
-/** A live capture: each worklet chunk from `port` through the FAP stream, its frames posted as they are ready. */
+/**
+ * A live capture: each chunk from `port` (the capture worklet's, or a track's read here: trackFrameCapture.ts)
+ * through the FAP stream, its frames posted as they are ready.
+ */
 function startLive(id: number, port: MessagePort, speech: SpeechActivityOptions): void {
   let analyse: ReturnType<typeof liveChunkAnalyser>;
   try {
@@ -114,8 +117,10 @@ function startLive(id: number, port: MessagePort, speech: SpeechActivityOptions)
     return;
   }
   let stopped = false;
-  port.onmessage = (event: MessageEvent<CaptureMessage>) => {
-    const message = event.data;
+  const fail = (error: unknown): void => {
+    if (!stopped) post(failure(id, error));
+  };
+  const stopListening = listenToCapture(port, fail, (message) => {
     const arrivedAt = performance.now();
     const postedAtTime = message.kind === 'audio' ? message.postedAtTime : Number.NaN;
     let chunk: AnalysedChunk;
@@ -136,11 +141,10 @@ function startLive(id: number, port: MessagePort, speech: SpeechActivityOptions)
         if (!stopped) post(failure(id, error));
       },
     );
-  };
+  });
   jobs.set(id, () => {
     stopped = true;
-    port.onmessage = null;
-    port.close();
+    stopListening();
   });
 }
 

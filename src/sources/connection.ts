@@ -4,11 +4,19 @@ import type { SpeechActivityOptions } from '../audio/speechActivity.ts';
 import type { LoadedModel } from '../inference/loadModel.ts';
 import type { AnalysisWorker } from './analysisWorkerClient.ts';
 import type { FrameSink } from './frameSink.ts';
-import type { LiveCapture } from './liveCapture.ts';
+
+/** SpeechFaceOptions.liveCapture's values. */
+export const LIVE_CAPTURE_MODES = ['auto', 'worklet'] as const;
+export type LiveCaptureMode = (typeof LIVE_CAPTURE_MODES)[number];
 
 export interface SourceWiring {
   readonly context: AudioContext;
   readonly model: LoadedModel;
+  /**
+   * Which capture a MediaStream (microphone, stream) gets: 'auto' (default: its track read in the analysis Worker
+   * where the browser has MediaStreamTrackProcessor, else the worklet) or 'worklet' (always the capture worklet).
+   */
+  readonly liveCapture?: LiveCaptureMode | undefined;
   /** URL of the capture AudioWorklet module (live sources). */
   readonly workletUrl: string;
   /** Seconds the capture worklet module may take to load. */
@@ -29,7 +37,8 @@ export interface SourceWiring {
 export type Connection =
   | {
       readonly mode: 'live';
-      readonly capture: LiveCapture;
+      /** The capture (worklet or track); stopped by `release`. */
+      readonly capture: { stop(): void };
       readonly release: () => void;
       /** Seconds the sound is delayed by so the face keeps up (media elements), or undefined (measured lag). */
       readonly displayDelaySeconds: number | undefined;

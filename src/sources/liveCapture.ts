@@ -92,7 +92,7 @@ export class LiveCapture {
     keepAlive.gain.value = 0;
     node.connect(keepAlive).connect(context.destination);
     const stopAnalysis = analysis
-      ? analyseInWorker(node, analysis, wiring)
+      ? analyseInWorker(node.port, analysis, wiring)
       : analyseOnMainThread(node, wiring, mainThread!.liveChunkAnalyser);
     input.connect(node);
     return new LiveCapture(node, keepAlive, input, stopAnalysis);
@@ -111,12 +111,13 @@ export class LiveCapture {
 }
 
 /**
- * The worklet's chunks go straight to the analysis worker (the node's port is transferred to it); the main thread
- * only takes in the frames it posts and measures how late they are. Returns what stops it.
+ * The chunks posted on `port` (the worklet's, or a track's: trackCapture.ts) go straight to the analysis worker (the
+ * port is transferred to it); the main thread only takes in the frames it posts and measures how late they are.
+ * Returns what stops it.
  */
-function analyseInWorker(node: AudioWorkletNode, analysis: AnalysisWorker, wiring: SourceWiring): () => void {
+export function analyseInWorker(port: MessagePort, analysis: AnalysisWorker, wiring: SourceWiring): () => void {
   const { context, sink } = wiring;
-  const job = analysis.live(node.port, wiring.speech, (reply) => {
+  const job = analysis.live(port, wiring.speech, (reply) => {
     if (reply.kind === 'error') {
       sink.reportError(new SpeechFaceError(reply.code, reply.problem));
       return;

@@ -1,10 +1,12 @@
 // A MediaStream captured live: the one path the microphone and a page's own stream share.
 import type { Connection, SourceWiring } from './connection.ts';
 import { LiveCapture } from './liveCapture.ts';
+import { startTrackCapture } from './trackCapture.ts';
 import { watchTrackEnd } from './trackEnd.ts';
 
 /**
- * Starts the live capture of `stream` and watches its audio tracks end (`onTrackEnd`, once). The connection's
+ * Starts the live capture of `stream` (its track read in the Worker where the browser can, trackCapture.ts; else the
+ * capture worklet) and watches its audio tracks end (`onTrackEnd`, once). The connection's
  * `release()` stops watching and capturing; the tracks themselves stay with whoever opened the stream.
  */
 export async function openLiveStream(
@@ -12,7 +14,9 @@ export async function openLiveStream(
   wiring: SourceWiring,
   onTrackEnd: () => void,
 ): Promise<Connection> {
-  const capture = await LiveCapture.start(wiring.context.createMediaStreamSource(stream), wiring);
+  const capture =
+    (await startTrackCapture(stream, wiring)) ??
+    (await LiveCapture.start(wiring.context.createMediaStreamSource(stream), wiring));
   const stopWatching = watchTrackEnd(stream, onTrackEnd);
   return {
     mode: 'live',

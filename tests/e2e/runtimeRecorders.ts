@@ -133,20 +133,26 @@ export interface LiveRecord {
 /**
  * Listens to the (fake) microphone with the model at `modelUrl` until its frames span `frameSeconds` of the capture
  * clock, calling `update` at every animation frame, with features and inference on `analysisThread` (default the
- * worker). Stops early (with fewer frames) after `guardSeconds` of page time.
+ * worker) and the capture `liveCapture` picks (default 'auto': the track read in the worker). Stops early (with
+ * fewer frames) after `guardSeconds` of page time.
  */
 export function recordMicrophone(
   page: RecorderPage,
   modelUrl: string,
   frameSeconds: number,
-  options: { guardSeconds?: number; analysisThread?: 'worker' | 'main' } = {},
+  options: { guardSeconds?: number; analysisThread?: 'worker' | 'main'; liveCapture?: 'auto' | 'worklet' } = {},
 ): Promise<LiveRecord> {
-  const { guardSeconds = 60 + 4 * frameSeconds, analysisThread = 'worker' } = options;
+  const { guardSeconds = 60 + 4 * frameSeconds, analysisThread = 'worker', liveCapture = 'auto' } = options;
   return (page as Page).evaluate(
-    async ({ modelUrl, frameSeconds, guardSeconds, analysisThread }) => {
+    async ({ modelUrl, frameSeconds, guardSeconds, analysisThread, liveCapture }) => {
       const { SpeechFace, microphoneSource } = window.speechface;
       // No load timeout: a loaded machine may take longer than the default 30 s (the hook timeout still ends a hang).
-      const speech = await SpeechFace.create({ model: modelUrl, loadTimeoutSeconds: Infinity, analysisThread });
+      const speech = await SpeechFace.create({
+        model: modelUrl,
+        loadTimeoutSeconds: Infinity,
+        analysisThread,
+        liveCapture,
+      });
       const frames: { time: number; jaw: number }[] = [];
       speech.on('frame', (frame) => frames.push({ time: frame.time, jaw: frame.values[3] ?? NaN }));
       const speechEvents: { kind: string; time: number }[] = [];
@@ -175,6 +181,6 @@ export function recordMicrophone(
       await speech.dispose();
       return result;
     },
-    { modelUrl, frameSeconds, guardSeconds, analysisThread },
+    { modelUrl, frameSeconds, guardSeconds, analysisThread, liveCapture },
   );
 }

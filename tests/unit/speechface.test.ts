@@ -35,6 +35,11 @@ describe('SpeechFace options', () => {
     expect(String(error)).toMatch(/INVALID_OPTIONS: options.loadTimeoutSeconds must be seconds > 0/);
   });
 
+  it('refuses a liveCapture other than "auto" or "worklet", naming both', async () => {
+    const error = await rejection(SpeechFace.create({ model: 'm.json', liveCapture: 'track' as never }));
+    expect(String(error)).toMatch(/INVALID_OPTIONS: options.liveCapture must be "auto" or "worklet", got track/);
+  });
+
   it("refuses an onnxRuntimeUrl that is not a URL, naming onnxruntime-web's module", async () => {
     const error = await rejection(SpeechFace.create({ model: 'm.json', onnxRuntimeUrl: 'http://[not a host' }));
     expect(String(error)).toMatch(/INVALID_OPTIONS: options.onnxRuntimeUrl must be a URL \(onnxruntime-web's ort.wasm/);

@@ -1,0 +1,226 @@
+// The live capture without an AudioWorklet, where the browser has MediaStreamTrackProcessor (Chromium): the track's
+// AudioData frames (10 ms each in Chromium) are read in the analysis Worker, mixed to mono, clipped, resampled to the
+// model's rate (the streaming resampler the worklet runs) and cut by the same chunk plan, one CaptureMessage per
+// output frame, stamped on the AudioContext's clock. The worklet's audio thread costs a render quantum's wake-up
+// every 2.7 ms whether or not a chunk is due; here the Worker sleeps until just before the frame that completes the
+// next chunk is due, and then takes the frames queued meanwhile at once (README "Benchmarks").
+import type { CaptureMessage, CaptureProcessorOptions } from '../audio/captureProtocol.ts';
+import { StreamingResampler } from '../audio/resample/StreamingResampler.ts';
+import { checkResamplerRate } from '../audio/resample/resamplerDesign.ts';
+import { planChunkSamples } from './captureChunkPlan.ts';
+
+/** What the main thread posts first on a live job's port to have the Worker read a track instead of a worklet. */
+export interface TrackFramesStart extends CaptureProcessorOptions {
+  readonly kind: 'track-frames';
+  /** A MediaStreamTrackProcessor's `readable` (transferred). */
+  readonly readable: ReadableStream<AudioData>;
+  /**
+   * The AudioContext's clock at one instant: `contextTime` (s, its currentTime) when `performance.timeOrigin +
+   * performance.now()` was `epochMs` (ms) on the main thread; the Worker's own `timeOrigin + now()` maps onto it.
+   */
+  readonly clock: { readonly contextTime: number; readonly epochMs: number };
+}
+
+/** Frames a Worker's sleep stops short of the completing frame's expected arrival, ms (timers fire late, not early). */
+const WAKE_MARGIN_MS = 3;
+
+/** The AudioContext time now, on the Worker's clock mapped through `clock`, s. */
+function contextNow(clock: TrackFramesStart['clock']): number {
+  return clock.contextTime + (performance.timeOrigin + performance.now() - clock.epochMs) / 1000;
+}
+
+/**
+ * Cuts AudioData frames into CaptureMessages (the same messages the capture worklet posts). Throws
+ * UNSUPPORTED_SAMPLE_RATE at a frame whose rate the resampler cannot take.
+ */
+export class TrackFrameChunker {
+  private resampler: StreamingResampler | undefined;
+  private inputRateHz = 0;
+  private plane = new Float32Array(0);
+  private mono = new Float32Array(0);
+  private resampled = new Float32Array(0);
+  private chunk: Float32Array;
+  private chunkIndex = 0;
+  private filled = 0;
+  private firstSample = 0;
+  private captureStartTime = Number.POSITIVE_INFINITY;
+  /** Input-rate frames taken since capture started. */
+  private inputFrames = 0;
+
+  constructor(
+    private readonly options: CaptureProcessorOptions,
+    private readonly now: () => number,
+    private readonly onMessage: (message: CaptureMessage) => void,
+  ) {
+    this.chunk = new Float32Array(planChunkSamples(options, 0));
+  }
+
+  /** Takes one frame (the caller closes it). */
+  push(frame: AudioData): void {
+    const length = frame.numberOfFrames;
+    const resampler = this.resamplerFor(frame.sampleRate, length);
+    if (this.plane.length < length) {
+      this.plane = new Float32Array(length);
+      this.mono = new Float32Array(length);
+    }
+    const mono = this.mono.subarray(0, length);
+    const channels = frame.numberOfChannels;
+    for (let c = 0; c < channels; c += 1) {
+      const plane = c === 0 ? mono : this.plane.subarray(0, length);
+      frame.copyTo(plane, { planeIndex: c, format: 'f32-planar' });
+      if (c > 0) for (let i = 0; i < length; i += 1) mono[i]! += plane[i]!;
+    }
+    const scale = 1 / channels;
+    for (let i = 0; i < length; i += 1) {
+      // As in the worklet: clipped to full scale, NaN as silence.
+      const value = mono[i]! * scale;
+      mono[i] = value >= -1 ? (value <= 1 ? value : 1) : value < -1 ? -1 : 0;
+    }
+    this.inputFrames += length;
+    // Until the first chunk is out, sample 0 is stamped so that no sample so far is stamped after it arrived (each
+    // frame's last sample was captured no later than now): frames the processor had queued before the first read
+    // came at once, and stamping from them alone would put every later frame that much late.
+    if (this.firstSample === 0)
+      this.captureStartTime = Math.min(this.captureStartTime, this.now() - this.inputFrames / this.inputRateHz);
+    this.append(resampler.process(mono, this.resampled));
+  }
+
+  /** Seconds of input still to come before the chunk being filled is complete. */
+  secondsUntilChunk(): number {
+    return (this.chunk.length - this.filled) / this.options.targetRateHz;
+  }
+
+  /** Seconds between now and the stamp of the last sample taken: how far the reading is behind the capture. */
+  backlogSeconds(): number {
+    return this.now() - (this.captureStartTime + this.inputFrames / this.inputRateHz);
+  }
+
+  private resamplerFor(rateHz: number, length: number): StreamingResampler {
+    if (!this.resampler || rateHz !== this.inputRateHz) {
+      if (this.resampler) throw new Error(`the track's sample rate changed from ${this.inputRateHz} to ${rateHz} Hz`);
+      checkResamplerRate("the audio track's sample rate", rateHz);
+      this.resampler = new StreamingResampler(rateHz, this.options.targetRateHz);
+      this.inputRateHz = rateHz;
+    }
+    const needed = this.resampler.maxOutputLength(length);
+    if (this.resampled.length < needed) this.resampled = new Float32Array(needed);
+    return this.resampler;
+  }
+
+  private append(count: number): void {
+    let offset = 0;
+    while (offset < count) {
+      const copied = Math.min(count - offset, this.chunk.length - this.filled);
+      this.chunk.set(this.resampled.subarray(offset, offset + copied), this.filled);
+      this.filled += copied;
+      offset += copied;
+      if (this.filled === this.chunk.length) this.post();
+    }
+  }
+
+  private post(): void {
+    const samples = this.chunk;
+    this.onMessage({
+      kind: 'audio',
+      samples,
+      firstSample: this.firstSample,
+      captureStartTime: this.captureStartTime,
+      postedAtTime: this.now(),
+    });
+    this.firstSample += samples.length;
+    this.chunkIndex += 1;
+    // A new buffer per chunk (25 a second, a few kB): the reader keeps the one it got, as it keeps a worklet's copy.
+    this.chunk = new Float32Array(planChunkSamples(this.options, this.chunkIndex));
+    this.filled = 0;
+  }
+}
+
+/** What the main thread posts on the port after the start: the AudioContext started or stopped running. */
+export interface TrackClockChange {
+  readonly kind: 'track-clock';
+  /** Whether the context's clock runs; while it does not, frames are dropped (as the worklet gets no input). */
+  readonly running: boolean;
+  readonly clock: TrackFramesStart['clock'];
+}
+
+/** A track being read: `clockChanged` takes a TrackClockChange, `stop` ends the reading. */
+export interface TrackReading {
+  clockChanged(change: TrackClockChange): void;
+  stop(): void;
+}
+
+/**
+ * Reads `start.readable` until it ends or is stopped, each chunk to `onMessage` (synchronously, in order); a failure
+ * (a rate the resampler cannot take, a broken stream) goes to `onError` and stops the reading.
+ */
+export function readTrackFrames(
+  start: TrackFramesStart,
+  onMessage: (message: CaptureMessage) => void,
+  onError: (error: unknown) => void,
+): TrackReading {
+  const reader = start.readable.getReader();
+  let clock = start.clock;
+  let running = true;
+  const chunker = new TrackFrameChunker(start, () => contextNow(clock), onMessage);
+  let stopped = false;
+  let wake: ReturnType<typeof setTimeout> | undefined;
+  const sleep = (ms: number): Promise<void> => new Promise((resolve) => (wake = setTimeout(resolve, ms)));
+  const loop = async (): Promise<void> => {
+    while (!stopped) {
+      const { value: frame, done } = await reader.read();
+      if (done) return;
+      const frameSeconds = frame.numberOfFrames / frame.sampleRate;
+      try {
+        if (!stopped && running) chunker.push(frame);
+      } finally {
+        frame.close();
+      }
+      // Frames queue in the processor meanwhile (maxBufferSize); the read after the sleep takes them at once. Behind
+      // the capture (a stalled Worker, a late timer), the sleep is shorter or none, so that the reading catches up.
+      const aheadSeconds = chunker.secondsUntilChunk() - frameSeconds - chunker.backlogSeconds();
+      const sleepMs = aheadSeconds * 1000 - WAKE_MARGIN_MS;
+      if (sleepMs >= 1 && running && !stopped) await sleep(sleepMs);
+    }
+  };
+  const stop = (): void => {
+    if (stopped) return;
+    stopped = true;
+    clearTimeout(wake);
+    reader.cancel().catch(() => undefined);
+  };
+  loop().catch((error: unknown) => {
+    if (stopped) return;
+    stop();
+    onError(error);
+  });
+  return {
+    clockChanged: (change) => {
+      running = change.running;
+      clock = change.clock;
+    },
+    stop,
+  };
+}
+
+/**
+ * The Worker's side of a live job's `port`: the capture worklet's CaptureMessages, each to `onMessage`; or, where the
+ * first message is a TrackFramesStart, the chunks of its track. Returns what stops listening (and reading).
+ */
+export function listenToCapture(
+  port: MessagePort,
+  onError: (error: unknown) => void,
+  onMessage: (message: CaptureMessage) => void,
+): () => void {
+  let reading: TrackReading | undefined;
+  port.onmessage = (event: MessageEvent<CaptureMessage | TrackFramesStart | TrackClockChange>) => {
+    const message = event.data;
+    if (message.kind === 'track-frames') reading ??= readTrackFrames(message, onMessage, onError);
+    else if (message.kind === 'track-clock') reading?.clockChanged(message);
+    else onMessage(message);
+  };
+  return () => {
+    port.onmessage = null;
+    port.close();
+    reading?.stop();
+  };
+}
