@@ -5,6 +5,7 @@
 // its append() resolved, which it does once the chunk's frames are in): positive, the face is ready before the
 // voice. With the analysis Worker (the default) and on the main thread, the shipped default model, a 0.2 s chunk of
 // speech at 44.1 kHz per utterance, utterances interrupted in between; the context clock advances in render quanta.
+// And how long each `SpeechFace.create()` took (worker first, on a fresh page; then main, its files cached).
 import { launchChromium } from '../tests/e2e/browser.ts';
 import { speechBetweenSilences } from '../tests/e2e/demoFixtures.ts';
 import { servedPath, startRuntimeServer } from '../tests/e2e/runtime-server.ts';
@@ -13,6 +14,8 @@ import { openRuntimePage } from '../tests/e2e/runtimeTestPage.ts';
 export interface PushLatency {
   analysisThread: 'worker' | 'main';
   lookaheadMs: number;
+  /** `SpeechFace.create()` (the default model; with the Worker: the Worker's start, its model and warm-up), ms. */
+  createMs: number;
   /** Per utterance: first append → first sample played, ms. */
   leadMs: number[];
   /** Per utterance: frames of the first chunk ready → its first sample played, ms. */
@@ -33,12 +36,15 @@ export async function measurePushLatency(utterances = 5): Promise<PushLatency[]>
         const speechSamples = (await new OfflineAudioContext(1, 1, rate).decodeAudioData(bytes)).getChannelData(0);
         const results = [];
         for (const analysisThread of ['worker', 'main'] as const) {
+          const createStarted = performance.now();
           const speech = await SpeechFace.create({ analysisThread, loadTimeoutSeconds: Infinity });
+          const createMs = performance.now() - createStarted;
           const tts = pushSource();
           await speech.connect(tts);
           const result = {
             analysisThread,
             lookaheadMs: speech.models.playback.sidecar.lookaheadSeconds * 1000,
+            createMs,
             leadMs: [] as number[],
             readyAheadMs: [] as number[],
           };
@@ -79,6 +85,6 @@ export function formatPushLatency(figures: readonly PushLatency[]): string[] {
       `pushSource (${figure.analysisThread === 'worker' ? 'analysis Worker' : 'main thread'}), first append → first ` +
       `sample played: ${range(figure.leadMs)} over ${figure.leadMs.length} utterances (goal ≤ look-ahead ` +
       `${figure.lookaheadMs.toFixed(1)} + 50 ms); the first chunk's frames ready ${range(figure.readyAheadMs)} ` +
-      'before its sound',
+      `before its sound; create() ${figure.createMs.toFixed(0)} ms`,
   );
 }

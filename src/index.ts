@@ -32,9 +32,10 @@ import {
   loadModel as loadWithSeams,
   type LoadModelOptions,
   type LoadedModel,
+  type ModelInfo,
   type ModelSource,
 } from './inference/loadModel.ts';
-export type { LoadModelOptions, LoadedModel, ModelFrame, ModelSource };
+export type { LoadModelOptions, LoadedModel, ModelFrame, ModelInfo, ModelSource };
 /** Loads a model (sidecar + ONNX); typed without the modules' test seams. See docs/api-runtime.md. */
 export const loadModel: (source: ModelSource, options?: LoadModelOptions) => Promise<LoadedModel> = loadWithSeams;
 /** All model frames of a whole mono signal at 8-96 kHz, times in s from its first sample (what the CLI runs). */

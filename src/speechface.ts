@@ -8,7 +8,7 @@ import { clampToFapLimits } from './fap/fapLimits.ts';
 import { SpeechOutputFrame } from './fap/speechOutputFrame.ts';
 import type { ModelFrame } from './inference/fapStream.ts';
 import { FapTimeline } from './inference/fapTimeline.ts';
-import { loadModel, type LoadedModel, type ModelSource } from './inference/loadModel.ts';
+import type { LoadedModel, ModelInfo, ModelSource } from './inference/loadModel.ts';
 import {
   MODEL_KINDS,
   resolveModelChoice,
@@ -16,10 +16,9 @@ import {
   type ModelChoice,
   type ModelKind,
 } from './inference/modelChoice.ts';
-import { ort } from './inference/onnxRuntime.ts';
 import { DEFAULT_LOAD_TIMEOUT_SECONDS, withTimeout } from './inference/withTimeout.ts';
 import type { WorkerModelSource } from './sources/analysisProtocol.ts';
-import { AnalysisWorker } from './sources/analysisWorkerClient.ts';
+import { AnalysisWorker, isModelFailure } from './sources/analysisWorkerClient.ts';
 import { LIVE_CAPTURE_MODES, type Connection, type LiveCaptureMode, type SourceWiring } from './sources/connection.ts';
 import type { FrameSink } from './sources/frameSink.ts';
 import { liveAlgorithmicSeconds } from './sources/liveCapture.ts';
@@ -43,16 +42,17 @@ export interface SpeechFaceOptions {
   /** onnxruntime-web's wasm files: a folder URL ending in '/' or `{ wasm, mjs }`. Default: next to onnxruntime-web's module. */
   wasmPaths?: string | { wasm?: string; mjs?: string };
   /**
-   * Inference threads of the main thread's session (push sources, and every source with `analysisThread: 'main'`);
-   * default 1, or up to 4 on a crossOriginIsolated page. The analysis Worker always runs one.
+   * Inference threads of the main thread's session (with `analysisThread: 'main'`, or where the analysis Worker does
+   * not start); default 1, or up to 4 on a crossOriginIsolated page. The analysis Worker always runs one.
    */
   numThreads?: number;
   /** URL of the capture AudioWorklet module. Default: the one bundled with the library. */
   workletUrl?: string | URL;
   /**
-   * Where features and inference run: 'worker' (default where Worker exists: a module Worker of its own, fed by the
-   * capture worklet directly; whole recordings analysed there in blocks while they play) or 'main' (the page's main
-   * thread, as where there is no Worker).
+   * Where features and inference run: 'worker' (default where Worker exists: each model loads in a module Worker of
+   * its own during `create()`, and the main thread loads no model code and creates no onnxruntime session; live input
+   * goes to it straight from the capture, recordings and TTS chunks are analysed there while they play) or 'main'
+   * (the page's main thread, as where there is no Worker or it does not start).
    */
   analysisThread?: AnalysisThread;
   /**
@@ -137,20 +137,22 @@ interface ModelView {
 
 export class SpeechFace {
   readonly context: AudioContext;
-  /** The model each kind of source is analysed with (the same object where one model serves both). */
-  readonly models: Readonly<Record<ModelKind, LoadedModel>>;
   /**
-   * Starts a worker that runs features and inference with the model of `kind`, or undefined: they run on the main
-   * thread.
+   * The model each kind of source is analysed with, its sidecar and timing (the same object where one model serves
+   * both).
    */
-  private readonly startWorker: ((kind: ModelKind) => Promise<AnalysisWorker | undefined>) | undefined;
-  /** Each model's worker once asked for (undefined inside: it failed to start, the main thread analyses). */
-  private readonly analysisWorkers = new Map<LoadedModel, Promise<AnalysisWorker | undefined>>();
+  readonly models: Readonly<Record<ModelKind, ModelInfo>>;
+  /** Each model's analysis worker, started by `create()`; a model without one is analysed on the main thread. */
+  private readonly workers: ReadonlyMap<ModelInfo, AnalysisWorker>;
+  /** Each model loaded on the main thread: by `create()` where it has no worker, else by the first source that asks. */
+  private readonly mainThreadModels: Map<ModelInfo, Promise<LoadedModel>>;
+  /** Loads a model on the main thread (the model loader and onnxruntime-web: a chunk of their own). */
+  private readonly loadOnMainThread: (model: ModelInfo) => Promise<LoadedModel>;
   private currentState: SpeechFaceState = 'idle';
   private connection: Connection | undefined;
   /** The kind of the source connected last (`live` before the first connect). */
   private currentKind: ModelKind = 'live';
-  private readonly views: Map<LoadedModel, ModelView>;
+  private readonly views: Map<ModelInfo, ModelView>;
   private readonly speechOptions: SpeechActivityOptions;
   private readonly workletUrl: string;
   private readonly liveCapture: LiveCaptureMode;
@@ -169,14 +171,20 @@ export class SpeechFace {
   private cachedAlgorithmicSeconds: number | undefined;
 
   private constructor(
-    models: Record<ModelKind, LoadedModel>,
-    startWorker: ((kind: ModelKind) => Promise<AnalysisWorker | undefined>) | undefined,
+    opened: Record<ModelKind, OpenedModel>,
+    loadOnMainThread: (model: ModelInfo) => Promise<LoadedModel>,
     context: AudioContext,
     ownsContext: boolean,
     options: ValidOptions,
   ) {
+    const models = { live: opened.live.model, playback: opened.playback.model };
     this.models = models;
-    this.startWorker = startWorker;
+    const distinct = [...new Set(MODEL_KINDS.map((kind) => opened[kind]))];
+    this.workers = new Map(distinct.flatMap(({ model, worker }) => (worker ? [[model, worker] as const] : [])));
+    this.mainThreadModels = new Map(
+      distinct.flatMap(({ model, loaded }) => (loaded ? [[model, Promise.resolve(loaded)] as const] : [])),
+    );
+    this.loadOnMainThread = loadOnMainThread;
     this.context = context;
     this.ownsContext = ownsContext;
     this.views = new Map(
@@ -197,7 +205,7 @@ export class SpeechFace {
   }
 
   /** The model of the source connected last (the `live` model before the first connect); see `models`. */
-  get model(): LoadedModel {
+  get model(): ModelInfo {
     return this.models[this.currentKind];
   }
 
@@ -212,8 +220,8 @@ export class SpeechFace {
   }
 
   /**
-   * Loads the models (the `live` and the `playback` one, in parallel; once where they are the same) and prepares
-   * audio; resolves in state 'idle'. Throws INVALID_OPTIONS, MODEL_LOAD_FAILED, MODEL_INCOMPATIBLE, or INVALID_STATE
+   * Loads the models (the `live` and the `playback` one, in parallel; once where they are the same), each in its
+   * analysis worker (or on the main thread: `analysisThread`), and prepares audio; resolves in state 'idle'. Throws INVALID_OPTIONS, MODEL_LOAD_FAILED, MODEL_INCOMPATIBLE, or INVALID_STATE
    * when `options.signal` aborts it (then nothing it opened stays open).
    */
   static async create(options: SpeechFaceOptions = {}): Promise<SpeechFace> {
@@ -228,13 +236,21 @@ export class SpeechFace {
       ...(options.numThreads !== undefined ? { numThreads: options.numThreads } : {}),
       timeoutSeconds: valid.loadTimeoutSeconds,
     };
+    const loadOnMainThread = async (source: ModelSource): Promise<LoadedModel> =>
+      (await import('./inference/loadModel.ts')).loadModel(source, loadOptions);
+    // Each model in its analysis worker, which loads and checks it (the main thread then loads no model code and
+    // creates no onnxruntime session; the first connect of any source finds its worker ready); else, where there is
+    // no Worker or it does not start, on the main thread. A model that fails in its worker fails create().
+    const open = async (source: ModelSource): Promise<OpenedModel> => {
+      const worker = valid.analysisThread === 'worker' ? await startAnalysisWorker(source, valid, options) : undefined;
+      if (worker) return { model: worker.model, worker };
+      const loaded = await loadOnMainThread(source);
+      return { model: loaded, loaded };
+    };
     const oneModel = sameModelSource(valid.models.live, valid.models.playback);
-    const loads = (oneModel ? [valid.models.live] : [valid.models.live, valid.models.playback]).map((source) =>
-      untilAborted(loadModel(source, loadOptions), signal),
-    );
-    const settled = await Promise.allSettled(loads);
-    const loaded = settled.flatMap((result) => (result.status === 'fulfilled' ? [result.value] : []));
-    const models = { live: loaded[0]!, playback: loaded[oneModel ? 0 : 1]! };
+    const sources = oneModel ? [valid.models.live] : [valid.models.live, valid.models.playback];
+    const settled = await Promise.allSettled(sources.map((source) => untilAborted(open(source), signal, release)));
+    const opened = settled.flatMap((result) => (result.status === 'fulfilled' ? [result.value] : []));
     try {
       const failed = settled.find((result) => result.status === 'rejected');
       if (failed) throw failed.reason;
@@ -242,18 +258,19 @@ export class SpeechFace {
       if (!options.audioContext && typeof AudioContext === 'undefined')
         throw new SpeechFaceError('UNSUPPORTED_INPUT', 'this environment has no Web Audio API (AudioContext)');
     } catch (error) {
-      await Promise.all(loaded.map((model) => model.dispose()));
+      await Promise.all(opened.map(release));
       throw error;
     }
-    // A worker loads its own copy of a model at the first connect that needs it (a live source: the live model's;
-    // a buffer source: the playback model's): a SpeechFace that only plays TTS chunks, or is made and disposed,
-    // starts none.
-    const startWorker =
-      valid.analysisThread === 'worker'
-        ? (kind: ModelKind) => startAnalysisWorker(valid.models[kind], valid, options)
-        : undefined;
+    const byKind = { live: opened[0]!, playback: opened[oneModel ? 0 : 1]! };
+    const sourceOf = new Map(opened.map((model, index) => [model.model, sources[index]!]));
     const context = options.audioContext ?? new AudioContext({ latencyHint: 'interactive' });
-    return new SpeechFace(models, startWorker, context, !options.audioContext, valid);
+    return new SpeechFace(
+      byKind,
+      (model) => loadOnMainThread(sourceOf.get(model)!),
+      context,
+      !options.audioContext,
+      valid,
+    );
   }
 
   get state(): SpeechFaceState {
@@ -375,8 +392,16 @@ export class SpeechFace {
     this.context.removeEventListener('statechange', this.onContextStateChange);
     this.setState('disposed');
     await this.disconnect();
-    for (const worker of this.analysisWorkers.values()) void worker.then((started) => started?.terminate());
-    await Promise.all([...this.views.keys()].map((model) => model.dispose()));
+    for (const worker of this.workers.values()) worker.terminate();
+    const loaded = [...this.mainThreadModels.values()];
+    await Promise.all(
+      loaded.map((loading) =>
+        loading.then(
+          (model) => model.dispose(),
+          () => undefined,
+        ),
+      ),
+    );
     if (this.ownsContext) await this.context.close().catch(() => undefined);
     this.listeners.clear();
   }
@@ -423,18 +448,15 @@ export class SpeechFace {
     const current = (): boolean => generation === this.connectGeneration && this.currentState !== 'disposed';
     const sink = this.sink;
     const model = this.models[kind];
-    const startWorker = this.startWorker;
+    const worker = this.workers.get(model);
     const analysis =
-      startWorker &&
-      ((): Promise<AnalysisWorker | undefined> => {
-        if (this.currentState === 'disposed') return Promise.resolve(undefined);
-        let worker = this.analysisWorkers.get(model);
-        if (!worker) this.analysisWorkers.set(model, (worker = startWorker(kind)));
-        return worker;
-      });
+      worker &&
+      ((): Promise<AnalysisWorker | undefined> =>
+        Promise.resolve(this.currentState === 'disposed' ? undefined : worker));
     return {
       context: this.context,
       model,
+      mainThreadModel: () => this.mainThreadModel(model),
       workletUrl: this.workletUrl,
       liveCapture: this.liveCapture,
       analysis,
@@ -542,6 +564,15 @@ export class SpeechFace {
     else if (this.context.state === 'running') this.setState(this.connection ? 'running' : 'idle');
   };
 
+  /** `model` loaded on the main thread, for a source analysed there: loaded at the first call, once. */
+  private mainThreadModel(model: ModelInfo): Promise<LoadedModel> {
+    if (this.currentState === 'disposed')
+      return Promise.reject(new SpeechFaceError('INVALID_STATE', 'the SpeechFace was disposed while connecting'));
+    let loading = this.mainThreadModels.get(model);
+    if (!loading) this.mainThreadModels.set(model, (loading = this.loadOnMainThread(model)));
+    return loading;
+  }
+
   /** The live path's algorithmic latency (the live model's), s; computed once (it designs the resampler's filter). */
   private liveAlgorithmicSeconds(): number {
     this.cachedAlgorithmicSeconds ??= liveAlgorithmicSeconds(this.models.live, this.context.sampleRate);
@@ -571,19 +602,33 @@ function createAborted(): SpeechFaceError {
   return new SpeechFaceError('INVALID_STATE', 'SpeechFace.create() was aborted by its options.signal');
 }
 
+/** A model as `create()` opened it: in its analysis worker, or loaded on the main thread. */
+interface OpenedModel {
+  readonly model: ModelInfo;
+  readonly worker?: AnalysisWorker;
+  readonly loaded?: LoadedModel;
+}
+
+/** Releases what opening a model opened (its worker, or its main-thread session). */
+async function release(opened: OpenedModel): Promise<void> {
+  opened.worker?.terminate();
+  await opened.loaded?.dispose();
+}
+
 /**
- * `loading`, or INVALID_STATE as soon as `signal` aborts, whatever the download is doing; a model that arrives after
- * the abort is released.
+ * `loading`, or INVALID_STATE as soon as `signal` aborts, whatever the download is doing; what arrives after the
+ * abort is released.
  */
-function untilAborted(loading: Promise<LoadedModel>, signal: AbortSignal | undefined): Promise<LoadedModel> {
+function untilAborted<T>(
+  loading: Promise<T>,
+  signal: AbortSignal | undefined,
+  release: (value: T) => unknown,
+): Promise<T> {
   if (!signal) return loading;
   return new Promise((resolve, reject) => {
     const onAbort = (): void => {
       reject(createAborted());
-      loading.then(
-        (model) => model.dispose(),
-        () => undefined,
-      );
+      loading.then(release, () => undefined);
     };
     if (signal.aborted) return onAbort();
     signal.addEventListener('abort', onAbort, { once: true });
@@ -592,10 +637,10 @@ function untilAborted(loading: Promise<LoadedModel>, signal: AbortSignal | undef
 }
 
 /**
- * The analysis worker with its own copy of the model, or undefined (features and inference then run on the main
- * thread) where there is no Worker or it failed to start: a bundler that did not emit its script, a CSP without
- * `worker-src 'self'`. The failure is logged with its fix; the main thread's own load, in `create()`, is the one whose
- * errors are thrown.
+ * The analysis worker with the model loaded, or undefined (the model then loads on the main thread) where there is
+ * no Worker or it failed to start: a bundler that did not emit its script, a CSP without `worker-src 'self'`,
+ * onnxruntime-web's module not found from the Worker; that failure is logged with its fix. Throws the model's own
+ * failures (MODEL_LOAD_FAILED, MODEL_INCOMPATIBLE: loading it on the main thread would fail the same way).
  */
 async function startAnalysisWorker(
   model: ModelSource,
@@ -606,11 +651,12 @@ async function startAnalysisWorker(
   try {
     return await AnalysisWorker.start(valid.workerUrl, {
       model: workerModelSource(model),
-      wasmPaths: absoluteWasmPaths(options.wasmPaths ?? (ort.env.wasm.wasmPaths as SpeechFaceOptions['wasmPaths'])),
+      wasmPaths: absoluteWasmPaths(options.wasmPaths),
       onnxRuntimeUrl: options.onnxRuntimeUrl && new URL(options.onnxRuntimeUrl, globalThis.location?.href).href,
       timeoutSeconds: valid.loadTimeoutSeconds,
     });
   } catch (error) {
+    if (isModelFailure(error)) throw error;
     console.warn(`speechface: features and inference run on the main thread: ${String(error)}`);
     return undefined;
   }

@@ -71,6 +71,12 @@ export interface LoadedModel {
   dispose(): Promise<void>;
 }
 
+/**
+ * What the main thread needs of a model that runs elsewhere (the analysis Worker): its sidecar and its timing, as the
+ * Worker loaded and checked them. A LoadedModel is one.
+ */
+export type ModelInfo = Pick<LoadedModel, 'sidecar' | 'timing'>;
+
 export interface LoadModelOptions extends OnnxRuntimeOptions {
   /** The fetch to use (tests, custom headers); default the global fetch. */
   fetch?: typeof fetch;

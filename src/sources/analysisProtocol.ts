@@ -4,7 +4,7 @@
 import type { SpeechActivityOptions, SpeechEvent } from '../audio/speechActivity.ts';
 import type { SpeechFaceErrorCode } from '../errors.ts';
 import type { ModelFrame } from '../inference/fapStream.ts';
-import type { ModelSource } from '../inference/loadModel.ts';
+import type { ModelInfo, ModelSource } from '../inference/loadModel.ts';
 import type { OnnxRuntimeLocation } from './workerOnnxRuntime.ts';
 
 /** The model as the worker loads it: absolute URLs (the worker's own URL is not the page's) or the bytes. */
@@ -58,8 +58,13 @@ export type AnalysisCommand =
   | { kind: 'stop'; id: number };
 
 export type AnalysisReply =
-  | { kind: 'ready' }
-  | { kind: 'failed'; code: SpeechFaceErrorCode; problem: string }
+  /** The model loaded and checked (its sidecar and timing: all the main thread needs of it). */
+  | { kind: 'ready'; model: ModelInfo }
+  /**
+   * `modelFailed`: the model itself failed (a download, its sidecar, its network, onnxruntime-web's wasm): loading it
+   * on the main thread would fail the same way; false: the Worker could not import onnxruntime-web.
+   */
+  | { kind: 'failed'; code: SpeechFaceErrorCode; problem: string; modelFailed: boolean }
   | {
       kind: 'frames';
       id: number;

@@ -7,6 +7,7 @@ import { SpeechFaceError, isSpeechFaceError } from '../errors.ts';
 import { analyzeRawBlocks, createFapStream } from '../inference/analyzeAudio.ts';
 import type { ModelFrame } from '../inference/fapStream.ts';
 import { loadModel, type LoadedModel } from '../inference/loadModel.ts';
+import type { OnnxRuntimeModule } from '../inference/onnxRuntimeModule.ts';
 import type { AnalysisCommand, AnalysisReply } from './analysisProtocol.ts';
 import { importOnnxRuntime } from './workerOnnxRuntime.ts';
 import { liveChunkAnalyser, type AnalysedChunk } from './liveChunks.ts';
@@ -59,9 +60,22 @@ self.onmessage = (event) => {
 };
 
 async function init(command: Extract<AnalysisCommand, { kind: 'init' }>): Promise<void> {
+  const failed = (error: unknown, modelFailed: boolean): void => {
+    const typed = isSpeechFaceError(error)
+      ? error
+      : new SpeechFaceError('MODEL_LOAD_FAILED', `the analysis worker could not load the model: ${String(error)}`);
+    post({ kind: 'failed', code: typed.code, problem: typed.problem, modelFailed });
+  };
+  let onnxRuntime: OnnxRuntimeModule;
+  try {
+    onnxRuntime = await importOnnxRuntime(command.onnxRuntime);
+  } catch (error) {
+    failed(error, false);
+    return;
+  }
   try {
     model = await loadModel(command.model, {
-      onnxRuntime: await importOnnxRuntime(command.onnxRuntime),
+      onnxRuntime,
       ...(command.wasmPaths !== undefined ? { wasmPaths: command.wasmPaths } : {}),
       // One thread, always: onnxruntime-web's threads are nested workers that load the module holding it, here this
       // worker's own chunk, which then runs the analysis code instead (on a cross-origin isolated page the session
@@ -70,12 +84,9 @@ async function init(command: Extract<AnalysisCommand, { kind: 'init' }>): Promis
       timeoutSeconds: command.timeoutSeconds,
     });
     await warmUp(model);
-    post({ kind: 'ready' });
+    post({ kind: 'ready', model: { sidecar: model.sidecar, timing: model.timing } });
   } catch (error) {
-    const typed = isSpeechFaceError(error)
-      ? error
-      : new SpeechFaceError('MODEL_LOAD_FAILED', `the analysis worker could not load the model: ${String(error)}`);
-    post({ kind: 'failed', code: typed.code, problem: typed.problem });
+    failed(error, true);
   }
 }
 

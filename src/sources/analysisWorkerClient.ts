@@ -2,6 +2,7 @@
 // hands it jobs, a live capture (the worklet's port) or a whole recording; replies come back per job.
 import type { SpeechActivityOptions } from '../audio/speechActivity.ts';
 import { SpeechFaceError } from '../errors.ts';
+import type { ModelInfo } from '../inference/loadModel.ts';
 import { withTimeout } from '../inference/withTimeout.ts';
 import type { AnalysisCommand, AnalysisReply, WorkerModelSource } from './analysisProtocol.ts';
 import { resolveOnnxRuntimeUrl } from './workerOnnxRuntime.ts';
@@ -42,6 +43,18 @@ function createWorker(url: string | undefined): Worker {
   return new Worker(new URL('./analysisWorker.ts', import.meta.url), { type: 'module', name: 'speechface-analysis' });
 }
 
+/** Errors of `AnalysisWorker.start` that are the model's own (see isModelFailure). */
+const modelFailures = new WeakSet<object>();
+
+/**
+ * Whether `error`, thrown by `AnalysisWorker.start`, is the model's own failure (a download, its sidecar, its
+ * network, onnxruntime-web's wasm), which loading it on the main thread would repeat; else the Worker itself did not
+ * start (its script, a CSP, onnxruntime-web's module) and the main thread may still load the model.
+ */
+export function isModelFailure(error: unknown): boolean {
+  return typeof error === 'object' && error !== null && modelFailures.has(error);
+}
+
 /** Loading steps the worker goes through (its script, the sidecar, the ONNX file, the wasm runtime, the session). */
 const LOADING_STEPS = 5;
 
@@ -50,7 +63,11 @@ export class AnalysisWorker {
   private readonly replies = new Map<number, (reply: AnalysisJobReply) => void>();
   private terminated = false;
 
-  private constructor(private readonly worker: Worker) {
+  private constructor(
+    private readonly worker: Worker,
+    /** The model as the worker loaded and checked it. */
+    readonly model: ModelInfo,
+  ) {
     worker.onmessage = (event: MessageEvent<AnalysisReply>) => {
       const reply = event.data;
       if (!('id' in reply)) return;
@@ -66,18 +83,23 @@ export class AnalysisWorker {
   }
 
   /**
-   * Starts the worker at `url` and loads the model in it. Throws the worker's MODEL_LOAD_FAILED / MODEL_INCOMPATIBLE,
-   * or INVALID_OPTIONS when the script itself does not load (a wrong `workerUrl`, a CSP without `worker-src`).
+   * Starts the worker at `url` and loads the model in it. Throws the worker's MODEL_LOAD_FAILED / MODEL_INCOMPATIBLE
+   * (`isModelFailure` says whether the model itself failed), or INVALID_OPTIONS when the script itself does not load
+   * (a wrong `workerUrl`, a CSP without `worker-src`).
    */
   static async start(url: string | undefined, init: AnalysisWorkerInit): Promise<AnalysisWorker> {
     const worker = createWorker(url);
     const where = url ?? 'bundled with the library (analysisWorker.js)';
     let cleanUp = (): void => undefined;
-    const ready = new Promise<void>((resolve, reject) => {
+    const ready = new Promise<ModelInfo>((resolve, reject) => {
       const onMessage = (event: MessageEvent<AnalysisReply>): void => {
         const reply = event.data;
-        if (reply.kind === 'ready') resolve();
-        else if (reply.kind === 'failed') reject(new SpeechFaceError(reply.code, reply.problem));
+        if (reply.kind === 'ready') resolve(reply.model);
+        else if (reply.kind === 'failed') {
+          const error = new SpeechFaceError(reply.code, reply.problem);
+          if (reply.modelFailed) modelFailures.add(error);
+          reject(error);
+        }
       };
       const onError = (event: ErrorEvent): void => {
         event.preventDefault();
@@ -102,8 +124,9 @@ export class AnalysisWorker {
       onnxRuntimeUrl !== undefined ? { url: onnxRuntimeUrl } : { resolvedUrl: resolveOnnxRuntimeUrl() };
     const command: AnalysisCommand = { kind: 'init', ...rest, onnxRuntime };
     worker.postMessage(command);
+    let model: ModelInfo;
     try {
-      await withTimeout(
+      model = await withTimeout(
         ready,
         init.timeoutSeconds * LOADING_STEPS,
         () =>
@@ -118,7 +141,7 @@ export class AnalysisWorker {
     } finally {
       cleanUp();
     }
-    return new AnalysisWorker(worker);
+    return new AnalysisWorker(worker, model);
   }
 
   /** Analyses what the capture worklet posts on `port` (transferred here: the main thread no longer sees it). */

@@ -41,8 +41,8 @@ export async function openBufferSource(source: SoundBufferSource, wiring: Source
   const analysis = await wiring.analysis?.();
   if (analysis) return playAnalysingAhead(buffer, source, wiring, analysis);
   const mono = monoSamples(buffer);
-  const { analyzeAudio } = await import('./mainThreadAnalysis.ts');
-  const frames = await analyzeAudio(wiring.model, mono, buffer.sampleRate);
+  const [{ analyzeAudio }, model] = await Promise.all([import('./mainThreadAnalysis.ts'), wiring.mainThreadModel()]);
+  const frames = await analyzeAudio(model, mono, buffer.sampleRate);
   const activity = new SpeechActivityDetector(buffer.sampleRate, wiring.speech);
   const node = context.createBufferSource();
   node.buffer = buffer;

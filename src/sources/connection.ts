@@ -1,7 +1,7 @@
 // What opening a source needs from its SpeechFace, and what it gives back: the one interface every source kind's
 // module implements (`open…Source(source, wiring)`), so SpeechFace wires no source itself.
 import type { SpeechActivityOptions } from '../audio/speechActivity.ts';
-import type { LoadedModel } from '../inference/loadModel.ts';
+import type { LoadedModel, ModelInfo } from '../inference/loadModel.ts';
 import type { AnalysisWorker } from './analysisWorkerClient.ts';
 import type { FrameSink } from './frameSink.ts';
 
@@ -11,7 +11,13 @@ export type LiveCaptureMode = (typeof LIVE_CAPTURE_MODES)[number];
 
 export interface SourceWiring {
   readonly context: AudioContext;
-  readonly model: LoadedModel;
+  /** The source's model: its sidecar and timing (loaded in the analysis worker, or on the main thread). */
+  readonly model: ModelInfo;
+  /**
+   * The model loaded on the main thread, for a source analysed there (no worker): loaded at the first call (a chunk of
+   * its own: the model loader and onnxruntime-web), once.
+   */
+  mainThreadModel(): Promise<LoadedModel>;
   /**
    * Which capture a MediaStream (microphone, stream) gets: 'auto' (default: its track read in the analysis Worker
    * where the browser has MediaStreamTrackProcessor, else the worklet) or 'worklet' (always the capture worklet).

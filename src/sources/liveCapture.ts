@@ -6,7 +6,7 @@
 import { CAPTURE_PROCESSOR_NAME, type CaptureMessage, type CaptureProcessorOptions } from '../audio/captureProtocol.ts';
 import { checkResamplerRate, resamplerLatencySeconds } from '../audio/resample/resamplerDesign.ts';
 import { SpeechFaceError } from '../errors.ts';
-import type { LoadedModel } from '../inference/loadModel.ts';
+import type { LoadedModel, ModelInfo } from '../inference/loadModel.ts';
 import { DEFAULT_LOAD_TIMEOUT_SECONDS, withTimeout } from '../inference/withTimeout.ts';
 import type { AnalysisWorker } from './analysisWorkerClient.ts';
 import type { SourceWiring } from './connection.ts';
@@ -51,7 +51,7 @@ const MAX_CHUNK_WAIT_SECONDS = 0.25;
  * model's look-ahead, the resampler's delay and one render quantum (the worklet's chunks end where frames complete,
  * so framing adds no wait of its own).
  */
-export function liveAlgorithmicSeconds(model: LoadedModel, contextRateHz: number): number {
+export function liveAlgorithmicSeconds(model: ModelInfo, contextRateHz: number): number {
   const resamplerSeconds = resamplerLatencySeconds(contextRateHz, model.timing.sampleRateHz);
   const quantumSeconds = 128 / contextRateHz;
   return model.sidecar.lookaheadSeconds + resamplerSeconds + quantumSeconds;
@@ -76,7 +76,9 @@ export class LiveCapture {
     checkResamplerRate('the AudioContext sample rate', context.sampleRate);
     await loadCaptureWorklet(context, wiring.workletUrl, wiring.loadTimeoutSeconds);
     const analysis = await wiring.analysis?.();
-    const mainThread = analysis ? undefined : await import('./mainThreadAnalysis.ts');
+    const mainThread = analysis
+      ? undefined
+      : { ...(await import('./mainThreadAnalysis.ts')), model: await wiring.mainThreadModel() };
     const processorOptions: CaptureProcessorOptions = {
       targetRateHz: model.timing.sampleRateHz,
       ...captureChunkPlan(model.timing),
@@ -93,7 +95,7 @@ export class LiveCapture {
     node.connect(keepAlive).connect(context.destination);
     const stopAnalysis = analysis
       ? analyseInWorker(node.port, analysis, wiring)
-      : analyseOnMainThread(node, wiring, mainThread!.liveChunkAnalyser);
+      : analyseOnMainThread(node, wiring, mainThread!.liveChunkAnalyser, mainThread!.model);
     input.connect(node);
     return new LiveCapture(node, keepAlive, input, stopAnalysis);
   }
@@ -138,9 +140,10 @@ function analyseOnMainThread(
   node: AudioWorkletNode,
   wiring: SourceWiring,
   liveChunkAnalyser: typeof import('./liveChunks.ts').liveChunkAnalyser,
+  model: LoadedModel,
 ): () => void {
   const { context, sink } = wiring;
-  const analyse = liveChunkAnalyser(wiring.model, wiring.speech);
+  const analyse = liveChunkAnalyser(model, wiring.speech);
   node.port.onmessage = (event: MessageEvent<CaptureMessage>) => {
     const message = event.data;
     const arrivedAt = performance.now();

@@ -5,7 +5,7 @@
 import { SpeechActivityDetector, type SpeechActivityOptions } from '../audio/speechActivity.ts';
 import { SpeechFaceError } from '../errors.ts';
 import { checkSamples } from '../features/checkSamples.ts';
-import type { LoadedModel } from '../inference/loadModel.ts';
+import type { ModelInfo } from '../inference/loadModel.ts';
 import type { AnalysisWorker } from './analysisWorkerClient.ts';
 import type { FrameSink } from './frameSink.ts';
 import type { StartUtterance, UtteranceAnalysis } from './utteranceAnalysis.ts';
@@ -38,7 +38,7 @@ export class PushPlayback {
    */
   constructor(
     private readonly context: AudioContext,
-    model: LoadedModel,
+    model: ModelInfo,
     private readonly sink: FrameSink,
     private readonly speech: SpeechActivityOptions,
     /** Where utterances are analysed: the analysis worker, or the main thread. */

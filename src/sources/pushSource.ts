@@ -61,7 +61,7 @@ export async function openPushSource(source: PushSource, wiring: SourceWiring): 
   ]);
   const utterances = worker
     ? workerUtterances(worker)
-    : (await import('./mainThreadAnalysis.ts')).mainThreadUtterances(wiring.model);
+    : (await import('./mainThreadAnalysis.ts')).mainThreadUtterances(await wiring.mainThreadModel());
   const playback = new PushPlayback(wiring.context, wiring.model, wiring.sink, wiring.speech, utterances);
   connectedPlayback.get(source)?.interrupt(); // connected to another SpeechFace before: that one stops
   connectedPlayback.set(source, playback);

@@ -33,6 +33,8 @@ describe('the analysis worker in Chromium', () => {
   let live: Frames;
   let played: Frames;
   let pushed: Frames;
+  /** onnxruntime sessions the main thread created during each push run. */
+  let mainThreadSessions: { worker: number; main: number };
   const warnings: string[] = [];
   const wav = speechBetweenSilences(0.5);
 
@@ -161,12 +163,22 @@ describe('the analysis worker in Chromium', () => {
     }, servedPath(wav.path));
     // The same WAV as TTS: its samples pushed through pushSource in 0.3 s chunks (all appended before the first is
     // analysed, then flush: one utterance), with the worker (the default) and on the main thread.
-    pushed = await page.evaluate(async (wavUrl) => {
-      const { SpeechFace, pushSource } = window.speechface;
+    // The main thread's onnxruntime sessions are counted (the page's onnxruntime-web is the library's).
+    ({ mainThreadSessions, ...pushed } = await page.evaluate(async (wavUrl) => {
+      const { SpeechFace, pushSource, configureOnnxRuntime } = window.speechface;
+      const { InferenceSession } = configureOnnxRuntime();
+      const sessions = { worker: 0, main: 0 };
+      let counting: keyof typeof sessions = 'worker';
+      const create = InferenceSession.create.bind(InferenceSession);
+      InferenceSession.create = ((...args: Parameters<typeof create>) => {
+        sessions[counting] += 1;
+        return create(...args);
+      }) as typeof InferenceSession.create;
       const bytes = await (await fetch(wavUrl)).arrayBuffer();
       const fileRate = 44_100;
       const samples = (await new OfflineAudioContext(1, 1, fileRate).decodeAudioData(bytes)).getChannelData(0);
       const push = async (analysisThread: 'worker' | 'main') => {
+        counting = analysisThread;
         const speech = await SpeechFace.create({ analysisThread, loadTimeoutSeconds: Infinity });
         const frames: { index: number; time: number; values: number[] }[] = [];
         speech.on('frame', ({ index, time, values }) => frames.push({ index, time, values: [...values] }));
@@ -183,8 +195,10 @@ describe('the analysis worker in Chromium', () => {
         await speech.dispose();
         return frames.map((frame) => ({ ...frame, time: frame.time - frames[0]!.time }));
       };
-      return { worker: await push('worker'), main: await push('main') };
-    }, servedPath(wav.path));
+      const frames = { worker: await push('worker'), main: await push('main') };
+      InferenceSession.create = create;
+      return { ...frames, mainThreadSessions: sessions };
+    }, servedPath(wav.path)));
     expect(errors).toEqual([]);
   });
 
@@ -238,6 +252,10 @@ describe('the analysis worker in Chromium', () => {
 
   it('analyses a pushSource in the worker by default, with the main-thread path’s frame events', () => {
     expectSameFrameEvents(pushed, 'pushSource');
+  });
+
+  it('creates no onnxruntime session on the main thread with the worker (one with analysisThread "main")', () => {
+    expect(mainThreadSessions).toEqual({ worker: 0, main: 1 });
   });
 
   it('gives live capture chunks from a MessagePort the main thread’s frames, on the capture clock', () => {

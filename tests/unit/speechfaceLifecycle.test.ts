@@ -9,6 +9,10 @@ import { decodeWav } from '../../src/audio/wavFile.ts';
 import { clampToFapLimits, FAP_LIMITS } from '../../src/fap/fapLimits.ts';
 import { analyzeRawAudio } from '../../src/inference/analyzeAudio.ts';
 import type { ModelFrame } from '../../src/inference/fapStream.ts';
+import type { LoadedModel, ModelInfo } from '../../src/inference/loadModel.ts';
+
+/** A SpeechFace's model as `create()` loaded it here: on the main thread (Node has no Worker), the whole LoadedModel. */
+const mainThreadModel = (model: ModelInfo): LoadedModel => model as LoadedModel;
 
 async function rejection(promise: Promise<unknown>): Promise<unknown> {
   return promise.then(
@@ -169,7 +173,7 @@ describe('SpeechFace lifecycle and faults', () => {
     const context = new TestAudioContext();
     const speech = await createWith(context, { model: paper });
     const faps = speech.model.sidecar.output.faps;
-    const raw = await analyzeRawAudio(speech.model, samples, grid.sampleRateHz);
+    const raw = await analyzeRawAudio(mainThreadModel(speech.model), samples, grid.sampleRateHz);
     const outside = (values: Float32Array): number =>
       faps.filter((fap) => !(values[fap]! >= FAP_LIMITS[fap]![0] && values[fap]! <= FAP_LIMITS[fap]![1])).length;
     expect(raw.reduce((count, frame) => count + outside(frame.values), 0)).toBeGreaterThan(0);
@@ -205,7 +209,7 @@ describe('SpeechFace lifecycle and faults', () => {
     expect(speech.models.live).not.toBe(speech.models.playback);
     expect(speech.model).toBe(speech.models.live);
     const samples = tone(1, 16000);
-    const expected = await analyzeRawAudio(speech.models.playback, samples, 16000);
+    const expected = await analyzeRawAudio(mainThreadModel(speech.models.playback), samples, 16000);
     const events: ModelFrame[] = [];
     speech.on('frame', (frame) => events.push(frame));
     const source = pushSource();

@@ -64,6 +64,7 @@ async function connected(runModel: LoadedModel = model) {
   await openPushSource(source, {
     context,
     model: runModel,
+    mainThreadModel: () => Promise.resolve(runModel),
     workletUrl: '',
     loadTimeoutSeconds: 1,
     sink,
