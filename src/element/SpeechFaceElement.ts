@@ -15,6 +15,7 @@ import {
   parseExpressionAttribute,
   parseIdleAttribute,
   parseUrlAttribute,
+  withRuntimeUrlAttributes,
   type ExpressionSetting,
 } from './attributes.ts';
 import { createElementAudio, type ElementAudio } from './audioOutput.ts';
@@ -164,8 +165,9 @@ export class SpeechFaceElement extends ElementBase {
   }
 
   /**
-   * Runtime options, e.g. asset URLs on your own paths: `{ model, wasmPaths, workletUrl, workerUrl, numThreads, … }`
-   * (the `model`, `wasm-paths`, `worklet-url` and `worker-url` attributes win over these), and the avatar's
+   * Runtime options, e.g. asset URLs on your own paths: `{ model, wasmPaths, workletUrl, workerUrl, onnxRuntimeUrl,
+   * numThreads, … }` (the `model`, `wasm-paths`, `worklet-url`, `worker-url` and `onnx-runtime-url` attributes win
+   * over these), and the avatar's
    * `gltfLoaderPlugins`. Stops what plays; the next use loads anew; new plugins rebuild the avatar.
    */
   configure(options: SpeechFaceElementOptions): void {
@@ -278,7 +280,7 @@ export class SpeechFaceElement extends ElementBase {
       else if (name === 'avatar' || name === 'idle') {
         if (name === 'idle') parseIdleAttribute(newValue);
         if (this.currentState !== 'detached') void this.buildFace();
-      } else this.resetRuntime(); // model, wasm-paths, worklet-url, worker-url
+      } else this.resetRuntime(); // model, wasm-paths, worklet-url, worker-url, onnx-runtime-url
     } catch (error) {
       this.report(error);
     }
@@ -382,15 +384,7 @@ export class SpeechFaceElement extends ElementBase {
 
   private runtimeOptions(): SpeechFaceOptions {
     const { gltfLoaderPlugins: _plugins, ...options }: SpeechFaceElementOptions = this.options;
-    const model = parseUrlAttribute(this.getAttribute('model'));
-    const wasmPaths = parseUrlAttribute(this.getAttribute('wasm-paths'));
-    const workletUrl = parseUrlAttribute(this.getAttribute('worklet-url'));
-    const workerUrl = parseUrlAttribute(this.getAttribute('worker-url'));
-    if (model !== undefined) options.model = model;
-    if (wasmPaths !== undefined) options.wasmPaths = wasmPaths;
-    if (workletUrl !== undefined) options.workletUrl = workletUrl;
-    if (workerUrl !== undefined) options.workerUrl = workerUrl;
-    return options;
+    return withRuntimeUrlAttributes(options, (name) => this.getAttribute(name));
   }
 
   private async connectPush(): Promise<PushSource> {

@@ -2,6 +2,7 @@
 // SpeechFaceError naming the attribute, the value and what it takes.
 import { SpeechFaceError } from '../errors.ts';
 import { EXPRESSIONS, type ExpressionName } from '../fap/expressions.ts';
+import type { SpeechFaceOptions } from '../speechface.ts';
 
 /** Every attribute `<speech-face>` observes. */
 export const SPEECH_FACE_ATTRIBUTES = [
@@ -14,6 +15,7 @@ export const SPEECH_FACE_ATTRIBUTES = [
   'wasm-paths',
   'worklet-url',
   'worker-url',
+  'onnx-runtime-url',
 ] as const;
 
 export type SpeechFaceAttribute = (typeof SPEECH_FACE_ATTRIBUTES)[number];
@@ -61,10 +63,38 @@ export function parseExpressionAttribute(value: string | null): ExpressionSettin
   return { name: name!.toLowerCase() as ExpressionName, intensity };
 }
 
-/** A URL attribute (`model`, `avatar`, `worklet-url`, `worker-url`, `wasm-paths`): absent or blank → undefined, else trimmed. */
+/**
+ * A URL attribute (`model`, `avatar`, `worklet-url`, `worker-url`, `wasm-paths`, `onnx-runtime-url`): absent or
+ * blank → undefined, else trimmed.
+ */
 export function parseUrlAttribute(value: string | null): string | undefined {
   const url = value?.trim();
   return url ? url : undefined;
+}
+
+/** The attributes that set a runtime option (a URL each), and the SpeechFaceOptions field each sets. */
+export const RUNTIME_URL_ATTRIBUTES = {
+  model: 'model',
+  'wasm-paths': 'wasmPaths',
+  'worklet-url': 'workletUrl',
+  'worker-url': 'workerUrl',
+  'onnx-runtime-url': 'onnxRuntimeUrl',
+} as const satisfies Partial<Record<SpeechFaceAttribute, keyof SpeechFaceOptions>>;
+
+/** `options` with the value of each runtime URL attribute that is set (not blank) in its field: attributes win. */
+export function withRuntimeUrlAttributes<T extends SpeechFaceOptions>(
+  options: T,
+  attribute: (name: keyof typeof RUNTIME_URL_ATTRIBUTES) => string | null,
+): T {
+  const result = { ...options };
+  for (const [name, field] of Object.entries(RUNTIME_URL_ATTRIBUTES) as [
+    keyof typeof RUNTIME_URL_ATTRIBUTES,
+    string,
+  ][]) {
+    const url = parseUrlAttribute(attribute(name));
+    if (url !== undefined) (result as Record<string, unknown>)[field] = url;
+  }
+  return result;
 }
 
 /** The accessible name: the `label` attribute, or DEFAULT_LABEL when it is absent or blank. */

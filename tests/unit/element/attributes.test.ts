@@ -6,6 +6,7 @@ import {
   parseExpressionAttribute,
   parseIdleAttribute,
   parseUrlAttribute,
+  withRuntimeUrlAttributes,
 } from '../../../src/element/attributes.ts';
 import { thrown } from '../thrown.ts';
 
@@ -54,5 +55,21 @@ describe('<speech-face> attributes', () => {
     expect(labelOf(null)).toBe(DEFAULT_LABEL);
     expect(labelOf(' ')).toBe(DEFAULT_LABEL);
     expect(labelOf('Ada, our guide')).toBe('Ada, our guide');
+  });
+
+  it("sets onnxRuntimeUrl from the onnx-runtime-url attribute, over configure()'s, keeping the other options", () => {
+    const attributes: Record<string, string> = { 'onnx-runtime-url': ' /vendor/ort.wasm.bundle.min.mjs ' };
+    const options = withRuntimeUrlAttributes(
+      { onnxRuntimeUrl: '/configured/ort.mjs', numThreads: 2 },
+      (name) => attributes[name] ?? null,
+    );
+    expect(options).toEqual({ onnxRuntimeUrl: '/vendor/ort.wasm.bundle.min.mjs', numThreads: 2 });
+  });
+
+  it("leaves configure()'s onnxRuntimeUrl where the onnx-runtime-url attribute is absent or blank", () => {
+    for (const value of [null, '  '])
+      expect(withRuntimeUrlAttributes({ onnxRuntimeUrl: '/configured/ort.mjs' }, () => value)).toEqual({
+        onnxRuntimeUrl: '/configured/ort.mjs',
+      });
   });
 });
