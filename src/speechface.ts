@@ -21,7 +21,6 @@ import type { WorkerModelSource } from './sources/analysisProtocol.ts';
 import { AnalysisWorker, isModelFailure } from './sources/analysisWorkerClient.ts';
 import { LIVE_CAPTURE_MODES, type Connection, type LiveCaptureMode, type SourceWiring } from './sources/connection.ts';
 import type { FrameSink } from './sources/frameSink.ts';
-import { liveAlgorithmicSeconds } from './sources/liveCapture.ts';
 import { modelKindOf, openSource, type SpeechSource } from './sources/speechSource.ts';
 
 export const SPEECH_FACE_STATES = ['idle', 'running', 'suspended', 'disposed'] as const;
@@ -168,7 +167,6 @@ export class SpeechFace {
   private measuredProcessing = 0;
   private measuredFrameDelay: number | undefined;
   private connectGeneration = 0;
-  private cachedAlgorithmicSeconds: number | undefined;
 
   private constructor(
     opened: Record<ModelKind, OpenedModel>,
@@ -282,7 +280,7 @@ export class SpeechFace {
     const connection = this.connection;
     if (connection?.mode !== 'live')
       return { algorithmicSeconds: 0, processingSeconds: this.measuredProcessing, outputSeconds, totalSeconds: 0 };
-    const algorithmicSeconds = this.liveAlgorithmicSeconds();
+    const algorithmicSeconds = connection.algorithmicSeconds;
     const delay = this.measuredFrameDelay ?? algorithmicSeconds + this.measuredProcessing;
     const totalSeconds = Math.max(0, delay - (connection.displayDelaySeconds ?? 0));
     return { algorithmicSeconds, processingSeconds: this.measuredProcessing, outputSeconds, totalSeconds };
@@ -361,7 +359,7 @@ export class SpeechFace {
     if (connection?.mode === 'live') {
       if (connection.displayDelaySeconds !== undefined)
         return outputClock(this.context) - connection.displayDelaySeconds;
-      const lag = this.measuredFrameDelay ?? this.liveAlgorithmicSeconds();
+      const lag = this.measuredFrameDelay ?? connection.algorithmicSeconds;
       return this.context.currentTime - lag;
     }
     return outputClock(this.context);
@@ -462,7 +460,6 @@ export class SpeechFace {
       analysis,
       loadTimeoutSeconds: this.loadTimeoutSeconds,
       speech: this.speechOptions,
-      liveAlgorithmicSeconds: () => this.liveAlgorithmicSeconds(),
       sink: {
         addFrames: (frames) => current() && sink.addFrames(frames),
         addSpeechEvents: (events) => current() && sink.addSpeechEvents(events),
@@ -571,12 +568,6 @@ export class SpeechFace {
     let loading = this.mainThreadModels.get(model);
     if (!loading) this.mainThreadModels.set(model, (loading = this.loadOnMainThread(model)));
     return loading;
-  }
-
-  /** The live path's algorithmic latency (the live model's), s; computed once (it designs the resampler's filter). */
-  private liveAlgorithmicSeconds(): number {
-    this.cachedAlgorithmicSeconds ??= liveAlgorithmicSeconds(this.models.live, this.context.sampleRate);
-    return this.cachedAlgorithmicSeconds;
   }
 
   private assertAlive(method: string): void {

@@ -31,18 +31,18 @@ export interface SourceWiring {
   readonly sink: FrameSink;
   readonly speech: SpeechActivityOptions;
   /**
-   * The worker that runs features and inference off the main thread (started at the first call; undefined inside
-   * where it failed to start), or undefined: they run on the main thread.
+   * The model's analysis worker (started by `create()`; undefined inside once the SpeechFace is disposed), or
+   * undefined: features and inference run on the main thread.
    */
   readonly analysis?: (() => Promise<AnalysisWorker | undefined>) | undefined;
-  /** The live path's algorithmic latency at this context's rate, seconds. */
-  liveAlgorithmicSeconds(): number;
 }
 
 /** An opened source. `release()` stops it and frees what it opened (nodes, tracks); it may be called once. */
 export type Connection =
   | {
       readonly mode: 'live';
+      /** The live path's algorithmic latency at this context's rate (liveCapture.ts liveAlgorithmicSeconds), s. */
+      readonly algorithmicSeconds: number;
       /** The capture (worklet or track); stopped by `release`. */
       readonly capture: { stop(): void };
       readonly release: () => void;

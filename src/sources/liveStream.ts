@@ -1,6 +1,6 @@
 // A MediaStream captured live: the one path the microphone and a page's own stream share.
 import type { Connection, SourceWiring } from './connection.ts';
-import { LiveCapture } from './liveCapture.ts';
+import { LiveCapture, liveAlgorithmicSeconds } from './liveCapture.ts';
 import { startTrackCapture } from './trackCapture.ts';
 import { watchTrackEnd } from './trackEnd.ts';
 
@@ -20,6 +20,7 @@ export async function openLiveStream(
   const stopWatching = watchTrackEnd(stream, onTrackEnd);
   return {
     mode: 'live',
+    algorithmicSeconds: liveAlgorithmicSeconds(wiring.model, wiring.context.sampleRate),
     capture,
     displayDelaySeconds: undefined,
     release: () => {

@@ -1,7 +1,6 @@
-// A MediaStream with an audio track (WebRTC, a screen capture, another page's audio): captured live.
+// A MediaStream with an audio track (WebRTC, a screen capture, another page's audio): captured live (opened by
+// liveOpeners.ts, a chunk of its own).
 import { SpeechFaceError } from '../errors.ts';
-import type { Connection, SourceWiring } from './connection.ts';
-import { openLiveStream } from './liveStream.ts';
 
 export interface MediaStreamSource {
   readonly kind: 'media-stream';
@@ -18,9 +17,4 @@ export function mediaStreamSource(stream: MediaStream): MediaStreamSource {
       'the MediaStream has no audio track (add one, or pass another stream)',
     );
   return { kind: 'media-stream', stream };
-}
-
-export function openMediaStreamSource(source: MediaStreamSource, wiring: SourceWiring): Promise<Connection> {
-  // A stream's owner ending it is its normal end, not a fault.
-  return openLiveStream(source.stream, wiring, () => wiring.sink.sourceEnded());
 }

@@ -5,9 +5,9 @@ import { SpeechFaceError } from '../errors.ts';
 import type { ModelKind } from '../inference/modelChoice.ts';
 import { openBufferSource, type SoundBufferSource } from './bufferSource.ts';
 import type { Connection, SourceWiring } from './connection.ts';
-import { openMediaElementSource, type MediaElementSource } from './mediaElementSource.ts';
-import { openMediaStreamSource, type MediaStreamSource } from './mediaStreamSource.ts';
-import { openMicrophoneSource, type MicrophoneSource } from './microphoneSource.ts';
+import type { MediaElementSource } from './mediaElementSource.ts';
+import type { MediaStreamSource } from './mediaStreamSource.ts';
+import type { MicrophoneSource } from './microphoneSource.ts';
 import { openPushSource, type PushSource } from './pushSource.ts';
 
 export type SpeechSource = MicrophoneSource | MediaStreamSource | MediaElementSource | SoundBufferSource | PushSource;
@@ -22,15 +22,18 @@ export function modelKindOf(source: SpeechSource): ModelKind {
   return kind === 'buffer' || kind === 'push' ? 'playback' : 'live';
 }
 
-/** Opens `source` with `wiring`: the one place where a source kind is matched to its module. */
-export function openSource(source: SpeechSource, wiring: SourceWiring): Promise<Connection> {
+/**
+ * Opens `source` with `wiring`: the one place where a source kind is matched to its module. The live sources' openers
+ * are a chunk of their own (liveOpeners.ts), loaded at the first live connect.
+ */
+export async function openSource(source: SpeechSource, wiring: SourceWiring): Promise<Connection> {
   switch (source?.kind) {
     case 'microphone':
-      return openMicrophoneSource(source, wiring);
+      return (await import('./liveOpeners.ts')).openMicrophoneSource(source, wiring);
     case 'media-stream':
-      return openMediaStreamSource(source, wiring);
+      return (await import('./liveOpeners.ts')).openMediaStreamSource(source, wiring);
     case 'media-element':
-      return openMediaElementSource(source, wiring);
+      return (await import('./liveOpeners.ts')).openMediaElementSource(source, wiring);
     case 'buffer':
       return openBufferSource(source, wiring);
     case 'push':

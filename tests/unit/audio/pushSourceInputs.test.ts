@@ -69,7 +69,6 @@ async function connected(runModel: LoadedModel = model) {
     loadTimeoutSeconds: 1,
     sink,
     speech: DEFAULT_SPEECH_ACTIVITY,
-    liveAlgorithmicSeconds: () => 0,
   });
   return { source, frames, errors, starts };
 }
