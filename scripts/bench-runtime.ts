@@ -58,8 +58,8 @@ export async function main(runs = 3, options: { threadCostOnly?: boolean; liveOn
   console.log(
     `bufferSource of a ${start.fileSeconds} s stereo file, connect() to its first sample played: with the worker ` +
       `median ${percentile(worker, 0.5).toFixed(0)} ms (${worker[0]!.toFixed(0)}–${worker[worker.length - 1]!.toFixed(0)} ` +
-      `over ${worker.length} connects; ${start.startMs.workerFirst.toFixed(0)} ms at the first connect, which starts ` +
-      `the worker), on the main thread ${start.startMs.main.toFixed(0)} ms (goal ≤ 100; load average ` +
+      `over ${worker.length} connects; ${start.startMs.workerFirst.toFixed(0)} ms at the first connect, the worker ` +
+      `started by create()), on the main thread ${start.startMs.main.toFixed(0)} ms (goal ≤ 100; load average ` +
       `${os.loadavg()[0]!.toFixed(2)})`,
   );
   for (const line of formatPushLatency(await measurePushLatency())) console.log(line);
