@@ -7,6 +7,7 @@
 import type { CaptureMessage, CaptureProcessorOptions } from '../audio/captureProtocol.ts';
 import { StreamingResampler } from '../audio/resample/StreamingResampler.ts';
 import { checkResamplerRate } from '../audio/resample/resamplerDesign.ts';
+import { SpeechFaceError } from '../errors.ts';
 import { planChunkSamples } from './captureChunkPlan.ts';
 
 /** What the main thread posts first on a live job's port to have the Worker read a track instead of a worklet. */
@@ -24,6 +25,9 @@ export interface TrackFramesStart extends CaptureProcessorOptions {
 /** Frames a Worker's sleep stops short of the completing frame's expected arrival, ms (timers fire late, not early). */
 const WAKE_MARGIN_MS = 3;
 
+/** How far before its stamp a frame may arrive before its first samples are dropped, s (the clocks' jitter). */
+const EARLY_TOLERANCE_SECONDS = 0.001;
+
 /** The AudioContext time now, on the Worker's clock mapped through `clock`, s. */
 function contextNow(clock: TrackFramesStart['clock']): number {
   return clock.contextTime + (performance.timeOrigin + performance.now() - clock.epochMs) / 1000;
@@ -31,7 +35,7 @@ function contextNow(clock: TrackFramesStart['clock']): number {
 
 /**
  * Cuts AudioData frames into CaptureMessages (the same messages the capture worklet posts). Throws
- * UNSUPPORTED_SAMPLE_RATE at a frame whose rate the resampler cannot take.
+ * UNSUPPORTED_SAMPLE_RATE at a frame whose rate the resampler cannot take, UNSUPPORTED_INPUT where the rate changes.
  */
 export class TrackFrameChunker {
   private resampler: StreamingResampler | undefined;
@@ -46,6 +50,12 @@ export class TrackFrameChunker {
   private captureStartTime = Number.POSITIVE_INFINITY;
   /** Input-rate frames taken since capture started. */
   private inputFrames = 0;
+  /**
+   * The least delay seen between a frame's last sample (its stamp) and its arrival, s: how late frames come when
+   * the reading keeps up (delivery, the stamp's anchoring); what a frame comes later than that is backlog.
+   */
+  private leastDelaySeconds = Number.POSITIVE_INFINITY;
+  private latestDelaySeconds = 0;
 
   constructor(
     private readonly options: CaptureProcessorOptions,
@@ -76,13 +86,24 @@ export class TrackFrameChunker {
       const value = mono[i]! * scale;
       mono[i] = value >= -1 ? (value <= 1 ? value : 1) : value < -1 ? -1 : 0;
     }
-    this.inputFrames += length;
-    // Until the first chunk is out, sample 0 is stamped so that no sample so far is stamped after it arrived (each
-    // frame's last sample was captured no later than now): frames the processor had queued before the first read
-    // came at once, and stamping from them alone would put every later frame that much late.
+    // No sample is stamped after it arrived (a frame's last sample was captured no later than now). Until the first
+    // chunk is out, sample 0's stamp moves earlier to keep it so (frames the processor had queued before the first
+    // read come at once, and stamping from them alone would put every later frame that much late); after it, the
+    // stamps are fixed, so a frame that comes before its stamp (the first frames were all late, or the device's
+    // clock runs faster than the context's) has its first samples dropped, as many as it is early.
+    const now = this.now();
+    let skipped = 0;
     if (this.firstSample === 0)
-      this.captureStartTime = Math.min(this.captureStartTime, this.now() - this.inputFrames / this.inputRateHz);
-    this.append(resampler.process(mono, this.resampled));
+      this.captureStartTime = Math.min(this.captureStartTime, now - (this.inputFrames + length) / this.inputRateHz);
+    else {
+      const earlySeconds = this.captureStartTime + (this.inputFrames + length) / this.inputRateHz - now;
+      if (earlySeconds > EARLY_TOLERANCE_SECONDS)
+        skipped = Math.min(length, Math.round(earlySeconds * this.inputRateHz));
+    }
+    this.inputFrames += length - skipped;
+    this.latestDelaySeconds = now - (this.captureStartTime + this.inputFrames / this.inputRateHz);
+    this.leastDelaySeconds = Math.min(this.leastDelaySeconds, this.latestDelaySeconds);
+    this.append(resampler.process(skipped > 0 ? mono.subarray(skipped) : mono, this.resampled));
   }
 
   /** Seconds of input still to come before the chunk being filled is complete. */
@@ -90,14 +111,19 @@ export class TrackFrameChunker {
     return (this.chunk.length - this.filled) / this.options.targetRateHz;
   }
 
-  /** Seconds between now and the stamp of the last sample taken: how far the reading is behind the capture. */
+  /** How far the reading is behind the capture at the last frame taken, s: its delay beyond the least seen. */
   backlogSeconds(): number {
-    return this.now() - (this.captureStartTime + this.inputFrames / this.inputRateHz);
+    return this.latestDelaySeconds - this.leastDelaySeconds;
   }
 
   private resamplerFor(rateHz: number, length: number): StreamingResampler {
     if (!this.resampler || rateHz !== this.inputRateHz) {
-      if (this.resampler) throw new Error(`the track's sample rate changed from ${this.inputRateHz} to ${rateHz} Hz`);
+      if (this.resampler)
+        throw new SpeechFaceError(
+          'UNSUPPORTED_INPUT',
+          `the audio track's sample rate changed from ${this.inputRateHz} to ${rateHz} Hz during capture ` +
+            '(another device); connect the source again',
+        );
       checkResamplerRate("the audio track's sample rate", rateHz);
       this.resampler = new StreamingResampler(rateHz, this.options.targetRateHz);
       this.inputRateHz = rateHz;

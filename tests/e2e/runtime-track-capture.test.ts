@@ -143,13 +143,19 @@ describe('the live capture of a track in the Worker, in Chromium', () => {
               data: samples.slice(start, start + frameLength),
             }),
           );
-        return new ReadableStream<AudioData>({
-          pull(controller) {
-            const next = frames.shift();
-            if (next) controller.enqueue(next);
-            else controller.close();
+        // One frame every 12 ms: slower than real time, so that no frame comes before its stamp (a faster feed
+        // would have its early samples dropped, as a device's clock running ahead of the context's).
+        return new ReadableStream<AudioData>(
+          {
+            async pull(controller) {
+              await new Promise((resolve) => setTimeout(resolve, 12));
+              const next = frames.shift();
+              if (next) controller.enqueue(next);
+              else controller.close();
+            },
           },
-        });
+          { highWaterMark: 0 },
+        );
       };
       const startTrack = (port: MessagePort, readable: ReadableStream<AudioData>) => {
         const clock = { contextTime: 0, epochMs: performance.timeOrigin + performance.now() };
