@@ -2,7 +2,9 @@
 // whole recording analysed in blocks (sent whole, or as bufferSource sends it: its first block, then parts; and
 // SpeechFace playing it through bufferSource), for the same recording pushed as TTS through pushSource, and for
 // live capture chunks arriving on a MessagePort as the worklet posts them (the microphone's path), with the shipped
-// default model on a speech WAV between silences.
+// default model on a speech WAV between silences. And where create() loads the model: in the Worker (no onnxruntime
+// session on the main thread), on the main thread when the Worker script does not load, nowhere when the model is
+// missing (create() fails with the Worker's error).
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { BrowserContext, Page } from 'playwright-core';
 import type { ViteDevServer } from 'vite';
@@ -266,5 +268,50 @@ describe('the analysis worker in Chromium', () => {
     const worst = largestDifference(live);
     console.log(`live, ${live.main.length} frames: largest |worker − main| ${worst.toExponential(2)} FAP units`);
     expect(worst).toBeLessThan(TOLERANCE);
+  });
+
+  /** `create(options)` on the page: its outcome, and the onnxruntime sessions the main thread created meanwhile. */
+  const createCountingSessions = (options: { workerUrl?: string; model?: string }) =>
+    page.evaluate(async (options) => {
+      const { SpeechFace, configureOnnxRuntime, isSpeechFaceError } = window.speechface;
+      const { InferenceSession } = configureOnnxRuntime();
+      let sessions = 0;
+      const create = InferenceSession.create.bind(InferenceSession);
+      InferenceSession.create = ((...args: Parameters<typeof create>) => {
+        sessions += 1;
+        return create(...args);
+      }) as typeof InferenceSession.create;
+      try {
+        const speech = await SpeechFace.create({ ...options, loadTimeoutSeconds: Infinity });
+        const mainThreadModel = typeof (speech.model as { run?: unknown }).run === 'function';
+        await speech.dispose();
+        return { outcome: 'resolved', mainThreadModel, sessions };
+      } catch (error) {
+        return { outcome: isSpeechFaceError(error) ? error.code : String(error), sessions };
+      } finally {
+        InferenceSession.create = create;
+      }
+    }, options);
+
+  // Last in the file: the tests above check that no fallback warning was logged.
+  it('loads the model on the main thread when the Worker script does not load, warning once with the fix', async () => {
+    const before = warnings.length;
+    expect(await createCountingSessions({ workerUrl: '/no-such-analysis-worker.js' })).toEqual({
+      outcome: 'resolved',
+      mainThreadModel: true,
+      sessions: 1,
+    });
+    const fallback = warnings.slice(before).filter((text) => text.includes('main thread'));
+    expect(fallback).toHaveLength(1);
+    expect(fallback[0]).toContain('options.workerUrl');
+  });
+
+  it('fails create() with the Worker’s MODEL_LOAD_FAILED for a missing model, loading nothing on the main thread', async () => {
+    const before = warnings.length;
+    expect(await createCountingSessions({ model: '/public/models/no-such-model.json' })).toEqual({
+      outcome: 'MODEL_LOAD_FAILED',
+      sessions: 0,
+    });
+    expect(warnings.slice(before)).toEqual([]);
   });
 });
