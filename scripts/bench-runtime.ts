@@ -1,17 +1,19 @@
 // Benchmark of the runtime in headless Chromium: the wall-clock figures that depend on the machine's load, which the
 // browser tests (tests/e2e/runtime-playback.test.ts, runtime-microphone.test.ts) do not assert. Same recorders, same
 // energy→jaw fixture model, same speech WAV between silences. Prints, never fails on a figure.
-// Run: `node scripts/bench-runtime.mjs [runs]` (default 3 runs of each; about a minute).
+// Run: `node scripts/bench-runtime.mjs [runs]` (default 3 runs of each; about ten minutes).
 //
 // - playback sync: when the face reaches the speech onset (the display clock crossing the onset's scheduled play time,
 //   interpolated between two render ticks) minus when it is heard (the first tick whose analyser sees the onset
 //   rendered, plus the context's outputLatency), ms; one model frame is 40 ms, one render tick ~17 ms.
 // - live microphone: `latency.totalSeconds` median and 95th percentile over the run, the algorithmic floor and the
-//   processing time per chunk, and the frames delivered per second of page time against the model rate; with the
-//   analysis worker and on the main thread, runs interleaved, then the median and spread of the runs' medians.
+//   processing time per chunk, and the frames delivered per second of page time against the model rate; for the
+//   track read in the analysis worker (the default in Chromium), the capture worklet feeding the worker, and the
+//   worklet with the analysis on the main thread, runs interleaved, then the median and spread of the runs' medians.
 //   `--live` runs only these.
-// - live path cost: main-thread ms per second of audio and CPU % of all threads, with the analysis worker and on the
-//   main thread, against a harness (scripts/bench-thread-cost.ts; `--thread-cost` runs only this).
+// - live path cost: main-thread ms per second of audio and CPU % of all threads and of the live path's own threads,
+//   for the same three paths against a harness, `runs` rounds interleaved (scripts/bench-thread-cost.ts;
+//   `--thread-cost` runs only this).
 import os from 'node:os';
 import { launchChromium } from '../tests/e2e/browser.ts';
 import { speechBetweenSilences } from '../tests/e2e/demoFixtures.ts';
@@ -52,7 +54,7 @@ function percentile(sorted: readonly number[], fraction: number): number {
 export async function main(runs = 3, options: { threadCostOnly?: boolean; liveOnly?: boolean } = {}): Promise<void> {
   if (!options.threadCostOnly) await latencyFigures(runs, options.liveOnly ?? false);
   if (options.liveOnly) return;
-  for (const line of formatThreadCost(await measureThreadCost())) console.log(line);
+  for (const line of formatThreadCost(await measureThreadCost({ rounds: runs }))) console.log(line);
   const start = await measurePlaybackStart();
   const worker = [...start.startMs.worker].sort((a, b) => a - b);
   console.log(
