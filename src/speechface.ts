@@ -48,8 +48,8 @@ export interface SpeechFaceOptions {
   /** URL of the capture AudioWorklet module. Default: the one bundled with the library. */
   workletUrl?: string | URL;
   /**
-   * Where features and inference run: 'worker' (default where Worker exists: each model loads in a module Worker of
-   * its own during `create()`, and the main thread loads no model code and creates no onnxruntime session; live input
+   * Where features and inference run: 'worker' (default where Worker exists: the models load in one module Worker
+   * during `create()` (one onnxruntime-web, a session per model), and the main thread loads no model code and creates no onnxruntime session; live input
    * goes to it straight from the capture, recordings and TTS chunks are analysed there while they play) or 'main'
    * (the page's main thread, as where there is no Worker or it does not start).
    */
@@ -141,7 +141,10 @@ export class SpeechFace {
    * both).
    */
   readonly models: Readonly<Record<ModelKind, ModelInfo>>;
-  /** Each model's analysis worker, started by `create()`; a model without one is analysed on the main thread. */
+  /**
+   * Each model's handle in the analysis worker (one Worker for all), started by `create()`; a model without one is
+   * analysed on the main thread.
+   */
   private readonly workers: ReadonlyMap<ModelInfo, AnalysisWorker>;
   /** Each model loaded on the main thread: by `create()` where it has no worker, else by the first source that asks. */
   private readonly mainThreadModels: Map<ModelInfo, Promise<LoadedModel>>;
@@ -218,7 +221,7 @@ export class SpeechFace {
   }
 
   /**
-   * Loads the models (the `live` and the `playback` one, in parallel; once where they are the same), each in its
+   * Loads the models (the `live` and the `playback` one, in parallel; once where they are the same), in one
    * analysis worker (or on the main thread: `analysisThread`), and prepares audio; resolves in state 'idle'. Throws INVALID_OPTIONS, MODEL_LOAD_FAILED, MODEL_INCOMPATIBLE, or INVALID_STATE
    * when `options.signal` aborts it (then nothing it opened stays open).
    */
@@ -236,18 +239,26 @@ export class SpeechFace {
     };
     const loadOnMainThread = async (source: ModelSource): Promise<LoadedModel> =>
       (await import('./inference/loadModel.ts')).loadModel(source, loadOptions);
-    // Each model in its analysis worker, which loads and checks it (the main thread then loads no model code and
-    // creates no onnxruntime session; the first connect of any source finds its worker ready); else, where there is
-    // no Worker or it does not start, on the main thread. A model that fails in its worker fails create().
-    const open = async (source: ModelSource): Promise<OpenedModel> => {
-      const worker = valid.analysisThread === 'worker' ? await startAnalysisWorker(source, valid, options) : undefined;
+    // The models in one analysis worker, which loads and checks them (the main thread then loads no model code and
+    // creates no onnxruntime session; the first connect of any source finds its model ready there); else, where
+    // there is no Worker or it does not start, on the main thread. A model that fails in the worker fails create().
+    const oneModel = sameModelSource(valid.models.live, valid.models.playback);
+    const sources = oneModel ? [valid.models.live] : [valid.models.live, valid.models.playback];
+    const inWorker =
+      valid.analysisThread === 'worker'
+        ? await untilAborted(startAnalysisWorker(sources, valid, options), signal, (workers) =>
+            workers?.[0]?.terminate(),
+          )
+        : undefined;
+    const open = async (source: ModelSource, index: number): Promise<OpenedModel> => {
+      const worker = inWorker?.[index];
       if (worker) return { model: worker.model, worker };
       const loaded = await loadOnMainThread(source);
       return { model: loaded, loaded };
     };
-    const oneModel = sameModelSource(valid.models.live, valid.models.playback);
-    const sources = oneModel ? [valid.models.live] : [valid.models.live, valid.models.playback];
-    const settled = await Promise.allSettled(sources.map((source) => untilAborted(open(source), signal, release)));
+    const settled = await Promise.allSettled(
+      sources.map((source, index) => untilAborted(open(source, index), signal, release)),
+    );
     const opened = settled.flatMap((result) => (result.status === 'fulfilled' ? [result.value] : []));
     try {
       const failed = settled.find((result) => result.status === 'rejected');
@@ -593,14 +604,14 @@ function createAborted(): SpeechFaceError {
   return new SpeechFaceError('INVALID_STATE', 'SpeechFace.create() was aborted by its options.signal');
 }
 
-/** A model as `create()` opened it: in its analysis worker, or loaded on the main thread. */
+/** A model as `create()` opened it: in the analysis worker, or loaded on the main thread. */
 interface OpenedModel {
   readonly model: ModelInfo;
   readonly worker?: AnalysisWorker;
   readonly loaded?: LoadedModel;
 }
 
-/** Releases what opening a model opened (its worker, or its main-thread session). */
+/** Releases what opening a model opened (the worker, shared by the models in it; or its main-thread session). */
 async function release(opened: OpenedModel): Promise<void> {
   opened.worker?.terminate();
   await opened.loaded?.dispose();
@@ -628,20 +639,19 @@ function untilAborted<T>(
 }
 
 /**
- * The analysis worker with the model loaded, or undefined (the model then loads on the main thread) where there is
- * no Worker or it failed to start: a bundler that did not emit its script, a CSP without `worker-src 'self'`,
+ * One analysis worker with `models` loaded (one AnalysisWorker per model, in order, sharing it), or undefined (the
+ * models then load on the main thread) where there is no Worker or it failed to start: a bundler that did not emit its script, a CSP without `worker-src 'self'`,
  * onnxruntime-web's module not found from the Worker; that failure is logged with its fix. Throws the model's own
  * failures (MODEL_LOAD_FAILED, MODEL_INCOMPATIBLE: loading it on the main thread would fail the same way).
  */
 async function startAnalysisWorker(
-  model: ModelSource,
+  models: ModelSource[],
   valid: ValidOptions,
   options: SpeechFaceOptions,
-): Promise<AnalysisWorker | undefined> {
+): Promise<AnalysisWorker[] | undefined> {
   if (typeof Worker === 'undefined') return undefined;
   try {
-    return await AnalysisWorker.start(valid.workerUrl, {
-      model: workerModelSource(model),
+    return await AnalysisWorker.startShared(valid.workerUrl, models.map(workerModelSource), {
       wasmPaths: absoluteWasmPaths(options.wasmPaths),
       onnxRuntimeUrl: options.onnxRuntimeUrl && new URL(options.onnxRuntimeUrl, globalThis.location?.href).href,
       timeoutSeconds: valid.loadTimeoutSeconds,

@@ -15,7 +15,8 @@ export type WorkerModelSource =
 export type AnalysisCommand =
   | {
       kind: 'init';
-      model: WorkerModelSource;
+      /** The models to load (one onnxruntime-web, a session each); jobs name theirs by its index here. */
+      models: WorkerModelSource[];
       /** onnxruntime-web's runtime files, absolute (see OnnxRuntimeOptions.wasmPaths); undefined: its default. */
       wasmPaths: string | { wasm?: string; mjs?: string } | undefined;
       /** Where the worker imports onnxruntime-web from when no bundler bundled it in (workerOnnxRuntime.ts). */
@@ -26,7 +27,7 @@ export type AnalysisCommand =
    * Live capture `id`: `port` is the capture worklet's (its CaptureMessages arrive there, one per output frame);
    * frames are stamped on the capture clock (the message's captureStartTime).
    */
-  | { kind: 'live-start'; id: number; port: MessagePort; speech: SpeechActivityOptions }
+  | { kind: 'live-start'; id: number; model: number; port: MessagePort; speech: SpeechActivityOptions }
   /**
    * A whole recording `id` of `totalSamples` samples per channel (default: all of `channels`), its first part
    * `channels` (`[channels][samples]` at `sampleRateHz`, mixed to mono and clipped to ±1 there as `monoSamples`
@@ -36,6 +37,8 @@ export type AnalysisCommand =
   | {
       kind: 'analyse';
       id: number;
+      /** The model's index in 'init' `models` (as in every job's first command). */
+      model: number;
       channels: Float32Array[];
       sampleRateHz: number;
       firstBlockSamples: number;
@@ -49,7 +52,7 @@ export type AnalysisCommand =
    * (sources/utteranceAnalysis.ts), its frames posted per block, then a reply with `parts`; 'end' asks for its
    * last frames (the reply with `done`).
    */
-  | { kind: 'utterance'; id: number; sampleRateHz: number; startTime: number }
+  | { kind: 'utterance'; id: number; model: number; sampleRateHz: number; startTime: number }
   /** The next part of recording or utterance `id` (`[channels][samples]`, in order after the parts before it). */
   | { kind: 'append'; id: number; channels: Float32Array[] }
   /** The end of utterance `id`. */
@@ -58,10 +61,10 @@ export type AnalysisCommand =
   | { kind: 'stop'; id: number };
 
 export type AnalysisReply =
-  /** The model loaded and checked (its sidecar and timing: all the main thread needs of it). */
-  | { kind: 'ready'; model: ModelInfo }
+  /** The models loaded and checked, in 'init' order (sidecar and timing: all the main thread needs of each). */
+  | { kind: 'ready'; models: ModelInfo[] }
   /**
-   * `modelFailed`: the model itself failed (a download, its sidecar, its network, onnxruntime-web's wasm): loading it
+   * `modelFailed`: a model itself failed (a download, its sidecar, its network, onnxruntime-web's wasm): loading it
    * on the main thread would fail the same way; false: the Worker could not import onnxruntime-web.
    */
   | { kind: 'failed'; code: SpeechFaceErrorCode; problem: string; modelFailed: boolean }

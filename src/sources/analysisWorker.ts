@@ -1,5 +1,5 @@
-// The analysis Worker: features and inference off the main thread. It loads its own copy of the model, then serves
-// jobs (analysisProtocol.ts): a live capture, fed by the capture worklet straight through the worklet's transferred
+// The analysis Worker: features and inference off the main thread. It loads its own copy of each model (one
+// onnxruntime-web import and wasm instance, a session per model), then serves jobs, each naming its model (analysisProtocol.ts): a live capture, fed by the capture worklet straight through the worklet's transferred
 // port, and whole recordings, analysed in blocks ahead of their playback. It posts FAP frames (clamped to FAP_LIMITS
 // on the main thread, as every source's are) and speech events; the main thread keeps the timeline and the face.
 import { SpeechActivityDetector, type SpeechActivityOptions, type SpeechEvent } from '../audio/speechActivity.ts';
@@ -19,7 +19,8 @@ declare const self: {
   postMessage(message: AnalysisReply, transfer?: Transferable[]): void;
 };
 
-let model: LoadedModel | undefined;
+/** The models loaded by 'init', in its order (jobs name theirs by index); empty before. */
+let models: LoadedModel[] = [];
 /** Running jobs: what stops each. */
 const jobs = new Map<number, () => void>();
 
@@ -38,7 +39,7 @@ self.onmessage = (event) => {
       void init(command);
       return;
     case 'live-start':
-      startLive(command.id, command.port, command.speech);
+      startLive(command.id, command.model, command.port, command.speech);
       return;
     case 'analyse':
       void analyse(command);
@@ -73,18 +74,21 @@ async function init(command: Extract<AnalysisCommand, { kind: 'init' }>): Promis
     failed(error, false);
     return;
   }
+  const options = {
+    onnxRuntime,
+    ...(command.wasmPaths !== undefined ? { wasmPaths: command.wasmPaths } : {}),
+    // One thread, always: onnxruntime-web's threads are nested workers that load the module holding it, here this
+    // worker's own chunk, which then runs the analysis code instead (on a cross-origin isolated page the session
+    // never became ready); and a model this small gains nothing from threads.
+    numThreads: 1,
+    timeoutSeconds: command.timeoutSeconds,
+  };
   try {
-    model = await loadModel(command.model, {
-      onnxRuntime,
-      ...(command.wasmPaths !== undefined ? { wasmPaths: command.wasmPaths } : {}),
-      // One thread, always: onnxruntime-web's threads are nested workers that load the module holding it, here this
-      // worker's own chunk, which then runs the analysis code instead (on a cross-origin isolated page the session
-      // never became ready); and a model this small gains nothing from threads.
-      numThreads: 1,
-      timeoutSeconds: command.timeoutSeconds,
-    });
-    await warmUp(model);
-    post({ kind: 'ready', model: { sidecar: model.sidecar, timing: model.timing } });
+    // In parallel (their downloads overlap); one failure fails them all (create() fails, the Worker is terminated).
+    const loading = await Promise.all(command.models.map((source) => loadModel(source, options)));
+    for (const model of loading) await warmUp(model);
+    models = loading;
+    post({ kind: 'ready', models: loading.map(({ sidecar, timing }) => ({ sidecar, timing })) });
   } catch (error) {
     failed(error, true);
   }
@@ -110,8 +114,10 @@ async function warmUp(warming: LoadedModel): Promise<void> {
   for (let start = 0; start < silence.length; start += chunk) await live.push(silence.subarray(start, start + chunk));
 }
 
-function loaded(): LoadedModel {
-  if (!model) throw new SpeechFaceError('INVALID_STATE', 'the analysis worker got a job before its model loaded');
+/** Model `index` of 'init'. */
+function loaded(index: number): LoadedModel {
+  const model = models[index];
+  if (!model) throw new SpeechFaceError('INVALID_STATE', `the analysis worker has no model ${index} (not loaded yet)`);
   return model;
 }
 
@@ -119,10 +125,10 @@ function loaded(): LoadedModel {
  * A live capture: each chunk from `port` (the capture worklet's, or a track's read here: trackFrameCapture.ts)
  * through the FAP stream, its frames posted as they are ready.
  */
-function startLive(id: number, port: MessagePort, speech: SpeechActivityOptions): void {
+function startLive(id: number, model: number, port: MessagePort, speech: SpeechActivityOptions): void {
   let analyse: ReturnType<typeof liveChunkAnalyser>;
   try {
-    analyse = liveChunkAnalyser(loaded(), speech);
+    analyse = liveChunkAnalyser(loaded(model), speech);
   } catch (error) {
     post(failure(id, error));
     return;
@@ -172,7 +178,7 @@ function startUtterance(command: Extract<AnalysisCommand, { kind: 'utterance' }>
   const { id } = command;
   let analyser: UtteranceAnalyser;
   try {
-    analyser = utteranceAnalyser(loaded(), command.sampleRateHz, command.startTime);
+    analyser = utteranceAnalyser(loaded(command.model), command.sampleRateHz, command.startTime);
   } catch (error) {
     post(failure(id, error));
     return;
@@ -283,7 +289,7 @@ async function analyse(command: Extract<AnalysisCommand, { kind: 'analyse' }>): 
       if (upTo > analysedSamples) pendingEvents.push(...activity.push(samples.subarray(analysedSamples, upTo), 0));
       analysedSamples = Math.max(analysedSamples, upTo);
     };
-    const generator = analyzeRawBlocks(loaded(), blocks(), sampleRateHz, { blockSamples });
+    const generator = analyzeRawBlocks(loaded(command.model), blocks(), sampleRateHz, { blockSamples });
     for await (const frames of generator) {
       if (stopped) return;
       // Speech events up to the samples whose frames are out (the frames lag their samples by the look-ahead).

@@ -1,5 +1,6 @@
-// The main thread's side of the analysis Worker (analysisWorker.ts): starts it with its own copy of the model and
-// hands it jobs, a live capture (the worklet's port) or a whole recording; replies come back per job.
+// The main thread's side of the analysis Worker (analysisWorker.ts): starts one Worker with its own copy of each model
+// (one onnxruntime-web import and wasm instance, a session per model) and hands it jobs, a live capture (the
+// worklet's port) or a whole recording, each naming its model; replies come back per job.
 import type { SpeechActivityOptions } from '../audio/speechActivity.ts';
 import { SpeechFaceError } from '../errors.ts';
 import type { ModelInfo } from '../inference/loadModel.ts';
@@ -25,7 +26,6 @@ export interface UtteranceJob extends RecordingJob {
 }
 
 export interface AnalysisWorkerInit {
-  model: WorkerModelSource;
   wasmPaths: string | { wasm?: string; mjs?: string } | undefined;
   /** The caller's `onnxRuntimeUrl` (absolute), or undefined: the bundled import, else the page's import map. */
   onnxRuntimeUrl?: string | undefined;
@@ -58,16 +58,13 @@ export function isModelFailure(error: unknown): boolean {
 /** Loading steps the worker goes through (its script, the sidecar, the ONNX file, the wasm runtime, the session). */
 const LOADING_STEPS = 5;
 
-export class AnalysisWorker {
+/** One Worker and its jobs, shared by the models loaded in it (one `AnalysisWorker` each). */
+class WorkerHost {
   private nextId = 1;
   private readonly replies = new Map<number, (reply: AnalysisJobReply) => void>();
   private terminated = false;
 
-  private constructor(
-    private readonly worker: Worker,
-    /** The model as the worker loaded and checked it. */
-    readonly model: ModelInfo,
-  ) {
+  constructor(private readonly worker: Worker) {
     worker.onmessage = (event: MessageEvent<AnalysisReply>) => {
       const reply = event.data;
       if (!('id' in reply)) return;
@@ -82,19 +79,74 @@ export class AnalysisWorker {
     };
   }
 
+  open(onReply: (reply: AnalysisJobReply) => void): number {
+    if (this.terminated) throw new SpeechFaceError('INVALID_STATE', 'the analysis worker was terminated (disposed)');
+    const id = this.nextId;
+    this.nextId += 1;
+    this.replies.set(id, onReply);
+    return id;
+  }
+
+  /** Whether job `id` still runs (its replies are wanted). */
+  running(id: number): boolean {
+    return this.replies.has(id);
+  }
+
+  /** Stops job `id` (its replies stop at once); nothing where it had already ended. */
+  stop(id: number): void {
+    if (this.replies.delete(id) && !this.terminated) this.send({ kind: 'stop', id });
+  }
+
+  send(command: AnalysisCommand, transfer: Transferable[] = []): void {
+    this.worker.postMessage(command, transfer);
+  }
+
+  terminate(): void {
+    this.terminated = true;
+    this.replies.clear();
+    this.worker.terminate();
+  }
+}
+
+/** One model in an analysis Worker (which may hold others: `startShared`); its jobs name it. */
+export class AnalysisWorker {
+  private constructor(
+    private readonly host: WorkerHost,
+    /** The model's index in the Worker ('init' `models`). */
+    private readonly slot: number,
+    /** The model as the worker loaded and checked it. */
+    readonly model: ModelInfo,
+  ) {}
+
+  /** Starts a Worker at `url` with `model` alone in it; see `startShared`. */
+  static async start(
+    url: string | undefined,
+    init: AnalysisWorkerInit & { model: WorkerModelSource },
+  ): Promise<AnalysisWorker> {
+    const { model, ...rest } = init;
+    const [worker] = await AnalysisWorker.startShared(url, [model], rest);
+    return worker!;
+  }
+
   /**
-   * Starts the worker at `url` and loads the model in it. Throws the worker's MODEL_LOAD_FAILED / MODEL_INCOMPATIBLE
-   * (`isModelFailure` says whether the model itself failed), or INVALID_OPTIONS when the script itself does not load
-   * (a wrong `workerUrl`, a CSP without `worker-src`).
+   * Starts one worker at `url` and loads `models` in it (one onnxruntime-web import and wasm instance, a session
+   * each): one AnalysisWorker per model, in order, sharing the Worker (`terminate` on any ends it for all). Throws
+   * the worker's MODEL_LOAD_FAILED / MODEL_INCOMPATIBLE for any model (`isModelFailure` says whether a model itself
+   * failed), or INVALID_OPTIONS when the script itself does not load (a wrong `workerUrl`, a CSP without
+   * `worker-src`).
    */
-  static async start(url: string | undefined, init: AnalysisWorkerInit): Promise<AnalysisWorker> {
+  static async startShared(
+    url: string | undefined,
+    models: WorkerModelSource[],
+    init: AnalysisWorkerInit,
+  ): Promise<AnalysisWorker[]> {
     const worker = createWorker(url);
     const where = url ?? 'bundled with the library (analysisWorker.js)';
     let cleanUp = (): void => undefined;
-    const ready = new Promise<ModelInfo>((resolve, reject) => {
+    const ready = new Promise<ModelInfo[]>((resolve, reject) => {
       const onMessage = (event: MessageEvent<AnalysisReply>): void => {
         const reply = event.data;
-        if (reply.kind === 'ready') resolve(reply.model);
+        if (reply.kind === 'ready') resolve(reply.models);
         else if (reply.kind === 'failed') {
           const error = new SpeechFaceError(reply.code, reply.problem);
           if (reply.modelFailed) modelFailures.add(error);
@@ -122,11 +174,11 @@ export class AnalysisWorker {
     const { onnxRuntimeUrl, ...rest } = init;
     const onnxRuntime =
       onnxRuntimeUrl !== undefined ? { url: onnxRuntimeUrl } : { resolvedUrl: resolveOnnxRuntimeUrl() };
-    const command: AnalysisCommand = { kind: 'init', ...rest, onnxRuntime };
+    const command: AnalysisCommand = { kind: 'init', models, ...rest, onnxRuntime };
     worker.postMessage(command);
-    let model: ModelInfo;
+    let loaded: ModelInfo[];
     try {
-      model = await withTimeout(
+      loaded = await withTimeout(
         ready,
         init.timeoutSeconds * LOADING_STEPS,
         () =>
@@ -141,13 +193,14 @@ export class AnalysisWorker {
     } finally {
       cleanUp();
     }
-    return new AnalysisWorker(worker, model);
+    const host = new WorkerHost(worker);
+    return loaded.map((model, slot) => new AnalysisWorker(host, slot, model));
   }
 
   /** Analyses what the capture worklet posts on `port` (transferred here: the main thread no longer sees it). */
   live(port: MessagePort, speech: SpeechActivityOptions, onReply: (reply: AnalysisJobReply) => void): AnalysisJob {
-    const id = this.open(onReply);
-    this.send({ kind: 'live-start', id, port, speech }, [port]);
+    const id = this.host.open(onReply);
+    this.host.send({ kind: 'live-start', id, model: this.slot, port, speech }, [port]);
     return this.job(id);
   }
 
@@ -162,9 +215,9 @@ export class AnalysisWorker {
     speech: SpeechActivityOptions,
     onReply: (reply: AnalysisJobReply) => void,
   ): RecordingJob {
-    const id = this.open(onReply);
+    const id = this.host.open(onReply);
     const transfer = channels.map((channel) => channel.buffer);
-    this.send({ kind: 'analyse', id, channels, sampleRateHz, ...blocks, speech }, transfer);
+    this.host.send({ kind: 'analyse', id, model: this.slot, channels, sampleRateHz, ...blocks, speech }, transfer);
     return { ...this.job(id), append: this.appender(id) };
   }
 
@@ -173,36 +226,27 @@ export class AnalysisWorker {
    * frames on that clock per block, a reply with `parts` after each chunk, the last frames (`done`) after `end`.
    */
   utterance(sampleRateHz: number, startTime: number, onReply: (reply: AnalysisJobReply) => void): UtteranceJob {
-    const id = this.open(onReply);
-    this.send({ kind: 'utterance', id, sampleRateHz, startTime });
+    const id = this.host.open(onReply);
+    this.host.send({ kind: 'utterance', id, model: this.slot, sampleRateHz, startTime });
     return {
       ...this.job(id),
       append: this.appender(id),
       end: () => {
-        if (this.replies.has(id)) this.send({ kind: 'end', id });
+        if (this.host.running(id)) this.host.send({ kind: 'end', id });
       },
     };
   }
 
+  /** Ends the Worker, for every model in it. */
   terminate(): void {
-    this.terminated = true;
-    this.replies.clear();
-    this.worker.terminate();
-  }
-
-  private open(onReply: (reply: AnalysisJobReply) => void): number {
-    if (this.terminated) throw new SpeechFaceError('INVALID_STATE', 'the analysis worker was terminated (disposed)');
-    const id = this.nextId;
-    this.nextId += 1;
-    this.replies.set(id, onReply);
-    return id;
+    this.host.terminate();
   }
 
   /** Sends job `id`'s next part (transferred) while the job runs. */
   private appender(id: number): (part: Float32Array[]) => void {
     return (part) => {
-      if (this.replies.has(id))
-        this.send(
+      if (this.host.running(id))
+        this.host.send(
           { kind: 'append', id, channels: part },
           part.map((channel) => channel.buffer),
         );
@@ -210,15 +254,6 @@ export class AnalysisWorker {
   }
 
   private job(id: number): AnalysisJob {
-    return {
-      stop: () => {
-        if (!this.replies.delete(id) || this.terminated) return;
-        this.send({ kind: 'stop', id });
-      },
-    };
-  }
-
-  private send(command: AnalysisCommand, transfer: Transferable[] = []): void {
-    this.worker.postMessage(command, transfer);
+    return { stop: () => this.host.stop(id) };
   }
 }

@@ -3,14 +3,15 @@
 // SpeechFace playing it through bufferSource), for the same recording pushed as TTS through pushSource, and for
 // live capture chunks arriving on a MessagePort as the worklet posts them (the microphone's path), with the shipped
 // default model on a speech WAV between silences. And where create() loads the model: in the Worker (no onnxruntime
-// session on the main thread), on the main thread when the Worker script does not load, nowhere when the model is
-// missing (create() fails with the Worker's error).
+// session on the main thread; two models in one Worker), on the main thread when the Worker script does not load,
+// nowhere when the model is missing (create() fails with the Worker's error).
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { BrowserContext, Page } from 'playwright-core';
 import type { ViteDevServer } from 'vite';
-import { launchChromium } from './browser.ts';
+import { join } from 'node:path';
+import { REPOSITORY_ROOT, launchChromium } from './browser.ts';
 import { speechBetweenSilences } from './demoFixtures.ts';
-import { servedPath, startRuntimeServer } from './runtime-server.ts';
+import { ENERGY_JAW_MODEL, servedPath, startRuntimeServer } from './runtime-server.ts';
 import { openRuntimePage } from './runtimeTestPage.ts';
 
 /**
@@ -292,6 +293,38 @@ describe('the analysis worker in Chromium', () => {
         InferenceSession.create = create;
       }
     }, options);
+
+  it('starts one analysis Worker for two different models (a live and a playback one)', async () => {
+    const before = warnings.length;
+    const started = await page.evaluate(
+      async ({ live, playback }) => {
+        const { SpeechFace } = window.speechface;
+        const PageWorker = window.Worker;
+        let workers = 0;
+        window.Worker = class extends PageWorker {
+          constructor(...args: ConstructorParameters<typeof Worker>) {
+            super(...args);
+            workers += 1;
+          }
+        };
+        try {
+          const speech = await SpeechFace.create({ model: { live, playback }, loadTimeoutSeconds: Infinity });
+          const names = { live: speech.models.live.sidecar.name, playback: speech.models.playback.sidecar.name };
+          await speech.dispose();
+          return { workers, names };
+        } finally {
+          window.Worker = PageWorker;
+        }
+      },
+      {
+        live: servedPath(ENERGY_JAW_MODEL),
+        playback: servedPath(join(REPOSITORY_ROOT, 'tests/fixtures/models/random-default.json')),
+      },
+    );
+    expect(started.workers).toBe(1);
+    expect(started.names.live).not.toBe(started.names.playback);
+    expect(warnings.slice(before)).toEqual([]);
+  });
 
   // Last in the file: the tests above check that no fallback warning was logged.
   it('loads the model on the main thread when the Worker script does not load, warning once with the fix', async () => {
