@@ -1,5 +1,6 @@
 // The analysis Worker: features and inference off the main thread. It loads its own copy of each model (one
-// onnxruntime-web import and wasm instance, a session per model), then serves jobs, each naming its model (analysisProtocol.ts): a live capture, fed by the capture worklet straight through the worklet's transferred
+// onnxruntime-web import and wasm instance, a session per model), then serves jobs, each naming its model
+// (analysisProtocol.ts): a live capture, fed by the capture worklet straight through the worklet's transferred
 // port, and whole recordings, analysed in blocks ahead of their playback. It posts FAP frames (clamped to FAP_LIMITS
 // on the main thread, as every source's are) and speech events; the main thread keeps the timeline and the face.
 import { SpeechActivityDetector, type SpeechActivityOptions, type SpeechEvent } from '../audio/speechActivity.ts';
