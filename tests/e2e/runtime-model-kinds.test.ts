@@ -2,7 +2,7 @@
 // model for live sources and the random-weight default-preset model for playback. A bufferSource's frames are the
 // playback model's (equal to that model run alone on the same recording, unlike the live model's), and the fake
 // microphone's frames then carry the live model's signature (only the jaw moves), which the playback model alone
-// on the same recording does not have. Each kind has its own analysis Worker.
+// on the same recording does not have. Both kinds share one analysis Worker, each job naming its model.
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { join } from 'node:path';
 import type { BrowserContext } from 'playwright-core';
