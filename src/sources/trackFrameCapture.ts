@@ -2,7 +2,7 @@
 // AudioData frames (10 ms each in Chromium) are read in the analysis Worker, mixed to mono, clipped, resampled to the
 // model's rate (the streaming resampler the worklet runs) and cut by the same chunk plan, one CaptureMessage per
 // output frame, stamped on the AudioContext's clock. The worklet's audio thread costs a render quantum's wake-up
-// every 2.7 ms whether or not a chunk is due; here the Worker sleeps until just before the frame that completes the
+// every 2.7 ms whether or not a chunk is due; here the Worker sleeps until just after the frame that completes the
 // next chunk is due, and then takes the frames queued meanwhile at once (README "Benchmarks").
 import type { CaptureMessage, CaptureProcessorOptions } from '../audio/captureProtocol.ts';
 import { StreamingResampler } from '../audio/resample/StreamingResampler.ts';
@@ -22,8 +22,11 @@ export interface TrackFramesStart extends CaptureProcessorOptions {
   readonly clock: { readonly contextTime: number; readonly epochMs: number };
 }
 
-/** Frames a Worker's sleep stops short of the completing frame's expected arrival, ms (timers fire late, not early). */
-const WAKE_MARGIN_MS = 3;
+/**
+ * How long after the frame that completes a chunk is due the Worker wakes, ms: late enough that it has come (one wake
+ * per chunk, not one before it and one for it: half the Worker's reading cost), early enough to add little latency.
+ */
+const WAKE_AFTER_MS = 2;
 
 /** How far before its stamp a frame may arrive before its first samples are dropped, s (the clocks' jitter). */
 const EARLY_TOLERANCE_SECONDS = 0.001;
@@ -201,10 +204,12 @@ export function readTrackFrames(
       } finally {
         frame.close();
       }
-      // Frames queue in the processor meanwhile (maxBufferSize); the read after the sleep takes them at once. Behind
-      // the capture (a stalled Worker, a late timer), the sleep is shorter or none, so that the reading catches up.
-      const aheadSeconds = chunker.secondsUntilChunk() - frameSeconds - chunker.backlogSeconds();
-      const sleepMs = aheadSeconds * 1000 - WAKE_MARGIN_MS;
+      // Frames queue in the processor meanwhile (maxBufferSize); the reads after the sleep take them at once, the
+      // completing one included when it came on time. Behind the capture (a stalled Worker, a late timer), the sleep
+      // is shorter or none, so that the reading catches up.
+      const framesToCome = Math.ceil(chunker.secondsUntilChunk() / frameSeconds - 1e-9);
+      const aheadSeconds = framesToCome * frameSeconds - chunker.backlogSeconds();
+      const sleepMs = aheadSeconds * 1000 + WAKE_AFTER_MS;
       if (sleepMs >= 1 && running && !stopped) await sleep(sleepMs);
     }
   };
