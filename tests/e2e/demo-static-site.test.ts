@@ -76,7 +76,9 @@ describe('the built demo on a plain static file server', () => {
     for (const file of [
       new RegExp(`/models/(${shipped})[.\\w]*\\.onnx$`),
       /\/assets\/ort-wasm-simd-threaded-[\w-]+\.wasm$/,
-      /captureWorklet/,
+      // The microphone is read in the analysis Worker in Chromium, without the capture worklet (docs/api-runtime.md
+      // "Which capture runs where").
+      /analysisWorker/,
     ])
       expect(
         server.requests.some((path) => file.test(path)),
