@@ -1,8 +1,8 @@
 // The demo as a static site: `npm run build:demo`'s output (scripts/build-demo.mjs), served from a sub-path by a plain
 // node:http file server (no Vite), loads in Chromium, speaks a sample and listens to the (fake) microphone through
 // its worklet: every file it asks for is in the build (no 404), under the sub-path, and on 127.0.0.1. With the
-// COOP/COEP headers the README gives, the page is cross-origin isolated, onnxruntime-web runs worker threads, and the
-// page still speaks.
+// COOP/COEP headers the README gives, the page is cross-origin isolated and still speaks. The models run in the
+// analysis Worker (onnxruntime-web bundled into its script, one thread): the page itself never loads onnxruntime-web.
 import { mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -84,10 +84,13 @@ describe('the built demo on a plain static file server', () => {
         server.requests.some((path) => file.test(path)),
         `${file} fetched from the build`,
       ).toBe(true);
-    expect(runtimeChunkLoads(server), 'loads of the onnxruntime-web chunk: the page alone').toBe(1);
+    expect(
+      runtimeChunkLoads(server),
+      'loads of the main-thread onnxruntime-web chunk (the Worker runs the models)',
+    ).toBe(0);
   });
 
-  it('is cross-origin isolated with the COOP and COEP headers, runs onnxruntime-web threads, and still speaks', async () => {
+  it('is cross-origin isolated with the COOP and COEP headers and still speaks, the models in the analysis Worker', async () => {
     const { server, problems, frames, isolated } = await speakOnce(
       {
         'cross-origin-opener-policy': 'same-origin',
@@ -96,17 +99,17 @@ describe('the built demo on a plain static file server', () => {
       false,
     );
     expect(isolated, 'crossOriginIsolated').toBe(true);
-    // Each of onnxruntime-web's worker threads loads its chunk again (served with no-store, so each load is a request).
-    expect(runtimeChunkLoads(server), 'loads of the onnxruntime-web chunk: the page and its threads').toBeGreaterThan(
-      1,
-    );
+    // The Worker's session runs one thread even here (analysisWorker.ts), so no onnxruntime-web thread starts and the
+    // page's own chunk of it is never loaded.
+    expect(runtimeChunkLoads(server), 'loads of the main-thread onnxruntime-web chunk').toBe(0);
+    expect(server.requests.some((path) => /analysisWorker/.test(path))).toBe(true);
     expect(frames, 'render frames since the click').toBeGreaterThan(0);
     expect(server.notFound).toEqual([]);
     expect(problems.errors).toEqual([]);
   });
 });
 
-/** How many times the page and its workers fetched the build's onnxruntime-web chunk (vite.config.ts). */
+/** How many times the build's onnxruntime-web chunk (vite.config.ts; the main-thread fallback's) was fetched. */
 function runtimeChunkLoads(server: StaticServer): number {
   return server.requests.filter((path) => /\/assets\/onnxruntime-web-[\w-]+\.js$/.test(path)).length;
 }
