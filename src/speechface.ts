@@ -49,9 +49,10 @@ export interface SpeechFaceOptions {
   workletUrl?: string | URL;
   /**
    * Where features and inference run: 'worker' (default where Worker exists: the models load in one module Worker
-   * during `create()` (one onnxruntime-web, a session per model), and the main thread loads no model code and creates no onnxruntime session; live input
-   * goes to it straight from the capture, recordings and TTS chunks are analysed there while they play) or 'main'
-   * (the page's main thread, as where there is no Worker or it does not start).
+   * during `create()` (one onnxruntime-web, a session per model), and the main thread loads no model code and
+   * creates no onnxruntime session; live input goes to it straight from the capture, recordings and TTS chunks are
+   * analysed there while they play) or 'main' (the page's main thread, as where there is no Worker or it does not
+   * start).
    */
   analysisThread?: AnalysisThread;
   /**
@@ -222,8 +223,9 @@ export class SpeechFace {
 
   /**
    * Loads the models (the `live` and the `playback` one, in parallel; once where they are the same), in one
-   * analysis worker (or on the main thread: `analysisThread`), and prepares audio; resolves in state 'idle'. Throws INVALID_OPTIONS, MODEL_LOAD_FAILED, MODEL_INCOMPATIBLE, or INVALID_STATE
-   * when `options.signal` aborts it (then nothing it opened stays open).
+   * analysis worker (or on the main thread: `analysisThread`), and prepares audio; resolves in state 'idle'. Throws
+   * INVALID_OPTIONS, MODEL_LOAD_FAILED, MODEL_INCOMPATIBLE, or INVALID_STATE when `options.signal` aborts it (then
+   * nothing it opened stays open).
    */
   static async create(options: SpeechFaceOptions = {}): Promise<SpeechFace> {
     const valid = validateOptions(options);
@@ -640,8 +642,9 @@ function untilAborted<T>(
 
 /**
  * One analysis worker with `models` loaded (one AnalysisWorker per model, in order, sharing it), or undefined (the
- * models then load on the main thread) where there is no Worker or it failed to start: a bundler that did not emit its script, a CSP without `worker-src 'self'`,
- * onnxruntime-web's module not found from the Worker; that failure is logged with its fix. Throws the model's own
+ * models then load on the main thread) where there is no Worker or it failed to start: a bundler that did not emit
+ * its script, a CSP without `worker-src 'self'`, onnxruntime-web's module not found from the Worker; that failure is
+ * logged with its fix. Throws the model's own
  * failures (MODEL_LOAD_FAILED, MODEL_INCOMPATIBLE: loading it on the main thread would fail the same way).
  */
 async function startAnalysisWorker(
