@@ -9,6 +9,7 @@ import { StreamingResampler } from '../audio/resample/StreamingResampler.ts';
 import { checkResamplerRate } from '../audio/resample/resamplerDesign.ts';
 import { SpeechFaceError } from '../errors.ts';
 import { planChunkSamples } from './captureChunkPlan.ts';
+import { TRACK_WAKE_AFTER_MS } from './trackFrameTiming.ts';
 
 /** What the main thread posts first on a live job's port to have the Worker read a track instead of a worklet. */
 export interface TrackFramesStart extends CaptureProcessorOptions {
@@ -22,14 +23,15 @@ export interface TrackFramesStart extends CaptureProcessorOptions {
   readonly clock: { readonly contextTime: number; readonly epochMs: number };
 }
 
-/**
- * How long after the frame that completes a chunk is due the Worker wakes, ms: late enough that it has come (one wake
- * per chunk, not one before it and one for it: half the Worker's reading cost), early enough to add little latency.
- */
-const WAKE_AFTER_MS = 2;
-
 /** How far before its stamp a frame may arrive before its first samples are dropped, s (the clocks' jitter). */
 const EARLY_TOLERANCE_SECONDS = 0.001;
+
+/**
+ * The longest gap between frames' timestamps that is filled with silence, s: frames the processor dropped (its 1 s
+ * buffer overflowed while the Worker stalled), a track muted for a moment. A longer one (a track muted for long, a
+ * timestamp that jumped) is not filled: the timestamps are followed again from that frame on.
+ */
+const MAX_GAP_FILL_SECONDS = 10;
 
 /** The AudioContext time now, on the Worker's clock mapped through `clock`, s. */
 function contextNow(clock: TrackFramesStart['clock']): number {
@@ -59,6 +61,11 @@ export class TrackFrameChunker {
    */
   private leastDelaySeconds = Number.POSITIVE_INFINITY;
   private latestDelaySeconds = 0;
+  /**
+   * The timestamp (µs) the next frame should have: the first frame's (or the last one followed from: gapSamples)
+   * plus the input samples taken since, zeros filled in included; undefined until a frame with a timestamp comes.
+   */
+  private nextTimestampUs: number | undefined;
 
   constructor(
     private readonly options: CaptureProcessorOptions,
@@ -76,6 +83,10 @@ export class TrackFrameChunker {
       this.plane = new Float32Array(length);
       this.mono = new Float32Array(length);
     }
+    // Frames that never came (dropped by the processor) are silence of their length, so that the samples after
+    // them stay on the clock (the worklet counts a quantum without input as silence in the same way).
+    const gap = this.gapSamples(frame.timestamp, length);
+    if (gap > 0) this.fillSilence(resampler, gap, length);
     const mono = this.mono.subarray(0, length);
     const channels = frame.numberOfChannels;
     for (let c = 0; c < channels; c += 1) {
@@ -109,6 +120,14 @@ export class TrackFrameChunker {
     this.append(resampler.process(skipped > 0 ? mono.subarray(skipped) : mono, this.resampled));
   }
 
+  /**
+   * Forgets the frames' timestamps (frames were dropped on purpose, while the context's clock stood still): the next
+   * frame's timestamp is followed from, whatever its gap.
+   */
+  forgetTimestamps(): void {
+    this.nextTimestampUs = undefined;
+  }
+
   /** Seconds of input still to come before the chunk being filled is complete. */
   secondsUntilChunk(): number {
     return (this.chunk.length - this.filled) / this.options.targetRateHz;
@@ -134,6 +153,34 @@ export class TrackFrameChunker {
     const needed = this.resampler.maxOutputLength(length);
     if (this.resampled.length < needed) this.resampled = new Float32Array(needed);
     return this.resampler;
+  }
+
+  /**
+   * Input-rate samples missing before a frame of `length` samples stamped `timestampUs` (µs): none where it comes
+   * within half a frame of its expected timestamp (the timestamps' jitter); where it is earlier than that, or later
+   * by more than MAX_GAP_FILL_SECONDS, none either, and the timestamps are followed from it on.
+   */
+  private gapSamples(timestampUs: number, length: number): number {
+    if (!Number.isFinite(timestampUs)) return 0;
+    const expectedUs = this.nextTimestampUs ?? timestampUs;
+    const gapSeconds = (timestampUs - expectedUs) / 1e6;
+    const halfFrameSeconds = length / this.inputRateHz / 2;
+    let gap = 0;
+    if (gapSeconds > halfFrameSeconds && gapSeconds <= MAX_GAP_FILL_SECONDS)
+      gap = Math.round(gapSeconds * this.inputRateHz);
+    const followed = Math.abs(gapSeconds) <= halfFrameSeconds || gap > 0 ? expectedUs : timestampUs;
+    this.nextTimestampUs = followed + ((gap + length) / this.inputRateHz) * 1e6;
+    return gap;
+  }
+
+  /** Appends `count` input-rate zeros, through the resampler, `blockLength` (what its buffers take) at a time. */
+  private fillSilence(resampler: StreamingResampler, count: number, blockLength: number): void {
+    const silence = this.mono.subarray(0, blockLength).fill(0);
+    for (let done = 0; done < count; done += blockLength) {
+      const block = Math.min(blockLength, count - done);
+      this.inputFrames += block;
+      this.append(resampler.process(silence.subarray(0, block), this.resampled));
+    }
   }
 
   private append(count: number): void {
@@ -201,6 +248,7 @@ export function readTrackFrames(
       const frameSeconds = frame.numberOfFrames / frame.sampleRate;
       try {
         if (!stopped && running) chunker.push(frame);
+        else chunker.forgetTimestamps();
       } finally {
         frame.close();
       }
@@ -209,7 +257,7 @@ export function readTrackFrames(
       // is shorter or none, so that the reading catches up.
       const framesToCome = Math.ceil(chunker.secondsUntilChunk() / frameSeconds - 1e-9);
       const aheadSeconds = framesToCome * frameSeconds - chunker.backlogSeconds();
-      const sleepMs = aheadSeconds * 1000 + WAKE_AFTER_MS;
+      const sleepMs = aheadSeconds * 1000 + TRACK_WAKE_AFTER_MS;
       if (sleepMs >= 1 && running && !stopped) await sleep(sleepMs);
     }
   };

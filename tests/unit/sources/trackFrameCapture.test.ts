@@ -10,20 +10,27 @@ const FRAME_SAMPLES = 160;
 /** No resampling (16 kHz in and out), 40 ms chunks. */
 const PLAN = { targetRateHz: RATE_HZ, chunkSamples: [640], repeatFrom: 0 };
 
-/** Frame k of a ramp: sample i of the stream is i / 1e6, so a chunk's samples say which input samples it holds. */
-function frame(k: number): AudioData {
+/**
+ * Frame k of a ramp: sample i of the stream is i / 1e6, so a chunk's samples say which input samples it holds; its
+ * timestamp (µs) is where it starts, shifted by `jitterUs`.
+ */
+function frame(k: number, jitterUs = 0): AudioData {
   return {
     numberOfFrames: FRAME_SAMPLES,
     numberOfChannels: 1,
     sampleRate: RATE_HZ,
+    timestamp: (k * FRAME_SAMPLES * 1e6) / RATE_HZ + jitterUs,
     copyTo: (destination: Float32Array) => {
       for (let i = 0; i < FRAME_SAMPLES; i += 1) destination[i] = (k * FRAME_SAMPLES + i) / 1e6;
     },
   } as unknown as AudioData;
 }
 
-/** Pushes frames at the given arrival times (context seconds), collecting the chunks. */
-function chunksFor(arrivals: number[]): CaptureMessage[] {
+/**
+ * Pushes frames at the given arrival times (context seconds), collecting the chunks: frame k, or `frames[k]` where
+ * given (frames lost on the way are left out of it).
+ */
+function chunksFor(arrivals: number[], frames?: AudioData[]): CaptureMessage[] {
   let now = 0;
   const messages: CaptureMessage[] = [];
   const chunker = new TrackFrameChunker(
@@ -33,9 +40,16 @@ function chunksFor(arrivals: number[]): CaptureMessage[] {
   );
   arrivals.forEach((time, k) => {
     now = time;
-    chunker.push(frame(k));
+    chunker.push(frames?.[k] ?? frame(k));
   });
   return messages;
+}
+
+/** The ramp indices the chunks hold, in order (a zero as -1, for silence). */
+function rampOf(messages: CaptureMessage[]): number[] {
+  return messages.flatMap((message) =>
+    [...message.samples].map((value) => (value === 0 ? -1 : Math.round(value * 1e6))),
+  );
 }
 
 describe('the track capture chunker', () => {
@@ -59,5 +73,53 @@ describe('the track capture chunker', () => {
     const messages = chunksFor([0.01, 0.02, 0.03, 0.04, 0.09, 0.1, 0.11, 0.12]);
     const samples = messages.flatMap((message) => [...message.samples]);
     expect(samples.map((value, i) => Math.round(value * 1e6) - i)).toEqual(new Array(1280).fill(0));
+  });
+
+  it('fills a frame that never came with zeros of its length, so that the samples after it stay on the clock', () => {
+    // Frame 2 was lost (its timestamp never comes); each frame arrives when its last sample is due.
+    const kept = [0, 1, 3, 4, 5, 6, 7, 8].map((k) => frame(k));
+    const messages = chunksFor([0.01, 0.02, 0.04, 0.05, 0.06, 0.07, 0.08, 0.09], kept);
+    expect(messages).toHaveLength(2);
+    const expected = Array.from({ length: 1280 }, (_, i) => ((i >= 320 && i < 480) || i === 0 ? -1 : i));
+    expect(rampOf(messages)).toEqual(expected);
+    // Sample 0 stays stamped at 0 s: sample n of the stream is at n / 16 kHz, frame 8 (80-90 ms) where it belongs.
+    expect(messages[1]!.captureStartTime).toBeCloseTo(0, 9);
+    expect(messages[1]!.firstSample).toBe(640);
+  });
+
+  it('fills nothing where timestamps move by less than half a frame', () => {
+    const jitter = [0, 4000, -4000, 3000, -2000, 4900, 0, 0];
+    const messages = chunksFor(
+      jitter.map((_, k) => 0.01 * (k + 1)),
+      jitter.map((us, k) => frame(k, us)),
+    );
+    expect(rampOf(messages)).toEqual(Array.from({ length: 1280 }, (_, i) => (i === 0 ? -1 : i)));
+  });
+
+  it('fills nothing across a gap longer than 10 s, following the timestamps from the frame after it', () => {
+    const late = 11_000_000;
+    const frames = [0, 1, 2, 3, 4, 5, 6, 7].map((k) => frame(k, k >= 2 ? late : 0));
+    const messages = chunksFor(
+      frames.map((_, k) => 0.01 * (k + 1)),
+      frames,
+    );
+    expect(rampOf(messages)).toEqual(Array.from({ length: 1280 }, (_, i) => (i === 0 ? -1 : i)));
+  });
+
+  it('fills nothing for the frames dropped while the context did not run', () => {
+    const messages: CaptureMessage[] = [];
+    let now = 0;
+    const chunker = new TrackFrameChunker(
+      PLAN,
+      () => now,
+      (message) => messages.push(message),
+    );
+    // 3 s of frames after frame 1 came while the context was suspended (its clock stood still): the reader dropped them.
+    for (let k = 0; k < 8; k += 1) {
+      if (k === 2) chunker.forgetTimestamps();
+      now = 0.01 * (k + 1);
+      chunker.push(frame(k, k >= 2 ? 3_000_000 : 0));
+    }
+    expect(rampOf(messages)).toEqual(Array.from({ length: 1280 }, (_, i) => (i === 0 ? -1 : i)));
   });
 });
