@@ -101,7 +101,10 @@ export const DEFAULT_RESUME_TIMEOUT_SECONDS = 3;
 
 /** Seconds; see docs/api-runtime.md. */
 export interface RuntimeLatency {
-  /** Look-ahead + resampler delay + worklet framing of the live path; 0 for playback (analysed ahead). */
+  /**
+   * Look-ahead + resampler delay + the live capture's framing (the worklet's render quantum, or the track capture's
+   * 10 ms frame and its 2 ms wake margin); 0 for playback (analysed ahead).
+   */
   algorithmicSeconds: number;
   /** Measured time from a live chunk's arrival (at the analysis worker, or the main thread) to its frames (moving average). */
   processingSeconds: number;

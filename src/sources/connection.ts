@@ -41,7 +41,10 @@ export interface SourceWiring {
 export type Connection =
   | {
       readonly mode: 'live';
-      /** The live path's algorithmic latency at this context's rate (liveCapture.ts liveAlgorithmicSeconds), s. */
+      /**
+       * The live path's algorithmic latency, s: the worklet's at this context's rate (liveCapture.ts
+       * liveAlgorithmicSeconds), or the track capture's at the track's (trackCapture.ts trackAlgorithmicSeconds).
+       */
       readonly algorithmicSeconds: number;
       /** The capture (worklet or track); stopped by `release`. */
       readonly capture: { stop(): void };

@@ -14,13 +14,12 @@ export async function openLiveStream(
   wiring: SourceWiring,
   onTrackEnd: () => void,
 ): Promise<Connection> {
-  const capture =
-    (await startTrackCapture(stream, wiring)) ??
-    (await LiveCapture.start(wiring.context.createMediaStreamSource(stream), wiring));
+  const track = await startTrackCapture(stream, wiring);
+  const capture = track ?? (await LiveCapture.start(wiring.context.createMediaStreamSource(stream), wiring));
   const stopWatching = watchTrackEnd(stream, onTrackEnd);
   return {
     mode: 'live',
-    algorithmicSeconds: liveAlgorithmicSeconds(wiring.model, wiring.context.sampleRate),
+    algorithmicSeconds: track?.algorithmicSeconds ?? liveAlgorithmicSeconds(wiring.model, wiring.context.sampleRate),
     capture,
     displayDelaySeconds: undefined,
     release: () => {

@@ -3,12 +3,14 @@
 // frames is transferred to the Worker, which reads, resamples and chunks it there (trackFrameCapture.ts), so the
 // audio thread has no worklet to wake every render quantum and the main thread does nothing per chunk. Elsewhere
 // (Firefox, Safari, `analysisThread: 'main'`, `liveCapture: 'worklet'`) the capture worklet runs (liveCapture.ts).
-import { checkResamplerRate } from '../audio/resample/resamplerDesign.ts';
+import { checkResamplerRate, resamplerLatencySeconds } from '../audio/resample/resamplerDesign.ts';
+import type { ModelInfo } from '../inference/loadModel.ts';
 import type { AnalysisWorker } from './analysisWorkerClient.ts';
 import { captureChunkPlan } from './captureChunkPlan.ts';
 import type { SourceWiring } from './connection.ts';
 import { analyseInWorker } from './liveCapture.ts';
 import type { TrackClockChange, TrackFramesStart } from './trackFrameCapture.ts';
+import { TRACK_FRAME_SECONDS, TRACK_WAKE_AFTER_MS } from './trackFrameTiming.ts';
 
 /** Chromium's MediaStreamTrackProcessor (mediacapture-transform), which TypeScript's DOM library does not describe. */
 interface TrackProcessor {
@@ -39,8 +41,23 @@ function clockOf(context: BaseAudioContext): TrackFramesStart['clock'] {
   return { contextTime: context.currentTime, epochMs: performance.timeOrigin + performance.now() };
 }
 
+/**
+ * Seconds between a sound at the track and the earliest moment its FAP frame can exist, before processing, where the
+ * track is read in the Worker: the model's look-ahead, the resampler's delay (from the track's rate), one 10 ms
+ * AudioData frame (the sample that completes a chunk comes with the rest of its frame) and the Worker's wake margin
+ * (it reads the completing frame that long after it is due). liveAlgorithmicSeconds is the worklet's figure.
+ */
+export function trackAlgorithmicSeconds(model: ModelInfo, trackRateHz: number): number {
+  const resamplerSeconds = resamplerLatencySeconds(trackRateHz, model.timing.sampleRateHz);
+  return model.sidecar.lookaheadSeconds + resamplerSeconds + TRACK_FRAME_SECONDS + TRACK_WAKE_AFTER_MS / 1000;
+}
+
 export class TrackCapture {
-  private constructor(private readonly stopCapture: () => void) {}
+  private constructor(
+    private readonly stopCapture: () => void,
+    /** trackAlgorithmicSeconds at the track's rate (the context's where its settings do not say), s. */
+    readonly algorithmicSeconds: number,
+  ) {}
 
   /**
    * Captures `stream`'s first audio track in `analysis` (the Worker), or returns undefined where the browser cannot
@@ -84,11 +101,14 @@ export class TrackCapture {
     };
     context.addEventListener('statechange', onStateChange);
     if (context.state !== 'running') onStateChange();
-    return new TrackCapture(() => {
-      context.removeEventListener('statechange', onStateChange);
-      stopAnalysis();
-      channel.port1.close();
-    });
+    return new TrackCapture(
+      () => {
+        context.removeEventListener('statechange', onStateChange);
+        stopAnalysis();
+        channel.port1.close();
+      },
+      trackAlgorithmicSeconds(model, rateHz ?? context.sampleRate),
+    );
   }
 
   stop(): void {

@@ -35,6 +35,9 @@ interface MicrophoneRun {
   workletNodes: number;
   frames: number;
   errors: string[];
+  /** `latency.algorithmicSeconds` while connected, and the AudioContext's rate, Hz. */
+  algorithmicSeconds: number;
+  contextRateHz: number;
 }
 
 describe('the live capture of a track in the Worker, in Chromium', () => {
@@ -257,16 +260,22 @@ describe('the live capture of a track in the Worker, in Chromium', () => {
         await speech.connect(microphoneSource());
         const giveUp = performance.now() + 30_000;
         while (frames < 25 && performance.now() < giveUp) await new Promise((resolve) => setTimeout(resolve, 50));
+        const { algorithmicSeconds } = speech.latency;
+        const contextRateHz = speech.context.sampleRate;
         await speech.dispose();
-        return { workletNodes, frames, errors };
+        return { workletNodes, frames, errors, algorithmicSeconds, contextRateHz };
       };
       const result = { auto: await run('auto'), worklet: await run('worklet') };
       window.AudioWorkletNode = Original;
       return result;
     }, servedPath(ENERGY_JAW_MODEL));
-    expect(runs.auto).toEqual({ workletNodes: 0, frames: expect.any(Number), errors: [] });
+    expect(runs.auto).toMatchObject({ workletNodes: 0, errors: [] });
     expect(runs.auto.frames).toBeGreaterThanOrEqual(25);
-    expect(runs.worklet).toEqual({ workletNodes: 1, frames: expect.any(Number), errors: [] });
+    expect(runs.worklet).toMatchObject({ workletNodes: 1, errors: [] });
     expect(runs.worklet.frames).toBeGreaterThanOrEqual(25);
+    // The track capture's latency counts its 10 ms frame and 2 ms wake instead of the worklet's render quantum (the
+    // resamplers' delays, from the track's rate and the context's, differ by microseconds at most).
+    const quantumSeconds = 128 / runs.worklet.contextRateHz;
+    expect(runs.auto.algorithmicSeconds - runs.worklet.algorithmicSeconds).toBeCloseTo(0.012 - quantumSeconds, 3);
   });
 });
