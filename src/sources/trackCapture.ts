@@ -24,6 +24,9 @@ type TrackProcessorConstructor = new (init: { track: MediaStreamTrack; maxBuffer
  */
 const MAX_BUFFERED_FRAMES = 100;
 
+/** How often the Worker's map of the context's clock is renewed while it runs, ms (see `start`). */
+const CLOCK_RESYNC_MS = 1000;
+
 function trackProcessor(): TrackProcessorConstructor | undefined {
   const candidate = (globalThis as { MediaStreamTrackProcessor?: unknown }).MediaStreamTrackProcessor;
   return typeof candidate === 'function' && typeof globalThis.AudioData === 'function'
@@ -101,8 +104,15 @@ export class TrackCapture {
     };
     context.addEventListener('statechange', onStateChange);
     if (context.state !== 'running') onStateChange();
+    // The Worker maps its own clock onto the context's; the context's clock follows the audio output, not the wall
+    // clock (a starved or fake output runs slow), so the mapping is renewed each second: stamps stay on the context's
+    // clock, and a frame that would then be stamped before it was captured has its first samples dropped.
+    const resync = setInterval(() => {
+      if (context.state === 'running') onStateChange();
+    }, CLOCK_RESYNC_MS);
     return new TrackCapture(
       () => {
+        clearInterval(resync);
         context.removeEventListener('statechange', onStateChange);
         stopAnalysis();
         channel.port1.close();

@@ -133,6 +133,15 @@ export class TrackFrameChunker {
     return (this.chunk.length - this.filled) / this.options.targetRateHz;
   }
 
+  /**
+   * The Worker's map onto the context's clock moved by `shiftSeconds` (s, + = later; a renewed map): the delays seen
+   * move with it, so the move is not taken for a backlog.
+   */
+  clockShifted(shiftSeconds: number): void {
+    this.leastDelaySeconds += shiftSeconds;
+    this.latestDelaySeconds += shiftSeconds;
+  }
+
   /** How far the reading is behind the capture at the last frame taken, s: its delay beyond the least seen. */
   backlogSeconds(): number {
     return this.latestDelaySeconds - this.leastDelaySeconds;
@@ -211,7 +220,10 @@ export class TrackFrameChunker {
   }
 }
 
-/** What the main thread posts on the port after the start: the AudioContext started or stopped running. */
+/**
+ * What the main thread posts on the port after the start: the AudioContext started or stopped running, or, each
+ * second while it runs, its clock again (trackCapture.ts).
+ */
 export interface TrackClockChange {
   readonly kind: 'track-clock';
   /** Whether the context's clock runs; while it does not, frames are dropped (as the worklet gets no input). */
@@ -275,6 +287,7 @@ export function readTrackFrames(
   return {
     clockChanged: (change) => {
       running = change.running;
+      chunker.clockShifted(contextNow(change.clock) - contextNow(clock));
       clock = change.clock;
     },
     stop,

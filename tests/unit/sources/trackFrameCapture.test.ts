@@ -122,4 +122,20 @@ describe('the track capture chunker', () => {
     }
     expect(rampOf(messages)).toEqual(Array.from({ length: 1280 }, (_, i) => (i === 0 ? -1 : i)));
   });
+
+  it('takes a renewed map onto the context clock for no backlog', () => {
+    let now = 0;
+    const chunker = new TrackFrameChunker(
+      PLAN,
+      () => now,
+      () => undefined,
+    );
+    for (let k = 0; k < 8; k += 1) {
+      // Frames on time; after frame 3 the map moves 50 ms later (the context's clock had run slow and caught up).
+      if (k === 4) chunker.clockShifted(0.05);
+      now = 0.01 * (k + 1) + (k >= 4 ? 0.05 : 0);
+      chunker.push(frame(k));
+    }
+    expect(chunker.backlogSeconds()).toBeCloseTo(0, 9);
+  });
 });
