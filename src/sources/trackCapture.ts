@@ -10,7 +10,7 @@ import { captureChunkPlan } from './captureChunkPlan.ts';
 import type { SourceWiring } from './connection.ts';
 import { analyseInWorker } from './liveCapture.ts';
 import type { TrackClockChange, TrackFramesStart } from './trackFrameCapture.ts';
-import { TRACK_FRAME_SECONDS, TRACK_WAKE_AFTER_MS } from './trackFrameTiming.ts';
+import { TRACK_WAKE_AFTER_MS } from './trackFrameTiming.ts';
 
 /** Chromium's MediaStreamTrackProcessor (mediacapture-transform), which TypeScript's DOM library does not describe. */
 interface TrackProcessor {
@@ -46,13 +46,14 @@ function clockOf(context: BaseAudioContext): TrackFramesStart['clock'] {
 
 /**
  * Seconds between a sound at the track and the earliest moment its FAP frame can exist, before processing, where the
- * track is read in the Worker: the model's look-ahead, the resampler's delay (from the track's rate), one 10 ms
- * AudioData frame (the sample that completes a chunk comes with the rest of its frame) and the Worker's wake margin
- * (it reads the completing frame that long after it is due). liveAlgorithmicSeconds is the worklet's figure.
+ * track is read in the Worker: the model's look-ahead, the resampler's delay (from the track's rate) and the Worker's
+ * wake margin (it reads the completing frame that long after it is due). A floor: the sample that completes a chunk
+ * also waits for the rest of its 10 ms AudioData frame, 0-10 ms depending on where the model's frames fall in the
+ * track's, which is not counted. liveAlgorithmicSeconds is the worklet's figure.
  */
 export function trackAlgorithmicSeconds(model: ModelInfo, trackRateHz: number): number {
   const resamplerSeconds = resamplerLatencySeconds(trackRateHz, model.timing.sampleRateHz);
-  return model.sidecar.lookaheadSeconds + resamplerSeconds + TRACK_FRAME_SECONDS + TRACK_WAKE_AFTER_MS / 1000;
+  return model.sidecar.lookaheadSeconds + resamplerSeconds + TRACK_WAKE_AFTER_MS / 1000;
 }
 
 export class TrackCapture {

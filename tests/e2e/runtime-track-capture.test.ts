@@ -273,9 +273,9 @@ describe('the live capture of a track in the Worker, in Chromium', () => {
     expect(runs.auto.frames).toBeGreaterThanOrEqual(25);
     expect(runs.worklet).toMatchObject({ workletNodes: 1, errors: [] });
     expect(runs.worklet.frames).toBeGreaterThanOrEqual(25);
-    // The track capture's latency counts its 10 ms frame and 2 ms wake instead of the worklet's render quantum (the
-    // resamplers' delays, from the track's rate and the context's, differ by microseconds at most).
+    // The track capture's latency counts its 2 ms wake instead of the worklet's render quantum (the resamplers'
+    // delays, from the track's rate and the context's, differ by microseconds at most).
     const quantumSeconds = 128 / runs.worklet.contextRateHz;
-    expect(runs.auto.algorithmicSeconds - runs.worklet.algorithmicSeconds).toBeCloseTo(0.012 - quantumSeconds, 3);
+    expect(runs.auto.algorithmicSeconds - runs.worklet.algorithmicSeconds).toBeCloseTo(0.002 - quantumSeconds, 3);
   });
 });

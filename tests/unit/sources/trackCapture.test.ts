@@ -10,9 +10,11 @@ import { trackAlgorithmicSeconds } from '../../../src/sources/trackCapture.ts';
 const MODEL = { sidecar: { lookaheadSeconds: 0.0525 }, timing: { sampleRateHz: 16_000 } } as unknown as ModelInfo;
 
 describe('the track capture’s algorithmic latency', () => {
-  it('counts a 10 ms frame and the Worker’s 2 ms wake where the worklet counts a 128-sample render quantum', () => {
+  it('counts the Worker’s 2 ms wake where the worklet counts a 128-sample render quantum', () => {
+    // Not the 10 ms AudioData frame: its share of the delay (0-10 ms) depends on how the frames fall, and the figure
+    // is a floor.
     const extra = trackAlgorithmicSeconds(MODEL, 48_000) - liveAlgorithmicSeconds(MODEL, 48_000);
-    expect(extra).toBeCloseTo(0.01 + 0.002 - 128 / 48_000, 12);
+    expect(extra).toBeCloseTo(0.002 - 128 / 48_000, 12);
   });
 
   it('takes the resampler’s delay at the track’s rate', () => {
