@@ -5,8 +5,9 @@ import { readdirSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { describe, expect, it, vi } from 'vitest';
 import { analyzeRawAudio } from '../../../src/inference/analyzeAudio.ts';
-import { loadModel, type LoadedModel } from '../../../src/inference/loadModel.ts';
+import type { LoadedModel } from '../../../src/inference/loadModel.ts';
 import { decodeArray, type StoredArray } from './helpers/goldenArrays.ts';
+import { ModelFiles } from './helpers/modelFiles.ts';
 
 vi.setConfig({ testTimeout: 60_000 });
 
@@ -43,17 +44,9 @@ function worstExcess(actual: ArrayLike<number>, expected: ArrayLike<number>, tol
 }
 
 const goldenFiles = readdirSync(GOLDEN).filter((name) => /^model-.*\.json$/.test(name));
-const models = new Map<string, Promise<LoadedModel>>();
-function fixtureModel(sidecarName: string): Promise<LoadedModel> {
-  let model = models.get(sidecarName);
-  if (!model) {
-    const sidecarPath = join(MODELS, sidecarName);
-    const sidecar = JSON.parse(readFileSync(sidecarPath, 'utf8')) as { modelFile: string };
-    model = loadModel({ sidecar, onnx: readFileSync(join(MODELS, sidecar.modelFile)), label: sidecarName });
-    models.set(sidecarName, model);
-  }
-  return model;
-}
+/** The fixture models, batch model alone (the goldens' outputs are the batch model's). */
+const models = new ModelFiles(false);
+const fixtureModel = (sidecarName: string): Promise<LoadedModel> => models.get(join(MODELS, sidecarName), sidecarName);
 
 describe('golden model vectors from the Python reference', () => {
   it('exist for both presets', () => {

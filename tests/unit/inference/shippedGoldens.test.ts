@@ -7,8 +7,8 @@ import { join } from 'node:path';
 import { afterAll, describe, expect, it, vi } from 'vitest';
 import { analyzeRawAudio, createFapStream } from '../../../src/inference/analyzeAudio.ts';
 import type { ModelFrame } from '../../../src/inference/fapStream.ts';
-import { loadModel, type LoadedModel } from '../../../src/inference/loadModel.ts';
 import { decodeArray, type StoredArray } from './helpers/goldenArrays.ts';
+import { ModelFiles } from './helpers/modelFiles.ts';
 
 vi.setConfig({ testTimeout: 60_000 });
 
@@ -33,26 +33,9 @@ const shippedSidecars = readdirSync(SHIPPED)
   .filter((name) => (readJson(join(SHIPPED, name)) as { format?: string }).format === 'speechface-model');
 const goldenFiles = readdirSync(GOLDEN).filter((name) => /^shipped-.*\.json$/.test(name));
 
-const models = new Map<string, Promise<LoadedModel>>();
-/** The shipped model at `modelPath` (from the repository root), with its sequence model as the runtime loads it. */
-function shippedModel(modelPath: string): Promise<LoadedModel> {
-  let model = models.get(modelPath);
-  if (!model) {
-    const folder = join(ROOT, modelPath, '..');
-    const sidecar = readJson(join(ROOT, modelPath)) as { modelFile: string; sequence?: { modelFile: string } };
-    model = loadModel({
-      sidecar,
-      onnx: readFileSync(join(folder, sidecar.modelFile)),
-      ...(sidecar.sequence ? { sequenceOnnx: readFileSync(join(folder, sidecar.sequence.modelFile)) } : {}),
-      label: modelPath,
-    });
-    models.set(modelPath, model);
-  }
-  return model;
-}
-afterAll(async () => {
-  for (const model of models.values()) await (await model).dispose();
-});
+/** The shipped models, with their sequence models as the runtime loads them. */
+const models = new ModelFiles(true);
+afterAll(() => models.dispose());
 
 /**
  * The largest |actual − stored| beyond the golden's tolerance (≤ 0: within it) over `[frames, fapIds]`; logs the
@@ -91,7 +74,7 @@ describe('the shipped models against the Python reference runtime', () => {
     const golden = readJson(join(GOLDEN, name)) as ShippedGolden;
 
     it(`${name}: samples → features → model → decode → smoothing gives the stored FAP frames`, async () => {
-      const model = await shippedModel(golden.modelPath);
+      const model = await models.get(join(ROOT, golden.modelPath), golden.modelPath);
       const { samples, sampleRateHz } = storedSamples(golden);
       const frames = await analyzeRawAudio(model, samples, sampleRateHz);
       expect(frames.length).toBe(golden.outputFrameCount);
@@ -101,7 +84,7 @@ describe('the shipped models against the Python reference runtime', () => {
     });
 
     it(`${name}: the stream, pushed 10 ms at a time, gives the stored FAP frames`, async () => {
-      const model = await shippedModel(golden.modelPath);
+      const model = await models.get(join(ROOT, golden.modelPath), golden.modelPath);
       const { samples, sampleRateHz } = storedSamples(golden);
       const stream = createFapStream(model);
       const step = Math.round(sampleRateHz / 100);
