@@ -15,6 +15,12 @@ Loss per output frame n (standardised FAP units, like `default`):
 - Rest: in a settled silence (≥ `REST_SETTLE_S` after speech ended and ≥ `REST_LEAD_S` before it starts again) the
   lip and jaw FAPs' target is the closed neutral, 0, on every voice.
 - Closure on voices without video: inside /p b m/ the predicted mouth opening −(FAP 4 + FAP 5) is pulled to 0.
+- Class templates on voices without video, weight `template_weight`: every frame with a known phone class (outside a
+  settled silence) is pulled to s1's mean face for that class (`class_templates`: the mean standardised FAPs of the
+  s1 train frames of the class). Without it the only face supervision of those voices pulls toward closed, and with
+  LibriSpeech they are about 2/3 of the audio: round 3's models (training/reports/evaluation-issue9-ship2-unseen.md)
+  learnt to keep the mouth almost shut on every voice without video. The template says how far an open vowel
+  opens, as s1 opens it; coarticulation still comes from s1's video.
 - Phone-class cross entropy at each of the model's phone offsets, weight `phone_weight`, on every labelled frame.
 
 Outputs in `out`: checkpoint.pt, run.json (read by `export --run` like a `default` run: preset `default`, its
@@ -90,6 +96,7 @@ class PhoneticTrainConfig:
     phone_weight: float = 0.3  # weight of the phone-class cross entropy
     closure_weight: float = 3.0  # extra FAP-loss weight of s1 frames inside /p b m/
     constraint_weight: float = 1.0  # weight of the closure/rest pulls on voices without video
+    template_weight: float = 0.0  # weight of the class-template pull on voices without video (module docstring)
     max_clips: int | None = None  # first N s1 train clips only (quick runs)
     max_voice_utterances: int | None = None  # first N utterances of each synthetic voice
     threads: int = 1  # torch intra-op threads
@@ -275,6 +282,7 @@ class BatchLoss:
     fap: float
     phone: float
     constraint: float
+    template: float
     frames: int
 
 
@@ -287,8 +295,10 @@ def batch_loss(
     lip_columns: np.ndarray,
     opening_columns: tuple[int, int],
     config: PhoneticTrainConfig,
+    templates: np.ndarray | None = None,
 ) -> BatchLoss:
-    """The training loss of a batch of utterances (module docstring); `mean`/`std` (K,) standardise the FAPs."""
+    """The training loss of a batch of utterances (module docstring); `mean`/`std` (K,) standardise the FAPs;
+    `templates` (classes, K) standardised FAPs of each phone class, NaN rows where s1 has none (class_templates)."""
     stride = model.config.input_stride
     hidden = model.trunk(pad_sequences([item.frames for item in items]))  # (B, C, P)
     gathered = torch.cat([hidden[b, :, torch.from_numpy(item.starts // stride)].T for b, item in enumerate(items)])
@@ -326,9 +336,36 @@ def batch_loss(
         if bool(labelled.any())
         else torch.zeros(())
     )
-    total = fap_loss + config.phone_weight * phone_loss + config.constraint_weight * constraint
+    template_loss = torch.zeros(())
+    if templates is not None and config.template_weight > 0:
+        classes = phones[:, list(model.config.phone_offsets_frames).index(0)]
+        known = classes != UNKNOWN
+        known[known] = ~np.isnan(templates[classes[known], 0])
+        rows = known & ~fap_valid & ~rest
+        if rows.any():
+            target = torch.from_numpy(templates[classes[rows]]).float()  # (r, K)
+            template_loss = torch.mean((predicted[torch.from_numpy(rows)] - target) ** 2, dim=1).mean()
+    total = (fap_loss + config.phone_weight * phone_loss + config.constraint_weight * constraint
+             + config.template_weight * template_loss)  # fmt: skip
     return BatchLoss(total, float(fap_loss.detach()), float(phone_loss.detach()), float(constraint.detach()),
-                     int(fap_valid.sum()))  # fmt: skip
+                     float(template_loss.detach()), int(fap_valid.sum()))  # fmt: skip
+
+
+def class_templates(utterances: list[Utterance], mean: np.ndarray, std: np.ndarray, offset_column: int) -> np.ndarray:
+    """(classes, K) mean standardised FAPs of the clean s1 frames of each phone class (at the phone offset column
+    `offset_column`, the output frame's), NaN rows for a class s1 never shows; `mean`/`std` (K,) FAP units."""
+    templates = np.full((len(CLASS_NAMES), len(mean)), np.nan)
+    s1 = [u for u in utterances if u.voice == "grid-s1" and u.clean]
+    if not s1:
+        return templates
+    targets = np.concatenate([u.targets for u in s1])  # (n, K) FAP units
+    valid = np.concatenate([u.fap_valid for u in s1])
+    classes = np.concatenate([u.phones[:, offset_column] for u in s1])
+    for index in range(len(CLASS_NAMES)):
+        rows = valid & (classes == index)
+        if rows.any():
+            templates[index] = (targets[rows].mean(axis=0) - mean) / std
+    return templates
 
 
 def phone_accuracy(model: PhoneticNet, items: list[Batchable]) -> float | None:
@@ -450,7 +487,17 @@ def train_phonetic(
     val_voices = [i for i in val_items if i.utterance.voice != "grid-s1"]
     lip_columns = np.array([k for k, f in enumerate(fap_ids) if f in LIP_JAW_FAPS], dtype=np.int64)
     opening_columns = (fap_ids.index(4), fap_ids.index(5))
-    loss_args = dict(mean=mean, std=std, lip_columns=lip_columns, opening_columns=opening_columns, config=config)
+    templates = class_templates(train_utts, mean, std, offset_column=offsets.index(0))
+    template_opening = {  # FAP units: −(FAP 4 + FAP 5) of each class's s1 template
+        name: float(-(templates[i, a] * std[a] + mean[a] + templates[i, b] * std[b] + mean[b]))
+        for i, name in enumerate(CLASS_NAMES)
+        for a, b in [opening_columns]
+        if not np.isnan(templates[i, 0])
+    }
+    print("class templates, mouth opening in FAP units: "
+          + ", ".join(f"{k} {v:.0f}" for k, v in template_opening.items()), flush=True)  # fmt: skip
+    loss_args = dict(mean=mean, std=std, lip_columns=lip_columns, opening_columns=opening_columns, config=config,
+                     templates=templates)  # fmt: skip
 
     optimiser = torch.optim.AdamW(model.parameters(), lr=config.learning_rate, weight_decay=1e-2)
     steps = config.epochs * math.ceil(len(train_items) / config.clips_per_batch)
@@ -469,7 +516,7 @@ def train_phonetic(
     progress = progress_bar(range(1, config.epochs + 1), desc=f"{config.architecture} epochs", unit="epoch")
     for epoch in progress:
         model.train()
-        sums = np.zeros(3)
+        sums = np.zeros(4)
         order = rng.permutation(len(train_items))
         batches = [order[s : s + config.clips_per_batch] for s in range(0, len(order), config.clips_per_batch)]
         for rows in batches:
@@ -478,13 +525,14 @@ def train_phonetic(
             loss.total.backward()
             optimiser.step()
             scheduler.step()
-            sums += (loss.fap, loss.phone, loss.constraint)
+            sums += (loss.fap, loss.phone, loss.constraint, loss.template)
         sums /= max(len(batches), 1)
         val_loss = validation_loss(val_s1)
         model.eval()
         accuracy = phone_accuracy(model, val_voices)
         history.append({"epoch": epoch, "train_loss": float(sums[0]), "val_loss": val_loss,
                         "train_phone_loss": float(sums[1]), "train_constraint_loss": float(sums[2]),
+                        "train_template_loss": float(sums[3]),
                         "val_voice_phone_accuracy": accuracy})  # fmt: skip
         postfix = dict(train=f"{sums[0]:.3f}", val=f"{val_loss:.3f}", phone=f"{sums[1]:.2f}",
                        acc="–" if accuracy is None else f"{accuracy:.2f}")  # fmt: skip
@@ -524,6 +572,7 @@ def train_phonetic(
         "patterns": None,
         "smoothing_frames": 1,
         "phone_classes": list(CLASS_NAMES),
+        "class_template_opening": template_opening,  # classes s1 shows only
         "data": {
             "prepared": str(prepared_dir),
             "train_clips": s1_train,

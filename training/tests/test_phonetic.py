@@ -12,6 +12,7 @@ from speechface_training.phonetic_train import (
     PhoneticTrainConfig,
     Utterance,
     batch_loss,
+    class_templates,
     classes_at,
     settled_silence,
     to_batchable,
@@ -101,6 +102,44 @@ def test_rest_and_closure_pull_a_voice_without_video_to_the_closed_neutral():
         optimiser.step()
     assert first > 0.5
     assert batch_loss(net, [item], **arguments).constraint < 0.05 * first
+
+
+def test_class_templates_are_the_mean_standardised_s1_face_of_each_class():
+    open_class, spread = CLASS_NAMES.index("open"), CLASS_NAMES.index("spread")
+    s1 = _utterance(np.zeros((10, 5), np.float32), np.arange(4),
+                    targets=np.array([[10, 0, 0], [30, 0, 0], [99, 0, 0], [5, 0, 0]], np.float32),
+                    fap_valid=np.array([True, True, False, True]),
+                    phones=np.array([[open_class], [open_class], [open_class], [spread]]))  # fmt: skip
+    s1.voice = "grid-s1"
+    templates = class_templates([s1], mean=np.zeros(3), std=np.array([10.0, 1.0, 1.0]), offset_column=0)
+    assert templates[open_class].tolist() == [2.0, 0.0, 0.0]  # (10 + 30) / 2 / 10: the frame without a face ignored
+    assert templates[spread].tolist() == [0.5, 0.0, 0.0]
+    assert np.isnan(templates[CLASS_NAMES.index("velar")]).all()  # s1 shows no velar: no template
+
+
+def test_the_template_pull_opens_a_voice_without_video_where_s1_opens():
+    net = _net("posterior", phone_offsets_frames=(0,))
+    frames = np.random.default_rng(2).normal(size=(40, 5)).astype(np.float32)
+    open_class = CLASS_NAMES.index("open")
+    utterance = _utterance(frames, np.array([3, 7, 11, 15]), targets=np.full((4, 3), np.nan, np.float32),
+                           fap_valid=np.zeros(4, bool), phones=np.full((4, 1), open_class))  # fmt: skip
+    item = to_batchable(utterance, lambda x: x, past=25, future=4, stride=2)
+    templates = np.full((len(CLASS_NAMES), 3), np.nan)
+    templates[open_class] = [-2.0, -2.0, 0.0]  # standardised: FAPs 4 and 5 lowered, the mouth open
+    mean, std = np.array([0.0, 0.0, 0.0]), np.array([10.0, 20.0, 30.0])
+    config = PhoneticTrainConfig(constraint_weight=0.0, phone_weight=0.0, template_weight=1.0)
+    arguments = dict(mean=mean, std=std, lip_columns=np.array([0, 1, 2]), opening_columns=(0, 1), config=config,
+                     templates=templates)  # fmt: skip
+    optimiser = torch.optim.Adam(net.parameters(), lr=1e-2)
+    first = batch_loss(net, [item], **arguments).template
+    for _ in range(100):
+        loss = batch_loss(net, [item], **arguments)
+        optimiser.zero_grad()
+        loss.total.backward()
+        optimiser.step()
+    assert first > 1.0
+    assert batch_loss(net, [item], **arguments).template < 0.05 * first
+    assert batch_loss(net, [item], **{**arguments, "templates": None}).template == 0.0
 
 
 def test_a_phonetic_run_exports_as_a_default_contract_model(tmp_path):

@@ -65,6 +65,9 @@ def _add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--max-voice-utterances", type=int, help="only the first N utterances of each voice")
     parser.add_argument("--closure-weight", type=float, default=3.0, help="extra FAP weight inside /p b m/")
     parser.add_argument("--phone-weight", type=float, default=0.3, help="weight of the phone cross entropy")
+    parser.add_argument("--template-weight", type=float, default=0.0,
+                        help="weight of the pull of voices without video to s1's mean face of each phone class "
+                             "(phonetic_train.py; 0: off, as in rounds 1-3)")  # fmt: skip
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -109,6 +112,7 @@ def _run(args: argparse.Namespace) -> int:
         voice_speed_factors=args.voice_speeds,
         phone_weight=args.phone_weight,
         closure_weight=args.closure_weight,
+        template_weight=args.template_weight,
         max_voice_utterances=args.max_voice_utterances,
         **run_config_arguments(args),
     )
