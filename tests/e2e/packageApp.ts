@@ -1,6 +1,7 @@
 // A fresh app that uses the packed package, as a newcomer would: `npm pack` the repository, install the tarball
 // into an empty folder with vite, three and onnxruntime-web, build it with vite. Used by
-// tests/e2e/package-install.test.ts.
+// tests/e2e/package-install.test.ts; tests/e2e/package-webpack.test.ts installs without vite (installPackageApp)
+// and builds with webpack.
 //
 // The app's vite, three and onnxruntime-web are pinned to the exact versions of the project's own lockfile and
 // installed with `--prefer-offline`: from the npm cache when it has them, else from the registry. An `--offline`
@@ -66,6 +67,19 @@ export function lockedVersions(names: readonly string[]): string[] {
  * static files), installs the tarball with vite, three and onnxruntime-web (the lockfile's versions), and builds it with vite.
  */
 export function createPackageApp(files: Record<string, string | Uint8Array>): PackageApp {
+  const app = installPackageApp(files, APP_DEPENDENCIES);
+  run(join(app.dir, 'node_modules', '.bin', 'vite'), ['build', '--logLevel', 'error'], app.dir);
+  return app;
+}
+
+/**
+ * Packs the repository, creates an app in a temporary folder from `files` (path → content) and installs the tarball
+ * into it with `dependencies` at the lockfile's versions; builds nothing.
+ */
+export function installPackageApp(
+  files: Record<string, string | Uint8Array>,
+  dependencies: readonly string[],
+): PackageApp {
   const { tarball, packedFiles } = packRepository();
   const dir = mkdtempSync(join(tmpdir(), 'speechface-app-'));
   writeFileSync(
@@ -76,16 +90,8 @@ export function createPackageApp(files: Record<string, string | Uint8Array>): Pa
     mkdirSync(join(dir, path, '..'), { recursive: true });
     writeFileSync(join(dir, path), content);
   }
-  const install = [
-    'install',
-    '--prefer-offline',
-    '--no-audit',
-    '--no-fund',
-    tarball,
-    ...lockedVersions(APP_DEPENDENCIES),
-  ];
+  const install = ['install', '--prefer-offline', '--no-audit', '--no-fund', tarball, ...lockedVersions(dependencies)];
   run('npm', install, dir);
-  run(join(dir, 'node_modules', '.bin', 'vite'), ['build', '--logLevel', 'error'], dir);
   return { dir, tarball, packedFiles };
 }
 
