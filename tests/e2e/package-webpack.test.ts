@@ -82,6 +82,7 @@ describe('the packed package in a fresh webpack 5 app', () => {
   let close: () => Promise<void>;
 
   beforeAll(async () => {
+    const packing = performance.now();
     app = installPackageApp(
       {
         'main.js': MAIN_JS,
@@ -92,6 +93,7 @@ describe('the packed package in a fresh webpack 5 app', () => {
     const config = (
       (await import(pathToFileURL(join(app.dir, 'webpack.config.js')).href)) as { default: Configuration }
     ).default;
+    console.log(`npm run build, npm pack, npm install: ${((performance.now() - packing) / 1000).toFixed(1)} s`);
     const started = performance.now();
     // `npx webpack` in the app's folder: its context is the app.
     const stats = await new Promise<webpack.Stats>((resolve, reject) => {
