@@ -50,6 +50,8 @@ export interface ThreadCostRun {
   threads: Record<string, number>;
   /** Model frames delivered per second of audio (25 when the live path keeps up). */
   framesPerSecond: number;
+  /** Wake-ups (voluntary context switches: one per sleep) per second, per `process type/thread name`. */
+  wakesPerSecond: Record<string, number>;
 }
 
 export interface NetThreadCost {
@@ -79,7 +81,7 @@ export interface ThreadCostFigures {
 const TICKS_PER_SECOND = 100; // USER_HZ on Linux
 
 /** Every process whose ancestry reaches the browser process whose command line holds `token`. */
-function processTree(token: string): number[] {
+export function processTree(token: string): number[] {
   const parents = new Map<number, number>();
   let root: number | undefined;
   for (const name of readdirSync('/proc')) {
@@ -109,9 +111,15 @@ function processTree(token: string): number[] {
   return tree;
 }
 
-/** CPU ticks (utime + stime) per `process type/thread name` (e.g. `renderer/chromium`: a renderer's main thread). */
-function threadTicks(pids: readonly number[]): Map<string, number> {
-  const ticks = new Map<string, number>();
+/**
+ * `value(taskDirectory)` summed per `process type/thread name` over every thread of `pids` (e.g. `renderer/chromium`:
+ * a renderer's main thread); a thread that ends meanwhile is left out.
+ */
+function perThread(
+  pids: readonly number[],
+  value: (task: string) => { name: string; value: number },
+): Map<string, number> {
+  const sums = new Map<string, number>();
   for (const pid of pids) {
     let tasks: string[];
     let type: string;
@@ -123,18 +131,38 @@ function threadTicks(pids: readonly number[]): Map<string, number> {
     }
     for (const tid of tasks) {
       try {
-        const stat = readFileSync(`/proc/${pid}/task/${tid}/stat`, 'utf8');
-        const name = stat.slice(stat.indexOf('(') + 1, stat.lastIndexOf(')'));
-        const fields = stat.slice(stat.lastIndexOf(')') + 2).split(' ');
-        const used = Number(fields[11]) + Number(fields[12]);
+        const { name, value: read } = value(`/proc/${pid}/task/${tid}`);
         const key = `${type}/${name}`;
-        ticks.set(key, (ticks.get(key) ?? 0) + used);
+        sums.set(key, (sums.get(key) ?? 0) + read);
       } catch {
         // the thread ended meanwhile
       }
     }
   }
-  return ticks;
+  return sums;
+}
+
+/** CPU ticks (utime + stime) per `process type/thread name`. */
+export function threadTicks(pids: readonly number[]): Map<string, number> {
+  return perThread(pids, (task) => {
+    const stat = readFileSync(`${task}/stat`, 'utf8');
+    const fields = stat.slice(stat.lastIndexOf(')') + 2).split(' ');
+    return {
+      name: stat.slice(stat.indexOf('(') + 1, stat.lastIndexOf(')')),
+      value: Number(fields[11]) + Number(fields[12]),
+    };
+  });
+}
+
+/** Voluntary context switches (each a sleep, so a wake-up after it) per `process type/thread name`. */
+export function threadWakes(pids: readonly number[]): Map<string, number> {
+  return perThread(pids, (task) => {
+    const status = readFileSync(`${task}/status`, 'utf8');
+    return {
+      name: /^Name:\s+(.*)$/m.exec(status)?.[1] ?? '',
+      value: Number(/^voluntary_ctxt_switches:\s+(\d+)/m.exec(status)?.[1] ?? 0),
+    };
+  });
 }
 
 /** The page's main-thread task time so far, s, read through one DevTools session kept for the whole run. */
@@ -147,7 +175,7 @@ async function mainThreadClock(page: Page): Promise<() => Promise<number>> {
   };
 }
 
-async function measureMode(
+export async function measureMode(
   mode: ThreadCostMode,
   serverUrl: string,
   wavPath: string,
@@ -193,8 +221,12 @@ async function measureMode(
     const pids = processTree(token);
     const frames = () => page.evaluate(() => (window as unknown as { benchFrames: number }).benchFrames);
     const [task0, ticks0, frames0, wall0] = [await mainThreadSeconds(), threadTicks(pids), await frames(), Date.now()];
+    const wakes0 = threadWakes(pids);
     await new Promise((resolve) => setTimeout(resolve, measureSeconds * 1000));
     const [task1, ticks1, frames1, wall1] = [await mainThreadSeconds(), threadTicks(pids), await frames(), Date.now()];
+    const wakesPerSecond: Record<string, number> = {};
+    for (const [name, count] of threadWakes(pids))
+      wakesPerSecond[name] = (count - (wakes0.get(name) ?? 0)) / ((wall1 - wall0) / 1000);
     const audioSeconds = (wall1 - wall0) / 1000;
     const threads: Record<string, number> = {};
     let total = 0;
@@ -212,6 +244,7 @@ async function measureMode(
       totalCpuPercent: (100 * total) / TICKS_PER_SECOND / audioSeconds,
       threads,
       framesPerSecond: (frames1 - frames0) / audioSeconds,
+      wakesPerSecond,
     };
   } finally {
     await close();

@@ -100,7 +100,9 @@ export abstract class StreamingFeatureFrames {
     if (clamped < this.frameCount - this.capacity)
       throw new RangeError(`feature frame ${clamped} left the ring buffer (capacity too small)`);
     const start = (clamped % this.capacity) * this.dimension;
-    target.set(this.ring.subarray(start, start + this.dimension), offset);
+    // A loop, not set(subarray()): no view allocated per frame (a live stream copies 30 per output frame).
+    const ring = this.ring;
+    for (let i = 0; i < this.dimension; i += 1) target[offset + i] = ring[start + i]!;
   }
 
   /** Takes in every output frame below `end` not taken in yet (`nextOutputFrame` onwards). */

@@ -114,7 +114,14 @@ export class FapStream {
     const run = this.pending.then(async (): Promise<ModelFrame[]> => {
       if (generation !== this.generation) return [];
       const { decoder } = this.model;
-      const outputs = await this.infer(ready);
+      let outputs: Float32Array;
+      try {
+        outputs = await this.infer(ready);
+      } finally {
+        // The model has read the segments: their buffers take later ones.
+        if ('segments' in ready && this.windows instanceof StreamingFeatureSequence)
+          this.windows.release(ready.segments);
+      }
       if (generation !== this.generation) return [];
       // Inputs are finite (checked samples, checked features): a NaN/∞ output is a broken model, never a face.
       const bad = outputs.findIndex((value) => !Number.isFinite(value));

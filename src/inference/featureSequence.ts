@@ -7,6 +7,9 @@
 import { StreamingFeatureFrames, windowFrameCount } from './contextWindows.ts';
 import { centreFeatureFrame, type WindowTiming } from './windowTiming.ts';
 
+/** Buffers `StreamingFeatureSequence.release` keeps for reuse at most. */
+const MAX_SPARE_SEGMENTS = 4;
+
 /** One run of frames for one sequence-model call: `[windowFrames + framesPerOutput·(outputs − 1), dimension]`. */
 export interface FeatureSegment {
   firstOutputFrame: number;
@@ -26,6 +29,11 @@ export class StreamingFeatureSequence extends StreamingFeatureFrames {
   private segments: FeatureSegment[] = [];
   /** Start frame (unclamped) of the last window added to the open segment, the last of `segments`. */
   private lastWindowStart = 0;
+  /**
+   * Segment buffers given back by `release`, for the next segments: a live stream takes one segment per output
+   * frame, and a fresh 19 kB buffer each time cost more than copying into it (allocation, page faults, GC).
+   */
+  private spare: Float32Array[] = [];
 
   constructor(
     timing: WindowTiming,
@@ -58,6 +66,16 @@ export class StreamingFeatureSequence extends StreamingFeatureFrames {
     this.segments = [];
   }
 
+  /**
+   * Gives back the buffers of segments taken by `takeReady` once nothing reads them any more (their inference is
+   * done): later segments are written into them.
+   */
+  release(segments: readonly FeatureSegment[]): void {
+    for (const { frames } of segments)
+      if (this.spare.length < MAX_SPARE_SEGMENTS && frames.byteOffset === 0)
+        this.spare.push(new Float32Array(frames.buffer));
+  }
+
   protected collect(end: number): void {
     for (; this.nextOutputFrame < end; this.nextOutputFrame += 1) {
       const start = centreFeatureFrame(this.nextOutputFrame, this.timing) - this.timing.pastFrames;
@@ -70,7 +88,7 @@ export class StreamingFeatureSequence extends StreamingFeatureFrames {
           firstOutputFrame: this.nextOutputFrame,
           outputs: 1,
           frameCount: 0,
-          frames: new Float32Array(4 * this.windowFrames * this.dimension),
+          frames: this.spare.pop() ?? new Float32Array(4 * this.windowFrames * this.dimension),
         };
         this.append(segment, start, start + this.windowFrames);
         this.segments.push(segment);

@@ -33,13 +33,25 @@ const EARLY_TOLERANCE_SECONDS = 0.001;
  */
 const MAX_GAP_FILL_SECONDS = 10;
 
-/** The AudioContext time now, on the Worker's clock mapped through `clock`, s. */
-function contextNow(clock: TrackFramesStart['clock']): number {
-  return clock.contextTime + (performance.timeOrigin + performance.now() - clock.epochMs) / 1000;
+/**
+ * Input seconds per window of the least frame delay (TrackFrameChunker.backlogSeconds): longer than the backlog the
+ * processor can hold (MAX_BUFFERED_FRAMES in trackCapture.ts, 1 s) and its catching up, so that a backlog is never
+ * taken for the frames' usual delay.
+ */
+const LEAST_DELAY_WINDOW_SECONDS = 2;
+
+/**
+ * The AudioContext time at the Worker's `performance.now()` 0, mapped through `clock`, s: the context time now is
+ * this + performance.now() / 1000 (computed once per map: reading performance.timeOrigin costs as much as now()).
+ */
+function contextTimeAtZero(clock: TrackFramesStart['clock']): number {
+  return clock.contextTime + (performance.timeOrigin - clock.epochMs) / 1000;
 }
 
 /**
- * Cuts AudioData frames into CaptureMessages (the same messages the capture worklet posts). Throws
+ * Cuts AudioData frames into CaptureMessages (the same messages the capture worklet posts), each to `onMessage`
+ * synchronously; a message's `samples` is the chunker's buffer, valid until `onMessage` returns (the next chunk is
+ * written into it): a reader that keeps it copies it. Throws
  * UNSUPPORTED_SAMPLE_RATE at a frame whose rate the resampler cannot take, UNSUPPORTED_INPUT where the rate changes.
  */
 export class TrackFrameChunker {
@@ -56,10 +68,17 @@ export class TrackFrameChunker {
   /** Input-rate frames taken since capture started. */
   private inputFrames = 0;
   /**
-   * The least delay seen between a frame's last sample (its stamp) and its arrival, s: how late frames come when
-   * the reading keeps up (delivery, the stamp's anchoring); what a frame comes later than that is backlog.
+   * The least delay between a frame's last sample (its stamp) and its arrival over the last LEAST_DELAY_WINDOW_SECONDS
+   * to twice that of input, s: how late frames come when the reading keeps up (delivery, the stamp's anchoring);
+   * what a frame comes later than that is backlog. Two windows, the one filling and the one before: a least over
+   * the whole capture kept one early frame's delay for ever (a delivery that became later, a map onto the context's
+   * clock renewed once with a low error), and the reading then woke before every chunk's last frame had come,
+   * twice per chunk.
    */
-  private leastDelaySeconds = Number.POSITIVE_INFINITY;
+  private leastDelayFilling = Number.POSITIVE_INFINITY;
+  private leastDelayBefore = Number.POSITIVE_INFINITY;
+  /** Input-rate frames taken into the window filling. */
+  private leastDelayFrames = 0;
   private latestDelaySeconds = 0;
   /**
    * The timestamp (µs) the next frame should have: the first frame's (or the last one followed from: gapSamples)
@@ -116,7 +135,13 @@ export class TrackFrameChunker {
     }
     this.inputFrames += length - skipped;
     this.latestDelaySeconds = now - (this.captureStartTime + this.inputFrames / this.inputRateHz);
-    this.leastDelaySeconds = Math.min(this.leastDelaySeconds, this.latestDelaySeconds);
+    this.leastDelayFilling = Math.min(this.leastDelayFilling, this.latestDelaySeconds);
+    this.leastDelayFrames += length;
+    if (this.leastDelayFrames >= LEAST_DELAY_WINDOW_SECONDS * this.inputRateHz) {
+      this.leastDelayBefore = this.leastDelayFilling;
+      this.leastDelayFilling = Number.POSITIVE_INFINITY;
+      this.leastDelayFrames = 0;
+    }
     this.append(resampler.process(skipped > 0 ? mono.subarray(skipped) : mono, this.resampled));
   }
 
@@ -138,13 +163,14 @@ export class TrackFrameChunker {
    * move with it, so the move is not taken for a backlog.
    */
   clockShifted(shiftSeconds: number): void {
-    this.leastDelaySeconds += shiftSeconds;
+    this.leastDelayFilling += shiftSeconds;
+    this.leastDelayBefore += shiftSeconds;
     this.latestDelaySeconds += shiftSeconds;
   }
 
   /** How far the reading is behind the capture at the last frame taken, s: its delay beyond the least seen. */
   backlogSeconds(): number {
-    return this.latestDelaySeconds - this.leastDelaySeconds;
+    return this.latestDelaySeconds - Math.min(this.leastDelayFilling, this.leastDelayBefore);
   }
 
   private resamplerFor(rateHz: number, length: number): StreamingResampler {
@@ -214,8 +240,9 @@ export class TrackFrameChunker {
     });
     this.firstSample += samples.length;
     this.chunkIndex += 1;
-    // A new buffer per chunk (25 a second, a few kB): the reader keeps the one it got, as it keeps a worklet's copy.
-    this.chunk = new Float32Array(planChunkSamples(this.options, this.chunkIndex));
+    // The same buffer again while the plan's length stays (every chunk after the first few): `onMessage` has read it.
+    const next = planChunkSamples(this.options, this.chunkIndex);
+    if (next !== samples.length) this.chunk = new Float32Array(next);
     this.filled = 0;
   }
 }
@@ -238,7 +265,8 @@ export interface TrackReading {
 }
 
 /**
- * Reads `start.readable` until it ends or is stopped, each chunk to `onMessage` (synchronously, in order); a failure
+ * Reads `start.readable` until it ends or is stopped, each chunk to `onMessage` (synchronously, in order; its
+ * samples valid until `onMessage` returns, as TrackFrameChunker's); a failure
  * (a rate the resampler cannot take, a broken stream) goes to `onError` and stops the reading.
  */
 export function readTrackFrames(
@@ -247,9 +275,9 @@ export function readTrackFrames(
   onError: (error: unknown) => void,
 ): TrackReading {
   const reader = start.readable.getReader();
-  let clock = start.clock;
+  let atZero = contextTimeAtZero(start.clock);
   let running = true;
-  const chunker = new TrackFrameChunker(start, () => contextNow(clock), onMessage);
+  const chunker = new TrackFrameChunker(start, () => atZero + performance.now() / 1000, onMessage);
   let stopped = false;
   let wake: ReturnType<typeof setTimeout> | undefined;
   const sleep = (ms: number): Promise<void> => new Promise((resolve) => (wake = setTimeout(resolve, ms)));
@@ -287,8 +315,9 @@ export function readTrackFrames(
   return {
     clockChanged: (change) => {
       running = change.running;
-      chunker.clockShifted(contextNow(change.clock) - contextNow(clock));
-      clock = change.clock;
+      const renewed = contextTimeAtZero(change.clock);
+      chunker.clockShifted(renewed - atZero);
+      atZero = renewed;
     },
     stop,
   };

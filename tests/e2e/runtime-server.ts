@@ -5,14 +5,19 @@ import { join } from 'node:path';
 import { createServer, type ViteDevServer } from 'vite';
 import { REPOSITORY_ROOT } from './browser.ts';
 
-export async function startRuntimeServer(): Promise<{ url: string; server: ViteDevServer }> {
+/**
+ * `root`: the tree to serve, default this repository (benchmarks serve a copy of another commit beside it; its
+ * pre-bundled dependencies then go to its own cache directory).
+ */
+export async function startRuntimeServer(root = REPOSITORY_ROOT): Promise<{ url: string; server: ViteDevServer }> {
   const server = await createServer({
     configFile: false,
-    root: REPOSITORY_ROOT,
+    root,
+    ...(root !== REPOSITORY_ROOT ? { cacheDir: join(root, '.vite-cache') } : {}),
     logLevel: 'error',
     // No HMR and no file watcher: an edit to a source file while a test runs must not reload the page under it, and
     // watching the repository root (training/.venv: tens of thousands of files) costs seconds and can exhaust inotify.
-    server: { port: 0, host: '127.0.0.1', hmr: false, watch: null, fs: { allow: [REPOSITORY_ROOT, tmpdir()] } },
+    server: { port: 0, host: '127.0.0.1', hmr: false, watch: null, fs: { allow: [root, REPOSITORY_ROOT, tmpdir()] } },
     // Pre-bundled at start, so the first page load does not discover it and reload.
     optimizeDeps: { include: ['onnxruntime-web/wasm'], entries: ['tests/e2e/runtime-page.html'] },
   });

@@ -170,7 +170,7 @@ describe('the live capture of a track in the Worker, in Chromium', () => {
       const clock = { contextTime: 0, epochMs: performance.timeOrigin + performance.now() };
       const reading = readTrackFrames(
         { kind: 'track-frames', readable: audioFrames(input, rateHz), clock, ...plan },
-        (message) => trackChunks.push({ firstSample: message.firstSample, samples: message.samples }),
+        (message) => trackChunks.push({ firstSample: message.firstSample, samples: message.samples.slice() }),
         (error) => console.error(String(error)),
       );
       await settled(() => trackChunks.length);

@@ -15,17 +15,30 @@ function segmentWindows(segment: FeatureSegment, timing: WindowTiming, step: num
   return windows;
 }
 
-/** Streams `samples` worth of labelled frames, taking every `takeEvery` frames; returns the segments in order. */
-function streamSegments(timing: WindowTiming, step: number, samples: number, takeEvery: number): FeatureSegment[] {
+/**
+ * Streams `samples` worth of labelled frames, taking every `takeEvery` frames; returns the segments in order. With
+ * `release`, each take's segments are copied and their buffers given back (as after their inference) at once.
+ */
+function streamSegments(
+  timing: WindowTiming,
+  step: number,
+  samples: number,
+  takeEvery: number,
+  release = false,
+): FeatureSegment[] {
   const frames = featureFrameCount(samples, timing);
   const features = labelledFeatures(frames);
   const stream = new StreamingFeatureSequence(timing, dimension, step);
   const segments: FeatureSegment[] = [];
+  const take = (taken: FeatureSegment[]): void => {
+    segments.push(...(release ? taken.map((segment) => ({ ...segment, frames: segment.frames.slice() })) : taken));
+    if (release) stream.release(taken);
+  };
   for (let i = 0; i < frames; i += 1) {
     stream.push(features.subarray(i * dimension, (i + 1) * dimension));
-    if (i % takeEvery === 0) segments.push(...stream.takeReady().segments);
+    if (i % takeEvery === 0) take(stream.takeReady().segments);
   }
-  segments.push(...stream.takeReady(outputFrameCount(samples, timing)).segments);
+  take(stream.takeReady(outputFrameCount(samples, timing)).segments);
   return segments;
 }
 
@@ -47,6 +60,15 @@ describe('the sequence model input', () => {
     const segments = streamSegments(DEFAULT_TIMING, 4, samples, 7);
     const batch = batchWindows(DEFAULT_TIMING, samples);
     expect(concatenated(segments.map((segment) => segmentWindows(segment, DEFAULT_TIMING, 4)))).toEqual(batch);
+  });
+
+  it('gives the batch windows when each run is written into a buffer given back by an earlier take', () => {
+    const samples = 16000 * 5 + 77;
+    const batch = batchWindows(DEFAULT_TIMING, samples);
+    for (const takeEvery of [1, 7, 40]) {
+      const segments = streamSegments(DEFAULT_TIMING, 4, samples, takeEvery, true);
+      expect(concatenated(segments.map((segment) => segmentWindows(segment, DEFAULT_TIMING, 4)))).toEqual(batch);
+    }
   });
 
   it('gives each run windowFrames + framesPerOutput·(outputs − 1) frames, outputs following on', () => {

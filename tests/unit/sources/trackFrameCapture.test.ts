@@ -36,7 +36,7 @@ function chunksFor(arrivals: number[], frames?: AudioData[]): CaptureMessage[] {
   const chunker = new TrackFrameChunker(
     PLAN,
     () => now,
-    (message) => messages.push(message),
+    (message) => messages.push({ ...message, samples: message.samples.slice() }),
   );
   arrivals.forEach((time, k) => {
     now = time;
@@ -50,6 +50,21 @@ function rampOf(messages: CaptureMessage[]): number[] {
   return messages.flatMap((message) =>
     [...message.samples].map((value) => (value === 0 ? -1 : Math.round(value * 1e6))),
   );
+}
+
+/** The chunker's backlog after `count` frames, frame k arriving `lateSeconds(k)` after its last sample. */
+function backlogAfter(count: number, lateSeconds: (k: number) => number): number {
+  let now = 0;
+  const chunker = new TrackFrameChunker(
+    PLAN,
+    () => now,
+    () => undefined,
+  );
+  for (let k = 0; k < count; k += 1) {
+    now = 0.01 * (k + 1) + lateSeconds(k);
+    chunker.push(frame(k));
+  }
+  return chunker.backlogSeconds();
 }
 
 describe('the track capture chunker', () => {
@@ -112,7 +127,7 @@ describe('the track capture chunker', () => {
     const chunker = new TrackFrameChunker(
       PLAN,
       () => now,
-      (message) => messages.push(message),
+      (message) => messages.push({ ...message, samples: message.samples.slice() }),
     );
     // 3 s of frames after frame 1 came while the context was suspended (its clock stood still): the reader dropped them.
     for (let k = 0; k < 8; k += 1) {
@@ -121,6 +136,15 @@ describe('the track capture chunker', () => {
       chunker.push(frame(k, k >= 2 ? 3_000_000 : 0));
     }
     expect(rampOf(messages)).toEqual(Array.from({ length: 1280 }, (_, i) => (i === 0 ? -1 : i)));
+  });
+
+  it('takes frames that all come later than the first ones, for seconds, for no backlog', () => {
+    // 1 s of frames as they end, then 5 s of frames each 6 ms after its end (the delivery became later).
+    expect(backlogAfter(600, (k) => (k >= 100 ? 0.006 : 0))).toBeCloseTo(0, 9);
+  });
+
+  it('takes frames that come 30 ms late after a stall for backlog', () => {
+    expect(backlogAfter(300, (k) => (k >= 290 ? 0.03 : 0))).toBeCloseTo(0.03, 9);
   });
 
   it('takes a renewed map onto the context clock for no backlog', () => {
