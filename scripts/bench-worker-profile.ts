@@ -251,7 +251,11 @@ export async function profileWorker(
           '--use-fake-device-for-media-stream',
           `--use-file-for-fake-audio-capture=${wav.path}`,
           token,
-          ...(profiler === 'perf' ? ['--js-flags=--perf-basic-prof --interpreted-frames-native-stack'] : []),
+          ...(profiler === 'perf'
+            ? [
+                '--js-flags=--perf-basic-prof --interpreted-frames-native-stack --logfile=/dev/null --no-logfile-per-isolate',
+              ]
+            : []),
         ],
       });
       try {
