@@ -29,6 +29,10 @@ COMMON_LIMITS = [
     "predictable from audio and stay close to the speaker's mean; lips and jaw carry the signal.",
     "Targets come from a face tracker (MediaPipe face mesh), not markers: tracker noise and its smoothing bound "
     "what the model can learn, most for lip protrusion and eyelids.",
+    "Trained with class templates (training/speechface_training/phonetic_train.py, `--template-weight`): frames of "
+    "voices without video are pulled toward s1's mean face for their phone class. That is what makes the lips close "
+    "and open on other voices; it costs some of s1's own variation: on s1's test clips the mouth-opening r is below "
+    "`default`'s (the table above).",
 ]
 LIMITS = {
     "live": [

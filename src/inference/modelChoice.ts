@@ -12,17 +12,21 @@ export type ModelKind = (typeof MODEL_KINDS)[number];
 /** One model per kind of source; a kind left out gets its shipped default. */
 export type ModelsByKind = { readonly [K in ModelKind]?: ModelSource | ShippedModelName };
 
-export const SHIPPED_MODEL_NAMES = ['default'] as const;
+export const SHIPPED_MODEL_NAMES = ['live', 'playback', 'default'] as const;
 /** A model that ships with the library, by name: resolved next to the library's code (docs/packaging.md). */
 export type ShippedModelName = (typeof SHIPPED_MODEL_NAMES)[number];
 
 /** What `SpeechFaceOptions.model` takes: one model for every source, a shipped model's name, or one per kind. */
 export type ModelChoice = ModelSource | ShippedModelName | ModelsByKind;
 
-/** The shipped model each kind of source gets when `model` names none for it. */
+/**
+ * The shipped model each kind of source gets when `model` names none for it: `live` (look-ahead 52.5 ms) and
+ * `playback` (250 ms), the issue-9 models whose lips close on every voice (public/models/live.md, playback.md);
+ * `default`, the single model before them, stays shipped under its name.
+ */
 export const DEFAULT_MODEL_NAMES: Readonly<Record<ModelKind, ShippedModelName>> = {
-  live: 'default',
-  playback: 'default',
+  live: 'live',
+  playback: 'playback',
 };
 
 /**
@@ -31,6 +35,18 @@ export const DEFAULT_MODEL_NAMES: Readonly<Record<ModelKind, ShippedModelName>> 
  */
 export function shippedModelSource(name: ShippedModelName): ModelSource {
   switch (name) {
+    case 'live':
+      return {
+        sidecarUrl: new URL('../../public/models/live.json', import.meta.url).href,
+        onnxUrl: new URL('../../public/models/live.onnx', import.meta.url).href,
+        sequenceOnnxUrl: new URL('../../public/models/live.sequence.onnx', import.meta.url).href,
+      };
+    case 'playback':
+      return {
+        sidecarUrl: new URL('../../public/models/playback.json', import.meta.url).href,
+        onnxUrl: new URL('../../public/models/playback.onnx', import.meta.url).href,
+        sequenceOnnxUrl: new URL('../../public/models/playback.sequence.onnx', import.meta.url).href,
+      };
     case 'default':
       return {
         sidecarUrl: new URL('../../public/models/default.json', import.meta.url).href,

@@ -209,16 +209,18 @@ describe('the packed package in a fresh webpack 5 app', () => {
 });
 
 /**
- * On the page: the model frames until the mouth has opened wide (a condition; the 30 s guard only ends a run whose
- * mouth never opens, for the assertion to say so), then the source disconnected.
+ * On the page: the model frames until the mouth has opened wide and more than 25 frames came (conditions;
+ * the 30 s guard only ends a run that never gets there, for the assertion to say so), then the source disconnected.
+ * A model that opens at once (its sound starts with speech) must still give enough frames to judge.
  */
 async function collectFrames(): Promise<Run> {
   const window_ = window as unknown as AppWindow;
   const { speech } = window_.__app;
   const opening = (values: number[]): number => (values[3] ?? 0) - (values[4] ?? 0) - (values[5] ?? 0);
   const end = performance.now() + 30_000;
-  while (Math.max(0, ...window_.__frames.map(opening)) <= 40 && performance.now() < end)
-    await new Promise((resolve) => setTimeout(resolve, 50));
+  const minFrames = 25; // 1 s of model frames at 25 frames/s, more than expectMovingMouth's 10
+  const done = (): boolean => window_.__frames.length > minFrames && Math.max(0, ...window_.__frames.map(opening)) > 40;
+  while (!done() && performance.now() < end) await new Promise((resolve) => setTimeout(resolve, 50));
   await speech.disconnect();
   const frames = window_.__frames;
   return {

@@ -257,8 +257,8 @@ describe('the analysis worker in Chromium', () => {
     expectSameFrameEvents(pushed, 'pushSource');
   });
 
-  it('creates no onnxruntime session on the main thread with the worker (one with analysisThread "main")', () => {
-    expect(mainThreadSessions).toEqual({ worker: 0, main: 1 });
+  it('creates no onnxruntime session on the main thread with the worker (one per shipped model with analysisThread "main")', () => {
+    expect(mainThreadSessions).toEqual({ worker: 0, main: 2 }); // the shipped live and playback models
   });
 
   it('gives live capture chunks from a MessagePort the main thread’s frames, on the capture clock', () => {
@@ -332,7 +332,7 @@ describe('the analysis worker in Chromium', () => {
     expect(await createCountingSessions({ workerUrl: '/no-such-analysis-worker.js' })).toEqual({
       outcome: 'resolved',
       mainThreadModel: true,
-      sessions: 1,
+      sessions: 2, // the shipped live and playback models
     });
     const fallback = warnings.slice(before).filter((text) => text.includes('main thread'));
     expect(fallback).toHaveLength(1);
