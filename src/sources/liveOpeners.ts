@@ -18,12 +18,17 @@ export async function openMicrophoneSource(source: MicrophoneSource, wiring: Sou
   };
   try {
     // The microphone going away is a fault (an 'error'), then the source's end.
-    const connection = await openLiveStream(stream, wiring, () => {
-      wiring.sink.reportError(
-        new SpeechFaceError('NO_INPUT_DEVICE', 'the microphone stopped (unplugged, or its permission was revoked)'),
-      );
-      wiring.sink.sourceEnded();
-    });
+    const connection = await openLiveStream(
+      stream,
+      wiring,
+      () => {
+        wiring.sink.reportError(
+          new SpeechFaceError('NO_INPUT_DEVICE', 'the microphone stopped (unplugged, or its permission was revoked)'),
+        );
+        wiring.sink.sourceEnded();
+      },
+      true,
+    );
     // This source opened the stream, so releasing it also stops its tracks (the browser's recording indicator).
     return {
       ...connection,
@@ -39,8 +44,10 @@ export async function openMicrophoneSource(source: MicrophoneSource, wiring: Sou
 }
 
 export function openMediaStreamSource(source: MediaStreamSource, wiring: SourceWiring): Promise<Connection> {
-  // A stream's owner ending it is its normal end, not a fault.
-  return openLiveStream(source.stream, wiring, () => wiring.sink.sourceEnded());
+  // A stream's owner ending it is its normal end, not a fault. A page's own stream goes through the capture worklet:
+  // read as a track (a Web Audio MediaStreamAudioDestinationNode's, `npm run bench`, 2026-12-21), the face lagged the
+  // sound about 150 ms more than through the worklet (best lag 205 against 55 ms); the microphone's track does not.
+  return openLiveStream(source.stream, wiring, () => wiring.sink.sourceEnded(), false);
 }
 
 /** Seconds of processing budget added to the sync delay beyond the live path's algorithmic latency. */

@@ -278,4 +278,34 @@ describe('the live capture of a track in the Worker, in Chromium', () => {
     const quantumSeconds = 128 / runs.worklet.contextRateHz;
     expect(runs.auto.algorithmicSeconds - runs.worklet.algorithmicSeconds).toBeCloseTo(0.002 - quantumSeconds, 3);
   });
+
+  it("captures a page's own MediaStream through the capture worklet by default (its track read lagged)", async () => {
+    const run = await page.evaluate(async (modelUrl) => {
+      const { SpeechFace, mediaStreamSource } = window.speechface;
+      let workletNodes = 0;
+      const Original = window.AudioWorkletNode;
+      window.AudioWorkletNode = class extends Original {
+        constructor(...args: ConstructorParameters<typeof AudioWorkletNode>) {
+          super(...args);
+          workletNodes += 1;
+        }
+      };
+      const speech = await SpeechFace.create({ model: modelUrl, loadTimeoutSeconds: Infinity });
+      const destination = speech.context.createMediaStreamDestination();
+      const tone = new OscillatorNode(speech.context, { frequency: 220 });
+      tone.connect(destination);
+      tone.start();
+      let frames = 0;
+      speech.on('frame', () => (frames += 1));
+      await speech.connect(mediaStreamSource(destination.stream));
+      const giveUp = performance.now() + 30_000;
+      while (frames < 25 && performance.now() < giveUp) await new Promise((resolve) => setTimeout(resolve, 50));
+      tone.stop();
+      await speech.dispose();
+      window.AudioWorkletNode = Original;
+      return { workletNodes, frames };
+    }, servedPath(ENERGY_JAW_MODEL));
+    expect(run.workletNodes).toBe(1);
+    expect(run.frames).toBeGreaterThanOrEqual(25);
+  });
 });
