@@ -56,9 +56,10 @@ export interface SpeechFaceOptions {
    */
   analysisThread?: AnalysisThread;
   /**
-   * How a microphone or MediaStream is captured: 'auto' (default: with `analysisThread: 'worker'` in a browser that
-   * has MediaStreamTrackProcessor, Chromium, its audio track is read in the analysis Worker, with no AudioWorklet;
-   * elsewhere the capture worklet) or 'worklet' (always the capture worklet). Media elements always use the worklet.
+   * How the microphone is captured: 'auto' (default: with `analysisThread: 'worker'` in a browser that has
+   * MediaStreamTrackProcessor, Chromium, its audio track is read in the analysis Worker, with no AudioWorklet;
+   * elsewhere the capture worklet) or 'worklet' (always the capture worklet). A page's MediaStream and media
+   * elements always use the worklet (docs/api-runtime.md, "Which capture runs where").
    */
   liveCapture?: LiveCaptureMode;
   /** URL of the analysis Worker module (a module worker). Default: the one bundled with the library. */

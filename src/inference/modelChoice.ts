@@ -21,7 +21,7 @@ export type ModelChoice = ModelSource | ShippedModelName | ModelsByKind;
 
 /**
  * The shipped model each kind of source gets when `model` names none for it: `live` (look-ahead 52.5 ms) and
- * `playback` (250 ms), the issue-9 models whose lips close on every voice (public/models/live.md, playback.md);
+ * `playback` (242.5 ms), the issue-9 models whose lips close on every voice (public/models/live.md, playback.md);
  * `default`, the single model before them, stays shipped under its name.
  */
 export const DEFAULT_MODEL_NAMES: Readonly<Record<ModelKind, ShippedModelName>> = {
