@@ -308,7 +308,8 @@ def batch_loss(
     fap_valid = np.concatenate([x.fap_valid for x in u])
     phones = np.concatenate([x.phones for x in u])  # (n, O)
     rest = np.concatenate([x.rest for x in u])
-    bilabial = phones[:, list(model.config.phone_offsets_frames).index(0)] == BILABIAL_CLASS
+    classes = phones[:, list(model.config.phone_offsets_frames).index(0)]  # (n,) the output frame's own class
+    bilabial = classes == BILABIAL_CLASS
     standard = (np.nan_to_num(targets) - mean) / std  # (n, K)
     closed = -mean / std  # (K,) the closed neutral, standardised
     standard[np.ix_(rest, lip_columns)] = closed[lip_columns]  # rest overrides the tracked lips
@@ -338,7 +339,6 @@ def batch_loss(
     )
     template_loss = torch.zeros(())
     if templates is not None and config.template_weight > 0:
-        classes = phones[:, list(model.config.phone_offsets_frames).index(0)]
         known = classes != UNKNOWN
         known[known] = ~np.isnan(templates[classes[known], 0])
         rows = known & ~fap_valid & ~rest

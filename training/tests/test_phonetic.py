@@ -28,6 +28,16 @@ def _net(architecture: str, **kwargs) -> PhoneticNet:
     return net
 
 
+def _minimise_batch_loss(net: PhoneticNet, item, arguments: dict, steps: int = 100) -> None:
+    """`steps` Adam steps (lr 1e-2) on batch_loss of the one item."""
+    optimiser = torch.optim.Adam(net.parameters(), lr=1e-2)
+    for _ in range(steps):
+        loss = batch_loss(net, [item], **arguments)
+        optimiser.zero_grad()
+        loss.total.backward()
+        optimiser.step()
+
+
 def _utterance(frames: np.ndarray, centres: np.ndarray, **fields) -> Utterance:
     n = len(centres)
     defaults = dict(
@@ -93,13 +103,8 @@ def test_rest_and_closure_pull_a_voice_without_video_to_the_closed_neutral():
     mean, std = np.array([100.0, 300.0, 200.0]), np.array([10.0, 20.0, 30.0])  # the neutral is far from the mean
     config = PhoneticTrainConfig(constraint_weight=1.0, phone_weight=0.0)
     arguments = dict(mean=mean, std=std, lip_columns=np.array([0, 1, 2]), opening_columns=(0, 1), config=config)
-    optimiser = torch.optim.Adam(net.parameters(), lr=1e-2)
     first = batch_loss(net, [item], **arguments).constraint
-    for _ in range(100):
-        loss = batch_loss(net, [item], **arguments)
-        optimiser.zero_grad()
-        loss.total.backward()
-        optimiser.step()
+    _minimise_batch_loss(net, item, arguments)
     assert first > 0.5
     assert batch_loss(net, [item], **arguments).constraint < 0.05 * first
 
@@ -130,13 +135,8 @@ def test_the_template_pull_opens_a_voice_without_video_where_s1_opens():
     config = PhoneticTrainConfig(constraint_weight=0.0, phone_weight=0.0, template_weight=1.0)
     arguments = dict(mean=mean, std=std, lip_columns=np.array([0, 1, 2]), opening_columns=(0, 1), config=config,
                      templates=templates)  # fmt: skip
-    optimiser = torch.optim.Adam(net.parameters(), lr=1e-2)
     first = batch_loss(net, [item], **arguments).template
-    for _ in range(100):
-        loss = batch_loss(net, [item], **arguments)
-        optimiser.zero_grad()
-        loss.total.backward()
-        optimiser.step()
+    _minimise_batch_loss(net, item, arguments)
     assert first > 1.0
     assert batch_loss(net, [item], **arguments).template < 0.05 * first
     assert batch_loss(net, [item], **{**arguments, "templates": None}).template == 0.0
