@@ -132,6 +132,11 @@ type Listener<K extends keyof SpeechFaceEvents> = (event: SpeechFaceEvents[K]) =
 const MOVING_AVERAGE_WEIGHT = 0.1;
 /** Per live chunk (~10 ms), how much of the gap to a lower frame delay the display delay gives back. */
 const DELAY_DECAY_WEIGHT = 0.01;
+/**
+ * Seconds: a step back of the display clock shorter than this is timestamp jitter, which `update` holds over; a
+ * longer one (none seen in Chromium or Firefox) is taken as the clock. Chromium's steps under load are ~3 ms.
+ */
+const MAX_HELD_CLOCK_STEP_SECONDS = 0.1;
 
 /** A model's frames on the clock and the frame `update` returns; one per loaded model (their FAPs and rates differ). */
 interface ModelView {
@@ -342,6 +347,7 @@ export class SpeechFace {
     this.pendingSpeechEvents = [];
     this.measuredFrameDelay = undefined;
     this.lastEmittedFrameTime = -Infinity;
+    this.lastDisplayTime = -Infinity; // a new source may run on another clock (a live source's lags the output)
     this.output.reset(); // the reused output frame: at rest and undriven now, so a viseme shows through
     if (this.currentState === 'running' || this.currentState === 'suspended') this.setState('idle');
   }
@@ -359,7 +365,10 @@ export class SpeechFace {
     // until the clock moves on. (An OfflineAudioContext, stopped at each step, has moved on between updates.)
     const clock = this.displayTime();
     const stopped = this.context.state !== 'running' && clock <= this.lastDisplayTime;
-    const time = stopped ? this.lastDisplayTime : clock;
+    // The output clock is extrapolated from the audio thread's last timestamp; on a loaded machine a late one steps
+    // it back a few ms. The face holds its instant rather than show an earlier one; a larger step is a new clock.
+    const jittered = clock < this.lastDisplayTime && this.lastDisplayTime - clock < MAX_HELD_CLOCK_STEP_SECONDS;
+    const time = stopped || jittered ? this.lastDisplayTime : clock;
     this.lastDisplayTime = time;
     const frame = this.output.frame;
     frame.time = time;

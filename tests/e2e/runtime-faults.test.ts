@@ -243,7 +243,7 @@ describe('faults in Chromium', () => {
       expect(firstResumed.displayTime).toBeGreaterThan(record.suspendedAt - 0.1);
       expect(record.resumed.some((tick) => tick.jaw > 300)).toBe(true);
       const shown = [...record.playing, ...record.paused, ...record.resumed].map((tick) => tick.displayTime);
-      shown.slice(1).forEach((time, n) => expect(time).toBeGreaterThanOrEqual(shown[n]! - 1e-3));
+      shown.slice(1).forEach((time, n) => expect(time).toBeGreaterThanOrEqual(shown[n]!)); // update() holds over jitter
       // Every model frame of the 3 s buffer was emitted once, in order.
       expect(record.frames.length).toBeGreaterThanOrEqual(3 * 25 - 2);
       record.frames.slice(1).forEach((frame, n) => expect(frame.time).toBeCloseTo(record.frames[n]!.time + 0.04, 6));

@@ -95,6 +95,17 @@ async function createWith(context: TestAudioContext, options: Record<string, unk
   return SpeechFace.create({ model: randomDefault, audioContext: context as unknown as AudioContext, ...options });
 }
 
+/** A SpeechFace on `context` speaking 1 s of tone pushed in whole; the clock set to 0.6 s, inside the tone. */
+async function speakingTone(context: TestAudioContext): Promise<SpeechFace> {
+  const speech = await createWith(context);
+  const source = pushSource();
+  await speech.connect(source);
+  await source.append(tone(1, 16000), 16000);
+  await source.flush();
+  context.currentTime = 0.6;
+  return speech;
+}
+
 describe('SpeechFace lifecycle and faults', () => {
   it("connect() waits for the context's real state change, longer than the 300 ms it once gave up after", async () => {
     const context = new TestAudioContext();
@@ -149,16 +160,25 @@ describe('SpeechFace lifecycle and faults', () => {
 
   it('disconnect() puts the reused output frame back at rest at once (exact zeros, not a decaying tail)', async () => {
     const context = new TestAudioContext();
-    const speech = await createWith(context);
-    const source = pushSource();
-    await speech.connect(source);
-    await source.append(tone(1, 16000), 16000);
-    await source.flush();
-    context.currentTime = 0.6;
+    const speech = await speakingTone(context);
     const speaking = speech.update(1 / 60);
     expect(speaking.values.some((value) => value !== 0)).toBe(true);
     await speech.disconnect();
     expect(speech.update(1 / 60).values.every((value) => value === 0)).toBe(true);
+    await speech.dispose();
+  });
+
+  it('update() holds its instant over a few ms of clock jitter, and takes a step back of more than 0.1 s', async () => {
+    const context = new TestAudioContext();
+    const speech = await speakingTone(context);
+    const shownFirst = speech.update(1 / 60).time;
+    const valuesFirst = [...speech.update(0).values];
+    context.currentTime = 0.597; // a late output timestamp under load steps the clock back 3 ms
+    const held = speech.update(1 / 60);
+    expect(held.time).toBe(shownFirst);
+    expect([...held.values]).toEqual(valuesFirst); // the same instant, not easing to rest: the context runs
+    context.currentTime = 0.4;
+    expect(speech.update(1 / 60).time).toBeCloseTo(0.4, 9);
     await speech.dispose();
   });
 
