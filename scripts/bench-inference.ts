@@ -1,7 +1,8 @@
-// Benchmark of inference alone (issue 11's "≤ 0.1 ms per output frame"): the shipped default model through
+// Benchmark of inference alone (issue 11's "≤ 0.1 ms per output frame"): the shipped live model (the live sources'
+// default, called once per output frame) through
 // onnxruntime-web's wasm backend, 1 thread, in Node and in headless Chromium (Debian's chromium, the page served by a
 // Vite dev server over the repository, tests/e2e/runtime-server.ts), the batch model against the sequence model
-// (docs/contract.md, "Sequence model"). Prints a Markdown table; never fails on a figure.
+// and the streaming model (docs/contract.md, "Sequence model", "Streaming model"). Prints a Markdown table; never fails on a figure.
 // Run: `node scripts/bench-inference.mjs [node|chromium|both]` (default both; about a minute).
 import os from 'node:os';
 import { readFileSync } from 'node:fs';
@@ -9,13 +10,21 @@ import { launchChromium, REPOSITORY_ROOT } from '../tests/e2e/browser.ts';
 import { startRuntimeServer } from '../tests/e2e/runtime-server.ts';
 import { inferenceCost, type InferenceCostRow } from './inferenceCost.ts';
 
-const MODEL = `${REPOSITORY_ROOT}/public/models/default`;
+const MODEL_NAME = 'live';
+const MODEL = `${REPOSITORY_ROOT}/public/models/${MODEL_NAME}`;
 
 async function inNode(): Promise<InferenceCostRow[]> {
-  const sidecar = JSON.parse(readFileSync(`${MODEL}.json`, 'utf8')) as { sequence: { modelFile: string } };
-  const onnx = readFileSync(`${MODEL}.onnx`);
-  const sequenceOnnx = readFileSync(`${REPOSITORY_ROOT}/public/models/${sidecar.sequence.modelFile}`);
-  return inferenceCost({ batch: { sidecar, onnx }, sequence: { sidecar, onnx, sequenceOnnx } });
+  const sidecar = JSON.parse(readFileSync(`${MODEL}.json`, 'utf8')) as Record<
+    'sequence' | 'streaming',
+    { modelFile: string }
+  >;
+  const file = (name: string): Buffer => readFileSync(`${REPOSITORY_ROOT}/public/models/${name}`);
+  return inferenceCost({
+    sidecar,
+    onnx: readFileSync(`${MODEL}.onnx`),
+    sequenceOnnx: file(sidecar.sequence.modelFile),
+    streamingOnnx: file(sidecar.streaming.modelFile),
+  });
 }
 
 async function inChromium(): Promise<InferenceCostRow[]> {
@@ -30,8 +39,7 @@ async function inChromium(): Promise<InferenceCostRow[]> {
     // As text: this file runs through Vite's module runner, which would rewrite an import() inside a function.
     const script = `(async () => {
       const { inferenceCost } = await import('${url}scripts/inferenceCost.ts');
-      const sidecarUrl = '${url}public/models/default.json';
-      return inferenceCost({ batch: { sidecarUrl, onnxUrl: '${url}public/models/default.onnx' }, sequence: sidecarUrl });
+      return inferenceCost('${url}public/models/${MODEL_NAME}.json');
     })()`;
     return (await page.evaluate(script)) as InferenceCostRow[];
   } finally {
@@ -59,7 +67,7 @@ export async function main(where = 'both'): Promise<void> {
   if (where !== 'chromium') results.push({ where: `Node ${process.version}`, rows: await inNode() });
   if (where !== 'node') results.push({ where: 'Chromium (headless)', rows: await inChromium() });
   console.log(
-    `inference, shipped default model, onnxruntime-web wasm, 1 thread: ${os.cpus().length} cores, ` +
+    `inference, shipped ${MODEL_NAME} model, onnxruntime-web wasm, 1 thread: ${os.cpus().length} cores, ` +
       `load average ${os.loadavg()[0]!.toFixed(2)}`,
   );
   console.log(formatInferenceTable(results));

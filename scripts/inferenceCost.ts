@@ -1,12 +1,12 @@
 // The inference cost of a model, measured the same way in Node and in a browser page (scripts/bench-inference.ts runs
 // it in both): milliseconds per output frame of onnxruntime-web (wasm) on random normalised inputs, for the batch
-// model at 1, 25 and 100 windows per call and for the sequence model (docs/contract.md) at 1, 25 and 100 output
-// frames per call. Each figure is the median, over groups of 10 calls, of the group's wall time / its frames (the
+// model at 1, 25 and 100 windows per call, for the sequence model (docs/contract.md) and for the streaming model
+// carrying its state from call to call (as a live stream does) at 1, 25 and 100 output frames per call. Each figure is the median, over groups of 10 calls, of the group's wall time / its frames (the
 // median, because the machine is shared: the tail measures the neighbours).
 import { loadModel, type LoadedModel, type ModelSource } from '../src/inference/loadModel.ts';
 
 export interface InferenceCostRow {
-  model: 'batch' | 'sequence';
+  model: 'batch' | 'sequence' | 'streaming';
   /** Output frames per call. */
   framesPerCall: number;
   /** Median ms per output frame. */
@@ -51,16 +51,14 @@ async function medianMsPerFrame(
   return [quantile(0.5), quantile(0.1), times.length * CALLS_PER_SAMPLE];
 }
 
-/** Costs of the batch model (`batch`, a source whose sidecar names no sequence model or with `onnxUrl` only) and of
- * the sequence model (`sequence`); `budgetMs` of calls per row. */
-export async function inferenceCost(
-  sources: { batch: ModelSource; sequence: ModelSource },
-  budgetMs = 1500,
-): Promise<InferenceCostRow[]> {
+/** Costs of the batch, sequence and streaming models of `source` (whose sidecar names all three); `budgetMs` of
+ * calls per row. */
+export async function inferenceCost(source: ModelSource, budgetMs = 1500): Promise<InferenceCostRow[]> {
   const rows: InferenceCostRow[] = [];
   const models: [InferenceCostRow['model'], LoadedModel][] = [
-    ['batch', await loadModel(sources.batch, { numThreads: 1 })],
-    ['sequence', await loadModel(sources.sequence, { numThreads: 1 })],
+    ['batch', await loadModel(source, { numThreads: 1, batchModelOnly: true })],
+    ['sequence', await loadModel(source, { numThreads: 1, noStreamingModel: true })],
+    ['streaming', await loadModel(source, { numThreads: 1 })],
   ];
   try {
     for (const [kind, model] of models) {
@@ -73,10 +71,12 @@ export async function inferenceCost(
           run = () => model.run(windows, frames);
         } else {
           const step = model.sequenceFramesPerOutput;
-          if (!model.runSequence || !step) throw new Error('the sequence source loaded no sequence model');
+          if (!model.runSequence || !step) throw new Error(`the source loaded no ${kind} model`);
           const length = windowFrames + step * (frames - 1);
           const input = random(length * dimension, frames);
-          run = () => model.runSequence!(input, length);
+          // The streaming model keeps its state from the first call on: each later call computes the new frames.
+          const carry = { state: undefined as unknown };
+          run = () => model.runSequence!(input, length, kind === 'streaming' ? carry : undefined);
         }
         const [msPerFrame, msPerFrameP10, calls] = await medianMsPerFrame(run, frames, budgetMs);
         rows.push({ model: kind, framesPerCall: frames, msPerFrame, msPerFrameP10, calls });

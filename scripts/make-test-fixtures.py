@@ -160,7 +160,8 @@ def write_energy_jaw_model(models: Path) -> None:
         modelFile="energy-jaw.onnx",
         training={"data": "none: a fixed test function"},
     )
-    sidecar.pop("sequence", None)  # a fixed function of the centre frame: no sequence model
+    sidecar.pop("sequence", None)  # a fixed function of the centre frame: no sequence or streaming model
+    sidecar.pop("streaming", None)
     write_json(models / "energy-jaw.json", sidecar)
 
 

@@ -1,7 +1,8 @@
-"""Ships an exported model under a shipped name: copies NAME.json, its .onnx and its .sequence.onnx (written by
-`python -m speechface_training export`) into a models folder as SHIPPED.{json,onnx,sequence.onnx}, with the sidecar's
-`name`, `modelFile` and `sequence.modelFile` renamed, refuses files over 1 MB, and writes the model card SHIPPED.md
-(export.write_model_card) with the given known limits and, from an evaluation summary, a table on unseen data.
+"""Ships an exported model under a shipped name: copies NAME.json, its .onnx, .sequence.onnx and .streaming.onnx
+(written by `python -m speechface_training export`) into a models folder as SHIPPED.{json,onnx,sequence.onnx,
+streaming.onnx}, with the sidecar's `name`, `modelFile`, `sequence.modelFile` and `streaming.modelFile` renamed,
+refuses files over 1 MB, and writes the model card SHIPPED.md (export.write_model_card) with the given known limits
+and, from an evaluation summary, a table on unseen data.
 
 Usage: training/.venv/bin/python scripts/ship-model.py training/work/models/ship-live.json --name live \
            --out public/models [--summary /work/notes/t9-eval-done.json] [--limits-of live]
@@ -19,7 +20,8 @@ from speechface_training.atomic import write_text_atomic
 from speechface_training.export import write_model_card
 from speechface_training.sidecar import read_sidecar, sidecar_json_text
 
-MAX_BYTES = 1_000_000  # issue 9: each shipped model ≤ 1 MB (its .onnx, and its sequence model)
+MAX_BYTES = 1_000_000  # issue 9: each shipped model ≤ 1 MB (its .onnx, and its sequence and streaming models)
+NETWORKS = ("sequence", "streaming")  # the sidecar's optional networks besides the batch model, NAME.KIND.onnx
 
 COMMON_LIMITS = [
     "The face side is learned from one speaker's video (GRID s1, male, British English, read GRID-grammar "
@@ -49,10 +51,11 @@ LIMITS = {
 
 
 def shipped_sidecar(sidecar: dict[str, Any], name: str) -> dict[str, Any]:
-    """The sidecar under the shipped name: `name`, `modelFile` and `sequence.modelFile` renamed, nothing else."""
+    """The sidecar under the shipped name: `name`, `modelFile` and each network's `modelFile` renamed, nothing else."""
     renamed = {**sidecar, "name": name, "modelFile": f"{name}.onnx"}
-    if "sequence" in sidecar:
-        renamed["sequence"] = {**sidecar["sequence"], "modelFile": f"{name}.sequence.onnx"}
+    for kind in NETWORKS:
+        if kind in sidecar:
+            renamed[kind] = {**sidecar[kind], "modelFile": f"{name}.{kind}.onnx"}
     return renamed
 
 
@@ -109,8 +112,9 @@ def ship(
     renames = renames or {}
     sidecar = read_sidecar(source_json).json
     files = {source_json.parent / sidecar["modelFile"]: out / f"{name}.onnx"}
-    if "sequence" in sidecar:
-        files[source_json.parent / sidecar["sequence"]["modelFile"]] = out / f"{name}.sequence.onnx"
+    for kind in NETWORKS:
+        if kind in sidecar:
+            files[source_json.parent / sidecar[kind]["modelFile"]] = out / f"{name}.{kind}.onnx"
     for source in files:
         if source.stat().st_size > MAX_BYTES:
             raise SystemExit(

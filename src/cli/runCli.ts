@@ -150,13 +150,17 @@ export async function loadCliModel(io: CliIo, modelPath: string): Promise<Loaded
   if (typeof modelFile !== 'string')
     throw new SpeechFaceError('MODEL_INCOMPATIBLE', `${sidecarPath}: "modelFile" must name the ONNX file next to it`);
   const onnx = await readInput(io, nextTo(sidecarPath, modelFile), 'MODEL_LOAD_FAILED', 'the ONNX model');
-  // The sequence model, when the sidecar names one: each layer once per frame, not once per window (many times faster).
-  const sequenceFile = (sidecar as { sequence?: { modelFile?: unknown } }).sequence?.modelFile;
-  const sequenceOnnx =
-    typeof sequenceFile === 'string'
-      ? await readInput(io, nextTo(sidecarPath, sequenceFile), 'MODEL_LOAD_FAILED', 'the sequence model')
-      : undefined;
-  return loadModel({ sidecar, onnx, ...(sequenceOnnx ? { sequenceOnnx } : {}), label: sidecarPath });
+  // The streaming model, else the sequence model, when the sidecar names one: each layer once per frame, not once per
+  // window (many times faster). The package ships only the streaming model of each shipped model.
+  const networks = sidecar as Partial<Record<'sequence' | 'streaming', { modelFile?: unknown }>>;
+  for (const kind of ['streaming', 'sequence'] as const) {
+    const file = networks[kind]?.modelFile;
+    if (typeof file !== 'string') continue;
+    const bytes = await readInput(io, nextTo(sidecarPath, file), 'MODEL_LOAD_FAILED', `the ${kind} model`);
+    const network = kind === 'streaming' ? { streamingOnnx: bytes } : { sequenceOnnx: bytes };
+    return loadModel({ sidecar, onnx, ...network, label: sidecarPath });
+  }
+  return loadModel({ sidecar, onnx, label: sidecarPath });
 }
 
 /** One input → the whole output text of `args.format`. */

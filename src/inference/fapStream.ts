@@ -4,10 +4,10 @@ import { SpeechFaceError } from '../errors.ts';
 import type { FapFrame, FapValues } from '../fap/fapFrame.ts';
 import { createFapValues } from '../fap/fapFrame.ts';
 import { StreamingContextWindows, windowFrameCount } from './contextWindows.ts';
-import { StreamingFeatureSequence } from './featureSequence.ts';
+import { StreamingFeatureSequence, type FeatureSegment } from './featureSequence.ts';
 import type { FeatureNormalizer, StreamingFeatures } from './featureSource.ts';
 import { outputFrameCount } from './windowTiming.ts';
-import type { LoadedModel } from './loadModel.ts';
+import type { LoadedModel, SequenceCarry } from './loadModel.ts';
 import { StreamingSmoother } from './smoothing.ts';
 
 export interface ModelFrame extends FapFrame {
@@ -25,6 +25,8 @@ export class FapStream {
   private samplesReceived = 0;
   private smoothedEmitted = 0;
   private pending: Promise<unknown> = Promise.resolve();
+  /** The streaming model's state after the last segment run (docs/contract.md, "Streaming model"). */
+  private readonly carry: SequenceCarry = { state: undefined };
   private generation = 0;
 
   constructor(
@@ -97,15 +99,26 @@ export class FapStream {
   private async infer(ready: ReadyInput): Promise<Float32Array> {
     if ('windows' in ready) return this.model.run(ready.windows, ready.count);
     const { segments } = ready;
-    if (segments.length === 1) return this.model.runSequence!(segments[0]!.frames, segments[0]!.frameCount);
+    if (segments.length === 1) return this.runSegment(segments[0]!);
     const outputs = new Float32Array(ready.count * this.model.decoder.outputDimension);
     let offset = 0;
     for (const segment of segments) {
-      const part = await this.model.runSequence!(segment.frames, segment.frameCount);
+      const part = await this.runSegment(segment);
       outputs.set(part, offset);
       offset += part.length;
     }
     return outputs;
+  }
+
+  /** One sequence-model call; a segment that continues the last one run carries its state on. */
+  private async runSegment(segment: FeatureSegment): Promise<Float32Array> {
+    if (!segment.continuesPrevious) this.carry.state = undefined;
+    try {
+      return await this.model.runSequence!(segment.frames, segment.frameCount, this.carry);
+    } catch (error) {
+      this.carry.state = undefined; // stale now: the next segment computes its whole run
+      throw error;
+    }
   }
 
   /** Runs inference after every earlier call; a call from before a `reset` resolves with no frames. */

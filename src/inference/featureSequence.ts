@@ -18,6 +18,11 @@ export interface FeatureSegment {
   /** Feature frames in `frames`. */
   frameCount: number;
   frames: Float32Array;
+  /**
+   * Its first window starts `framesPerOutput` frames after the last window of the segment before (none between,
+   * no reset since): a streaming model's state from that segment carries on into this one.
+   */
+  continuesPrevious: boolean;
 }
 
 /**
@@ -29,6 +34,8 @@ export class StreamingFeatureSequence extends StreamingFeatureFrames {
   private segments: FeatureSegment[] = [];
   /** Start frame (unclamped) of the last window added to the open segment, the last of `segments`. */
   private lastWindowStart = 0;
+  /** Whether a window was added since the stream began or was reset (`lastWindowStart` is one's). */
+  private hasWindow = false;
   /**
    * Segment buffers given back by `release`, for the next segments: a live stream takes one segment per output
    * frame, and a fresh 19 kB buffer each time cost more than copying into it (allocation, page faults, GC).
@@ -64,6 +71,7 @@ export class StreamingFeatureSequence extends StreamingFeatureFrames {
   override reset(): void {
     super.reset();
     this.segments = [];
+    this.hasWindow = false;
   }
 
   /**
@@ -80,7 +88,8 @@ export class StreamingFeatureSequence extends StreamingFeatureFrames {
     for (; this.nextOutputFrame < end; this.nextOutputFrame += 1) {
       const start = centreFeatureFrame(this.nextOutputFrame, this.timing) - this.timing.pastFrames;
       const open = this.segments[this.segments.length - 1];
-      if (open && start === this.lastWindowStart + this.framesPerOutput) {
+      const follows = this.hasWindow && start === this.lastWindowStart + this.framesPerOutput;
+      if (open && follows) {
         this.append(open, start + this.windowFrames - this.framesPerOutput, start + this.windowFrames);
         open.outputs += 1;
       } else {
@@ -89,11 +98,13 @@ export class StreamingFeatureSequence extends StreamingFeatureFrames {
           outputs: 1,
           frameCount: 0,
           frames: this.spare.pop() ?? new Float32Array(4 * this.windowFrames * this.dimension),
+          continuesPrevious: follows,
         };
         this.append(segment, start, start + this.windowFrames);
         this.segments.push(segment);
       }
       this.lastWindowStart = start;
+      this.hasWindow = true;
     }
   }
 

@@ -34,6 +34,11 @@ export type ModelSource =
        * `onnxUrl` and without this, the batch model alone is used (same frames, more inference per frame).
        */
       sequenceOnnxUrl?: string | URL;
+      /**
+       * URL of the streaming model (the sidecar's `streaming.modelFile`), when it is not next to the sidecar; it is
+       * used instead of the sequence model. With `onnxUrl` and without this, the sequence model (or the batch one) is.
+       */
+      streamingOnnxUrl?: string | URL;
     }
   | {
       /** The sidecar: parsed JSON, or its text. */
@@ -42,6 +47,8 @@ export type ModelSource =
       onnx: ArrayBuffer | Uint8Array;
       /** The sequence model's bytes (the sidecar's `sequence.modelFile`), used instead of `onnx` when given. */
       sequenceOnnx?: ArrayBuffer | Uint8Array;
+      /** The streaming model's bytes (the sidecar's `streaming.modelFile`), used instead of the others when given. */
+      streamingOnnx?: ArrayBuffer | Uint8Array;
       /** A name for the model in error messages, e.g. its path. */
       label?: string;
     };
@@ -66,9 +73,19 @@ export interface LoadedModel {
    * windowFrames + sequenceFramesPerOutput·(P − 1); returns `[P, outputDimension]`, row p equal (to float rounding)
    * to `run` on frames `[p·sequenceFramesPerOutput, p·sequenceFramesPerOutput + windowFrames)`. Each layer is
    * computed once per frame, not once per window. Present exactly when `sequenceFramesPerOutput` is.
+   *
+   * With the streaming model loaded (docs/contract.md, "Streaming model") and a `carry` whose `state` the call before
+   * left, only the last `sequenceFramesPerOutput·P` frames are computed: the frames must then continue that call's
+   * (its last window + sequenceFramesPerOutput = this one's first). Set `carry.state` to undefined where a run does
+   * not continue; the call then computes the whole run and leaves the state in `carry`.
    */
-  runSequence?(frames: Float32Array, frameCount: number): Promise<Float32Array>;
+  runSequence?(frames: Float32Array, frameCount: number, carry?: SequenceCarry): Promise<Float32Array>;
   dispose(): Promise<void>;
+}
+
+/** A stream's convolution state between calls of the streaming model; opaque, owned by the stream. */
+export interface SequenceCarry {
+  state: unknown;
 }
 
 /**
@@ -96,6 +113,8 @@ export interface ModelLoadingSeams extends LoadModelOptions {
   skipFeatureCheck?: boolean;
   /** Load the batch model even when the sidecar names a sequence model (parity tests, benchmarks). */
   batchModelOnly?: boolean;
+  /** Load the sequence model even when the sidecar names a streaming model (parity tests, benchmarks). */
+  noStreamingModel?: boolean;
   /**
    * The onnxruntime-web module to run it with (the analysis Worker's, imported at run time); default
    * `import('onnxruntime-web/wasm')`, the same module the main thread imports.
@@ -111,12 +130,14 @@ export async function loadModel(source: ModelSource, options: ModelLoadingSeams 
   if (!(timeoutSeconds > 0))
     throw new SpeechFaceError('INVALID_OPTIONS', `timeoutSeconds must be > 0 s (or Infinity), got ${timeoutSeconds}`);
   const fetchFunction = options.fetch ?? globalThis.fetch;
-  const read = await readModelSource(source, fetchFunction, timeoutSeconds, options.batchModelOnly === true);
-  const { sidecarJson, label } = read;
+  const read = await readModelSource(source, fetchFunction, timeoutSeconds, {
+    batchModelOnly: options.batchModelOnly === true,
+    noStreamingModel: options.noStreamingModel === true,
+  });
+  const { sidecarJson, label, onnxBytes, onnxLabel, kind } = read;
   const sidecar = parseSidecar(sidecarJson, label);
-  // The sequence model replaces the batch one: it runs single windows too (frames = windowFrames, one output each).
-  const sequence = sidecar.sequence && read.sequence ? { ...sidecar.sequence, ...read.sequence } : undefined;
-  const { onnxBytes, onnxLabel } = sequence ?? read;
+  // The sequence or streaming model replaces the batch one: it runs single windows too (all the frames of a window).
+  const framesPerOutput = kind === 'batch' ? undefined : sidecar[kind]!.framesPerOutput;
   const timing = { ...readFeatureTiming(sidecar.features, label), ...windowContext(sidecar) };
   const smoothing = parseSmoothing(sidecar.smoothing);
   const decoder = createDecoder(sidecar.decode, sidecar.output.faps, sidecar.patterns);
@@ -125,32 +146,54 @@ export async function loadModel(source: ModelSource, options: ModelLoadingSeams 
   const ort = options.onnxRuntime ?? (await import('onnxruntime-web/wasm'));
   applyOnnxRuntimeOptions(ort, options);
   const session = await openSession(ort, onnxBytes, onnxLabel, fetchFunction, timeoutSeconds);
-  const mismatch = sessionMismatch(session, sidecar, windowFrameCount(timing), decoder.outputDimension, !!sequence);
+  const mismatch = sessionMismatch(session, sidecar, windowFrameCount(timing), decoder.outputDimension, kind);
   if (mismatch) {
     await session.release();
     throw new SpeechFaceError('MODEL_INCOMPATIBLE', `the ONNX model ${onnxLabel} ${mismatch} (sidecar ${label})`);
   }
   const windowFrames = windowFrameCount(timing);
   const windowSize = windowFrames * sidecar.featureDimension;
+  const outputDimension = decoder.outputDimension;
+  const stateSize = sidecar.streaming ? sidecar.streaming.stateShape[0] * sidecar.streaming.stateShape[1] : 0;
   let released = false;
 
-  /** `[batch, frames, D]` in → `[batch · outputs, K]` out (outputs 1 for the batch model). */
-  async function infer(values: Float32Array, batch: number, frames: number, outputs: number): Promise<Float32Array> {
+  /**
+   * `[batch, frames, D]` in → the last `outputs` of each batch row's `[batch, outputs', K]` out, `[batch · outputs,
+   * K]` (outputs' = outputs but for the streaming model's priming call); with the streaming model, `state` in and
+   * the next state left in `carry`.
+   */
+  async function infer(
+    values: Float32Array,
+    batch: number,
+    frames: number,
+    outputs: number,
+    carry?: SequenceCarry,
+  ): Promise<Float32Array> {
     if (released) throw new SpeechFaceError('INVALID_STATE', `${label} was disposed; it cannot run`);
     let data: Float32Array;
     try {
-      const shape = sequence
-        ? [batch, frames, sidecar.featureDimension]
-        : [batch, windowFrames, sidecar.featureDimension];
+      const shape =
+        kind === 'batch' ? [batch, windowFrames, sidecar.featureDimension] : [batch, frames, sidecar.featureDimension];
       const input = new ort.Tensor('float32', values, shape);
-      const results = await session.run({ [sidecar.input.name]: input });
+      const feeds: Record<string, Ort.Tensor> = { [sidecar.input.name]: input };
+      const carried = carry?.state as Ort.Tensor | undefined;
+      if (kind === 'streaming')
+        feeds[STREAMING_STATE_INPUT] =
+          carried ??
+          new ort.Tensor('float32', new Float32Array(batch * stateSize), [batch, ...sidecar.streaming!.stateShape]);
+      const results = await session.run(feeds);
       const output = results[sidecar.output.name];
       if (!output) throw new Error(`no output "${sidecar.output.name}"`);
       data = output.data as Float32Array;
-      const expected = batch * outputs * decoder.outputDimension;
-      if (data.length !== expected) throw new Error(`output has ${data.length} values, expected ${expected}`);
+      const perRow = data.length / (batch * outputDimension); // outputs of each batch row
+      if (!Number.isInteger(perRow) || perRow < outputs)
+        throw new Error(`output has ${data.length} values, expected ${batch} × ≥ ${outputs} × ${outputDimension}`);
+      if (perRow > outputs) data = lastOutputs(data, batch, perRow, outputs, outputDimension);
       input.dispose();
-      for (const tensor of Object.values(results)) if (tensor !== output) tensor.dispose();
+      carried?.dispose();
+      const nextState = results[STREAMING_STATE_OUTPUT];
+      if (carry && nextState) carry.state = nextState;
+      for (const tensor of Object.values(results)) if (tensor !== output && tensor !== carry?.state) tensor.dispose();
     } catch (error) {
       throw new SpeechFaceError('INFERENCE_FAILED', `${label}: onnxruntime-web failed to run: ${String(error)}`, {
         cause: error,
@@ -167,17 +210,21 @@ export async function loadModel(source: ModelSource, options: ModelLoadingSeams 
     timing,
     decoder,
     smoothing,
-    ...(sequence
+    ...(framesPerOutput
       ? {
-          sequenceFramesPerOutput: sequence.framesPerOutput,
-          async runSequence(frames: Float32Array, frameCount: number) {
-            const outputs = (frameCount - windowFrames) / sequence.framesPerOutput + 1;
+          sequenceFramesPerOutput: framesPerOutput,
+          async runSequence(frames: Float32Array, frameCount: number, carry?: SequenceCarry) {
+            const outputs = (frameCount - windowFrames) / framesPerOutput + 1;
             if (!Number.isInteger(outputs) || outputs < 1 || frames.length !== frameCount * sidecar.featureDimension)
               throw new RangeError(
                 `frames has ${frames.length} values for ${frameCount} frames; expected ${windowFrames} + ` +
-                  `${sequence.framesPerOutput}·(outputs − 1) frames × ${sidecar.featureDimension}`,
+                  `${framesPerOutput}·(outputs − 1) frames × ${sidecar.featureDimension}`,
               );
-            return infer(frames, 1, frameCount, outputs);
+            if (kind !== 'streaming' || carry?.state === undefined) return infer(frames, 1, frameCount, outputs, carry);
+            // Continuing: the state holds the trunk over every earlier frame; only the new ones are computed.
+            const newFrames = framesPerOutput * outputs;
+            const tail = frames.subarray((frameCount - newFrames) * sidecar.featureDimension, frames.length);
+            return infer(tail, 1, newFrames, outputs, carry);
           },
         }
       : {}),
@@ -186,7 +233,15 @@ export async function loadModel(source: ModelSource, options: ModelLoadingSeams 
       if (windows.length !== batch * windowSize)
         throw new RangeError(`windows has ${windows.length} values; expected batch ${batch} × ${windowSize}`);
       if (batch === 0) return new Float32Array(0);
-      return infer(windows, batch, windowFrames, 1);
+      if (kind !== 'streaming') return infer(windows, batch, windowFrames, 1);
+      // The streaming model runs batch 1 (docs/contract.md): one call per window, each from a zero state.
+      const outputs = new Float32Array(batch * outputDimension);
+      for (let row = 0; row < batch; row += 1)
+        outputs.set(
+          await infer(windows.subarray(row * windowSize, (row + 1) * windowSize), 1, windowFrames, 1),
+          row * outputDimension,
+        );
+      return outputs;
     },
     async dispose() {
       if (released) return;
@@ -194,6 +249,28 @@ export async function loadModel(source: ModelSource, options: ModelLoadingSeams 
       await session.release();
     },
   };
+}
+
+/** The streaming model's state, in and out (docs/contract.md, "Streaming model"). */
+const STREAMING_STATE_INPUT = 'state';
+const STREAMING_STATE_OUTPUT = 'next_state';
+
+/** `[batch, perRow, K]` → the last `outputs` of each row, `[batch · outputs, K]`. */
+function lastOutputs(
+  data: Float32Array,
+  batch: number,
+  perRow: number,
+  outputs: number,
+  outputDimension: number,
+): Float32Array {
+  if (batch === 1) return data.subarray((perRow - outputs) * outputDimension);
+  const kept = new Float32Array(batch * outputs * outputDimension);
+  for (let row = 0; row < batch; row += 1)
+    kept.set(
+      data.subarray(((row + 1) * perRow - outputs) * outputDimension, (row + 1) * perRow * outputDimension),
+      row * outputs * outputDimension,
+    );
+  return kept;
 }
 
 /**
@@ -256,22 +333,38 @@ function sessionMismatch(
   sidecar: ModelSidecar,
   windowFrames: number,
   outputDimension: number,
-  sequence: boolean,
+  kind: RunModelKind,
 ): string | undefined {
   const { input, output } = sidecar;
-  if (!session.inputNames.includes(input.name) || !session.outputNames.includes(output.name))
+  const inputs = kind === 'streaming' ? [input.name, STREAMING_STATE_INPUT] : [input.name];
+  const outputs = kind === 'streaming' ? [output.name, STREAMING_STATE_OUTPUT] : [output.name];
+  if (
+    inputs.some((name) => !session.inputNames.includes(name)) ||
+    outputs.some((name) => !session.outputNames.includes(name))
+  )
     return (
       `has inputs ${JSON.stringify(session.inputNames)} and outputs ${JSON.stringify(session.outputNames)}; ` +
-      `the sidecar names "${input.name}" and "${output.name}"`
+      `the sidecar's ${kind} model has ${JSON.stringify(inputs)} and ${JSON.stringify(outputs)}`
     );
-  const expected: [string, readonly Ort.InferenceSession.ValueMetadata[] | undefined, (number | string)[]][] = [
-    sequence
-      ? [input.name, session.inputMetadata, ['batch', 'frames', sidecar.featureDimension]]
-      : [input.name, session.inputMetadata, ['batch', windowFrames, sidecar.featureDimension]],
-    sequence
-      ? [output.name, session.outputMetadata, ['batch', 'outputs', outputDimension]]
-      : [output.name, session.outputMetadata, ['batch', outputDimension]],
-  ];
+  const expected: [string, readonly Ort.InferenceSession.ValueMetadata[] | undefined, (number | string)[]][] =
+    kind === 'batch'
+      ? [
+          [input.name, session.inputMetadata, ['batch', windowFrames, sidecar.featureDimension]],
+          [output.name, session.outputMetadata, ['batch', outputDimension]],
+        ]
+      : [
+          [input.name, session.inputMetadata, ['batch', 'frames', sidecar.featureDimension]],
+          [output.name, session.outputMetadata, ['batch', 'outputs', outputDimension]],
+        ];
+  if (kind === 'streaming') {
+    expected[0]![2] = [1, 'frames', sidecar.featureDimension];
+    expected[1]![2] = [1, 'outputs', outputDimension];
+    const state = [1, ...sidecar.streaming!.stateShape];
+    expected.push(
+      [STREAMING_STATE_INPUT, session.inputMetadata, state],
+      [STREAMING_STATE_OUTPUT, session.outputMetadata, state],
+    );
+  }
   for (const [name, metadata, shape] of expected) {
     const value = metadata?.find((item) => item.name === name);
     if (!value?.isTensor || value.shape.length === 0) continue; // onnxruntime-web could not say
@@ -297,26 +390,47 @@ function windowContext(sidecar: ModelSidecar): Pick<WindowTiming, 'pastFrames' |
   };
 }
 
-/** The files of a model: the sidecar and the batch ONNX bytes, or the sequence model's bytes where it is used. */
+/** Which of a model's networks runs: the batch model, the sequence model or the streaming model. */
+type RunModelKind = 'batch' | 'sequence' | 'streaming';
+
+/** Which networks `loadModel` may run besides the batch model. */
+interface RunModelChoice {
+  batchModelOnly: boolean;
+  noStreamingModel: boolean;
+}
+
+/** The files of a model: the sidecar and the bytes of the one network that runs (`kind`). */
 interface ModelFiles {
   sidecarJson: unknown;
   onnxBytes: Uint8Array;
   label: string;
   onnxLabel: string;
-  /** The sequence model (sidecar `sequence.modelFile`), when the sidecar names one and it is used. */
-  sequence?: { onnxBytes: Uint8Array; onnxLabel: string };
+  kind: RunModelKind;
+}
+
+/** Where the sequence and streaming models are fetched from: undefined next to the sidecar, null not at all. */
+interface RunModelUrls {
+  sequence: string | URL | undefined | null;
+  streaming: string | URL | undefined | null;
 }
 
 async function readModelSource(
   source: ModelSource,
   fetchFunction: typeof fetch,
   timeoutSeconds: number,
-  batchModelOnly: boolean,
+  choice: RunModelChoice,
 ): Promise<ModelFiles> {
   if (typeof source === 'object' && 'sidecarUrl' in source) {
-    // A renamed batch model without the sequence model's URL: the sequence file's name is unknown, use the batch one.
-    const sequenceUrl = batchModelOnly || (source.onnxUrl && !source.sequenceOnnxUrl) ? null : source.sequenceOnnxUrl;
-    return fetchModel(source.sidecarUrl, source.onnxUrl, sequenceUrl, fetchFunction, timeoutSeconds);
+    // A renamed batch model without a network's URL: that file's name is unknown, so it is not used.
+    const renamed = source.onnxUrl !== undefined;
+    const urls: RunModelUrls = {
+      sequence: choice.batchModelOnly || (renamed && !source.sequenceOnnxUrl) ? null : source.sequenceOnnxUrl,
+      streaming:
+        choice.batchModelOnly || choice.noStreamingModel || (renamed && !source.streamingOnnxUrl)
+          ? null
+          : source.streamingOnnxUrl,
+    };
+    return fetchModel(source.sidecarUrl, source.onnxUrl, urls, fetchFunction, timeoutSeconds);
   }
   if (typeof source === 'object' && !(source instanceof URL)) {
     const label = source.label ?? 'the model';
@@ -333,31 +447,45 @@ async function readModelSource(
       value instanceof Uint8Array ? value : new Uint8Array(value);
     const onnxBytes = bytes(source.onnx);
     if (onnxBytes.length === 0) throw new SpeechFaceError('MODEL_LOAD_FAILED', `${label}'s ONNX bytes are empty`);
-    const sequenceBytes = source.sequenceOnnx && !batchModelOnly ? bytes(source.sequenceOnnx) : undefined;
-    if (sequenceBytes?.length === 0)
-      throw new SpeechFaceError('MODEL_LOAD_FAILED', `${label}'s sequence model bytes are empty`);
-    return {
-      sidecarJson,
-      onnxBytes,
-      label,
-      onnxLabel: `${label}'s ONNX bytes`,
-      ...(sequenceBytes
-        ? { sequence: { onnxBytes: sequenceBytes, onnxLabel: `${label}'s sequence model bytes` } }
-        : {}),
-    };
+    const named = namedRunModels(sidecarJson);
+    const given: [Exclude<RunModelKind, 'batch'>, ArrayBuffer | Uint8Array | undefined, boolean][] = [
+      ['streaming', source.streamingOnnx, !choice.batchModelOnly && !choice.noStreamingModel],
+      ['sequence', source.sequenceOnnx, !choice.batchModelOnly],
+    ];
+    for (const [kind, value, allowed] of given) {
+      if (!value || !allowed || !named[kind]) continue;
+      const runBytes = bytes(value);
+      if (runBytes.length === 0)
+        throw new SpeechFaceError('MODEL_LOAD_FAILED', `${label}'s ${kind} model bytes are empty`);
+      return { sidecarJson, onnxBytes: runBytes, label, onnxLabel: `${label}'s ${kind} model bytes`, kind };
+    }
+    return { sidecarJson, onnxBytes, label, onnxLabel: `${label}'s ONNX bytes`, kind: 'batch' };
   }
-  return fetchModel(source, undefined, batchModelOnly ? null : undefined, fetchFunction, timeoutSeconds);
+  const none = choice.batchModelOnly ? null : undefined;
+  const urls: RunModelUrls = { sequence: none, streaming: choice.noStreamingModel ? null : none };
+  return fetchModel(source, undefined, urls, fetchFunction, timeoutSeconds);
+}
+
+/** The file names the (unparsed) sidecar gives its sequence and streaming models, where it names them. */
+function namedRunModels(sidecarJson: unknown): Partial<Record<Exclude<RunModelKind, 'batch'>, string>> {
+  const root = (sidecarJson ?? {}) as Partial<Record<'sequence' | 'streaming', { modelFile?: unknown }>>;
+  const named: Partial<Record<Exclude<RunModelKind, 'batch'>, string>> = {};
+  for (const kind of ['sequence', 'streaming'] as const) {
+    const file = typeof root === 'object' ? root[kind]?.modelFile : undefined;
+    if (typeof file === 'string') named[kind] = file;
+  }
+  return named;
 }
 
 /**
- * Fetches the sidecar, then the one ONNX file it runs on: its sequence model (`sequenceUrl`, by default the
- * sidecar's `sequence.modelFile` next to it) when it names one and `sequenceUrl` is not null; else the batch model
- * at `onnxUrl` or, by default, the sidecar's `modelFile` next to it.
+ * Fetches the sidecar, then the one ONNX file it runs on: its streaming model, else its sequence model, where it
+ * names one and its URL in `urls` is not null (by default the sidecar's `modelFile` of that model next to it); else
+ * the batch model at `onnxUrl` or, by default, the sidecar's `modelFile` next to it.
  */
 async function fetchModel(
   source: string | URL,
   onnxUrl: string | URL | undefined,
-  sequenceUrl: string | URL | undefined | null,
+  urls: RunModelUrls,
   fetchFunction: typeof fetch,
   timeoutSeconds: number,
 ): Promise<ModelFiles> {
@@ -383,17 +511,18 @@ async function fetchModel(
       'MODEL_INCOMPATIBLE',
       `${label}: "modelFile" must name the ONNX file next to the sidecar`,
     );
-  const sequenceFile = (sidecarJson as { sequence?: { modelFile?: unknown } }).sequence?.modelFile;
-  if (sequenceUrl !== null && typeof sequenceFile === 'string') {
-    const location =
-      sequenceUrl === undefined ? new URL(sequenceFile, sidecarUrl) : new URL(String(sequenceUrl), pageUrl);
-    const onnxBytes = await fetchBytes(location, fetchFunction, 'sequence model', timeoutSeconds);
-    const sequence = { onnxBytes, onnxLabel: location.href };
-    return { sidecarJson, label, ...sequence, sequence };
+  const named = namedRunModels(sidecarJson);
+  for (const kind of ['streaming', 'sequence'] as const) {
+    const url = urls[kind];
+    const file = named[kind];
+    if (url === null || file === undefined) continue;
+    const location = url === undefined ? new URL(file, sidecarUrl) : new URL(String(url), pageUrl);
+    const onnxBytes = await fetchBytes(location, fetchFunction, `${kind} model`, timeoutSeconds);
+    return { sidecarJson, label, onnxBytes, onnxLabel: location.href, kind };
   }
   const onnxLocation = onnxUrl === undefined ? new URL(modelFile, sidecarUrl) : new URL(String(onnxUrl), pageUrl);
   const onnxBytes = await fetchBytes(onnxLocation, fetchFunction, 'ONNX model', timeoutSeconds);
-  return { sidecarJson, onnxBytes, label, onnxLabel: onnxLocation.href };
+  return { sidecarJson, onnxBytes, label, onnxLabel: onnxLocation.href, kind: 'batch' };
 }
 
 /** Fetches a file whole; the request and its body together are bounded by `timeoutSeconds`. */

@@ -39,19 +39,19 @@ export function shippedModelSource(name: ShippedModelName): ModelSource {
       return {
         sidecarUrl: new URL('../../public/models/live.json', import.meta.url).href,
         onnxUrl: new URL('../../public/models/live.onnx', import.meta.url).href,
-        sequenceOnnxUrl: new URL('../../public/models/live.sequence.onnx', import.meta.url).href,
+        streamingOnnxUrl: new URL('../../public/models/live.streaming.onnx', import.meta.url).href,
       };
     case 'playback':
       return {
         sidecarUrl: new URL('../../public/models/playback.json', import.meta.url).href,
         onnxUrl: new URL('../../public/models/playback.onnx', import.meta.url).href,
-        sequenceOnnxUrl: new URL('../../public/models/playback.sequence.onnx', import.meta.url).href,
+        streamingOnnxUrl: new URL('../../public/models/playback.streaming.onnx', import.meta.url).href,
       };
     case 'default':
       return {
         sidecarUrl: new URL('../../public/models/default.json', import.meta.url).href,
         onnxUrl: new URL('../../public/models/default.onnx', import.meta.url).href,
-        sequenceOnnxUrl: new URL('../../public/models/default.sequence.onnx', import.meta.url).href,
+        streamingOnnxUrl: new URL('../../public/models/default.streaming.onnx', import.meta.url).href,
       };
   }
 }
@@ -129,8 +129,8 @@ export function sameModelSource(a: ModelSource, b: ModelSource): boolean {
     if (typeof source === 'string' || source instanceof URL) return JSON.stringify([String(source)]);
     if ('sidecarUrl' in source)
       return JSON.stringify(
-        [String(source.sidecarUrl), source.onnxUrl ?? null, source.sequenceOnnxUrl ?? null].map((url) =>
-          url === null ? null : String(url),
+        [source.sidecarUrl, source.onnxUrl, source.sequenceOnnxUrl, source.streamingOnnxUrl].map((url) =>
+          url === undefined ? null : String(url),
         ),
       );
     return undefined;

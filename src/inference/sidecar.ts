@@ -77,6 +77,7 @@ const TOP_LEVEL_FIELDS = [
   'metrics',
   'createdBy',
   'sequence',
+  'streaming',
 ] as const;
 
 export type DecodeConfig = { kind: 'direct' } | { kind: 'binary_pattern'; bits: number };
@@ -129,6 +130,13 @@ export interface ModelSidecar {
    * frames `[p·framesPerOutput, p·framesPerOutput + windowFrames)`.
    */
   sequence?: { modelFile: string; framesPerOutput: number };
+  /**
+   * The same network carrying its convolutions' state (docs/contract.md, "Streaming model"): `modelFile` maps
+   * features `[1, frames, featureDimension]` and state `[1, ...stateShape]` (`[positions, channels]`) to
+   * `[1, outputs, outputDimension]` and the next state; a call that continues the last one feeds only the
+   * `framesPerOutput` new frames of each window.
+   */
+  streaming?: { modelFile: string; framesPerOutput: number; stateShape: [number, number] };
 }
 
 /** Parses and validates a sidecar; `source` names the file in errors. Throws MODEL_INCOMPATIBLE. */
@@ -249,6 +257,22 @@ export function parseSidecar(json: unknown, source = 'the sidecar'): ModelSideca
     };
   }
 
+  let streaming: ModelSidecar['streaming'];
+  if (root.streaming !== undefined) {
+    const streamingJson = record(root.streaming, 'streaming', fail);
+    onlyFields(streamingJson, ['modelFile', 'framesPerOutput', 'stateShape'], 'streaming', fail);
+    const shape = array(streamingJson.stateShape, 'streaming.stateShape', fail);
+    if (shape.length !== 2) fail(`"streaming.stateShape" has ${shape.length} sizes; it is [positions, channels]`);
+    streaming = {
+      modelFile: string(streamingJson.modelFile, 'streaming.modelFile', fail),
+      framesPerOutput: boundedInteger(streamingJson.framesPerOutput, 'streaming.framesPerOutput', 1, 1000, fail),
+      stateShape: [
+        boundedInteger(shape[0], 'streaming.stateShape[0]', 1, 100000, fail),
+        boundedInteger(shape[1], 'streaming.stateShape[1]', 1, 100000, fail),
+      ],
+    };
+  }
+
   return {
     name,
     preset,
@@ -267,6 +291,7 @@ export function parseSidecar(json: unknown, source = 'the sidecar'): ModelSideca
     training: root.training === undefined ? {} : record(root.training, 'training', fail),
     metrics: root.metrics === undefined ? {} : record(root.metrics, 'metrics', fail),
     ...(sequence ? { sequence } : {}),
+    ...(streaming ? { streaming } : {}),
   };
 }
 

@@ -9,8 +9,8 @@ import type { OnnxRuntimeLocation } from './workerOnnxRuntime.ts';
 
 /** The model as the worker loads it: absolute URLs (the worker's own URL is not the page's) or the bytes. */
 export type WorkerModelSource =
-  | { sidecarUrl: string; onnxUrl?: string; sequenceOnnxUrl?: string }
-  | { sidecar: unknown; onnx: ArrayBuffer | Uint8Array; sequenceOnnx?: ArrayBuffer | Uint8Array; label?: string };
+  | { sidecarUrl: string; onnxUrl?: string; sequenceOnnxUrl?: string; streamingOnnxUrl?: string }
+  | Extract<ModelSource, { sidecar: unknown }>;
 
 export type AnalysisCommand =
   | {

@@ -24,8 +24,9 @@ function writeBrokenModels(): string {
   const sidecar = JSON.parse(readFileSync(SHIPPED_SIDECAR, 'utf8')) as Record<string, unknown>;
   const onnx = readFileSync(SHIPPED_ONNX);
   const write = (name: string, changes: Record<string, unknown>, onnxBytes?: Uint8Array) => {
-    // Without the shipped sidecar's sequence model (docs/contract.md): each names its one broken batch ONNX file.
-    const broken = { ...sidecar, sequence: undefined, modelFile: `${name}.onnx`, ...changes };
+    // Without the shipped sidecar's sequence and streaming models (docs/contract.md): each names its one broken
+    // batch ONNX file.
+    const broken = { ...sidecar, sequence: undefined, streaming: undefined, modelFile: `${name}.onnx`, ...changes };
     writeFileSync(join(folder, `${name}.json`), JSON.stringify(broken));
     if (onnxBytes) writeFileSync(join(folder, `${name}.onnx`), onnxBytes);
   };

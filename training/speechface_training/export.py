@@ -3,7 +3,8 @@
 `export_model` writes `NAME.onnx` (one file, weights inside, opset 17, dynamic batch) and `NAME.json` side by side,
 then checks that onnxruntime reproduces torch on random windows to 1e-5 (relative to each output's magnitude)
 and refuses to leave a model behind that does not. A convolutional network also gets `NAME.sequence.onnx`, itself over
-a run of frames, checked equal to `NAME.onnx` and named in the sidecar's `sequence` (sequence_export.py).
+a run of frames, checked equal to `NAME.onnx` and named in the sidecar's `sequence` (sequence_export.py), and
+`NAME.streaming.onnx`, the same network carrying its convolutions' state, named in `streaming` (streaming_export.py).
 """
 
 from __future__ import annotations
@@ -186,6 +187,10 @@ def export_model(model: nn.Module, description: ModelDescription, out_dir: Path)
     sequence = write_sequence_model(model, sidecar, onnx_path=onnx_path, feature_dimension=dimension)
     if sequence is not None:
         sidecar["sequence"] = sequence
+        # and NAME.streaming.onnx, the network carrying its convolutions' state for live streams (streaming_export.py)
+        from speechface_training.streaming_export import write_streaming_model
+
+        sidecar["streaming"] = write_streaming_model(model, sidecar, onnx_path=onnx_path, feature_dimension=dimension)
         check_sidecar(sidecar, f"the sidecar of {description.name!r}")
     write_text_atomic(json_path, sidecar_json_text(sidecar))
     return onnx_path, json_path

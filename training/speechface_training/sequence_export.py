@@ -19,6 +19,7 @@ stay those of `NAME.onnx`. Either way the sequence model is checked against the 
 from __future__ import annotations
 
 import argparse
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -198,21 +199,32 @@ def default_net_from_onnx(onnx_path: Path, sidecar: dict[str, Any]) -> DefaultNe
     return net.eval()
 
 
-def add_sequence_model(json_path: Path) -> Path:
-    """Adds NAME.sequence.onnx to an exported model (NAME.json + NAME.onnx) and names it in the sidecar; the batch
-    model and every other sidecar field stay as they are. Returns the sequence model's path."""
+def add_network(
+    json_path: Path,
+    kind: str,
+    net: Callable[[Path, dict[str, Any]], nn.Module],
+    write: Callable[..., dict[str, Any] | None],
+) -> Path:
+    """Adds network `kind` (the sidecar's `sequence` or `streaming` entry) to an exported model (NAME.json +
+    NAME.onnx): `net(onnx_path, sidecar)` gives the torch network, `write` (write_sequence_model's signature) writes
+    and checks the file; the batch model and every other sidecar field stay as they are. Returns the file's path."""
     json_path = Path(json_path)
     sidecar = dict(read_sidecar(json_path).json)
-    sidecar.pop("sequence", None)
+    sidecar.pop(kind, None)
     onnx_path = json_path.parent / sidecar["modelFile"]
-    net = default_net_from_onnx(onnx_path, sidecar)
-    entry = write_sequence_model(net, sidecar, onnx_path=onnx_path, feature_dimension=int(sidecar["featureDimension"]))
+    network = net(onnx_path, sidecar)
+    entry = write(network, sidecar, onnx_path=onnx_path, feature_dimension=int(sidecar["featureDimension"]))
     if entry is None:
-        raise SequenceExportError(f"{json_path}: its windows do not start on the network's stride; no sequence model")
-    sidecar["sequence"] = entry
+        raise SequenceExportError(f"{json_path}: its windows do not start on the network's stride; no {kind} model")
+    sidecar[kind] = entry
     check_sidecar(sidecar, str(json_path))
     write_text_atomic(json_path, sidecar_json_text(sidecar))
     return json_path.parent / entry["modelFile"]
+
+
+def add_sequence_model(json_path: Path) -> Path:
+    """Adds NAME.sequence.onnx to an exported `default` network and names it in the sidecar (add_network)."""
+    return add_network(json_path, "sequence", default_net_from_onnx, write_sequence_model)
 
 
 def main(argv: list[str] | None = None) -> int:

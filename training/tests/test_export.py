@@ -47,9 +47,11 @@ def test_the_onnx_file_is_one_file_at_opset_17_or_later_with_the_contract_names(
     onnx.checker.check_model(proto)
     assert max(o.version for o in proto.opset_import if o.domain in ("", "ai.onnx")) >= 17
     assert not any(t.data_location == onnx.TensorProto.EXTERNAL for t in proto.graph.initializer)
-    # and the sequence model the sidecar names, when the network has one (test_sequence_export.py)
-    sequence = json.loads(onnx_path.with_suffix(".json").read_text()).get("sequence")
-    written = [onnx_path.name, f"{description.name}.json", *([sequence["modelFile"]] if sequence else [])]
+    # and the sequence and streaming models the sidecar names, when the network has them (test_sequence_export.py,
+    # test_streaming_export.py)
+    sidecar = json.loads(onnx_path.with_suffix(".json").read_text())
+    extra = [sidecar[kind]["modelFile"] for kind in ("sequence", "streaming") if kind in sidecar]
+    written = [onnx_path.name, f"{description.name}.json", *extra]
     assert sorted(p.name for p in onnx_path.parent.iterdir()) == sorted(written)
     (graph_input,) = proto.graph.input
     dims = [d.dim_param or d.dim_value for d in graph_input.type.tensor_type.shape.dim]

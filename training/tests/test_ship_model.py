@@ -1,5 +1,5 @@
-"""scripts/ship-model.py: an exported model becomes a shipped one (NAME.{json,onnx,sequence.onnx} and its card) under
-its shipped name, and a file over the 1 MB a shipped model may take is refused."""
+"""scripts/ship-model.py: an exported model becomes a shipped one (NAME.{json,onnx,sequence.onnx,streaming.onnx} and
+its card) under its shipped name, and a file over the 1 MB a shipped model may take is refused."""
 
 import importlib.util
 import json
@@ -30,14 +30,17 @@ def test_shipping_renames_the_files_and_the_sidecar_and_writes_the_card_with_the
         "live.md",
         "live.onnx",
         "live.sequence.onnx",
+        "live.streaming.onnx",
     ]
-    assert (shipped["name"], shipped["modelFile"], shipped["sequence"]["modelFile"]) == (
+    networks = (shipped["sequence"]["modelFile"], shipped["streaming"]["modelFile"])
+    assert (shipped["name"], shipped["modelFile"], networks) == (
         "live",
         "live.onnx",
-        "live.sequence.onnx",
+        ("live.sequence.onnx", "live.streaming.onnx"),
     )
-    assert {k: v for k, v in shipped.items() if k not in ("name", "modelFile", "sequence")} == {
-        k: v for k, v in source.items() if k not in ("name", "modelFile", "sequence")
+    renamed = ("name", "modelFile", "sequence", "streaming")
+    assert {k: v for k, v in shipped.items() if k not in renamed} == {
+        k: v for k, v in source.items() if k not in renamed
     }
     assert (tmp_path / "live.onnx").read_bytes() == (FIXTURE.parent / source["modelFile"]).read_bytes()
     text = card.read_text()

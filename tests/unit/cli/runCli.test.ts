@@ -58,12 +58,14 @@ describe('speechface analyze', () => {
     const io = capture();
     expect(await runCli(['analyze', GRID_WAV, '--model', MODEL], io)).toBe(0);
     const { header, rows } = parseCsv(io.out);
-    const sidecar = JSON.parse(await readFile(MODEL, 'utf8')) as { sequence?: { modelFile: string } };
+    const sidecar = JSON.parse(await readFile(MODEL, 'utf8')) as { streaming?: { modelFile: string } };
     const model = await loadModel({
       sidecar,
       onnx: await readFile(MODEL.replace('.json', '.onnx')),
-      // as the CLI loads it: with its sequence model, when the sidecar names one
-      ...(sidecar.sequence ? { sequenceOnnx: await readFile(join(dirname(MODEL), sidecar.sequence.modelFile)) } : {}),
+      // as the CLI loads it: with its streaming model, when the sidecar names one
+      ...(sidecar.streaming
+        ? { streamingOnnx: await readFile(join(dirname(MODEL), sidecar.streaming.modelFile)) }
+        : {}),
     });
     expect(header).toEqual(['time', ...model.sidecar.output.faps.map((fap) => `fap${fap}`)]);
     const { samples, sampleRateHz } = decodeWav(await readFile(GRID_WAV));
@@ -144,9 +146,14 @@ describe('speechface analyze', () => {
   it("loads the playback kind's shipped model from the models folder when no model is given", async () => {
     // A models folder whose playback default is the fixture model: its CSV is the one --model gives.
     const models = mkdtempSync(join(tmpdir(), 'speechface-models-'));
-    const sidecar = JSON.parse(readFileSync(MODEL, 'utf8')) as { modelFile: string; sequence: { modelFile: string } };
+    const sidecar = JSON.parse(readFileSync(MODEL, 'utf8')) as Record<
+      'sequence' | 'streaming',
+      { modelFile: string }
+    > & {
+      modelFile: string;
+    };
     writeFileSync(join(models, `${DEFAULT_MODEL_NAMES.playback}.json`), JSON.stringify(sidecar));
-    for (const file of [sidecar.modelFile, sidecar.sequence.modelFile])
+    for (const file of [sidecar.modelFile, sidecar.sequence.modelFile, sidecar.streaming.modelFile])
       copyFileSync(join(dirname(MODEL), file), join(models, file));
     const folderIo = captureIo(join(folder, 'unused.json'), { defaultModel: undefined, modelsFolder: models });
     expect(await runCli(['analyze', GRID_WAV], folderIo)).toBe(0);

@@ -87,11 +87,11 @@ describe('resolveModelChoice', () => {
   it("resolves the library's own defaults to files of public/models with literal URLs", () => {
     const resolved = resolveModelChoice(undefined, SHIPPED_MODELS);
     for (const kind of ['live', 'playback'] as const) {
-      const source = resolved[kind] as { sidecarUrl: string; onnxUrl: string; sequenceOnnxUrl: string };
+      const source = resolved[kind] as { sidecarUrl: string; onnxUrl: string; streamingOnnxUrl: string };
       expect(source.sidecarUrl).toMatch(new RegExp(`/public/models/${DEFAULT_MODEL_NAMES[kind]}\\.json$`));
       expect(source.onnxUrl).toMatch(new RegExp(`/public/models/${DEFAULT_MODEL_NAMES[kind]}\\.onnx$`));
-      expect(source.sequenceOnnxUrl).toMatch(
-        new RegExp(`/public/models/${DEFAULT_MODEL_NAMES[kind]}\\.sequence\\.onnx$`),
+      expect(source.streamingOnnxUrl).toMatch(
+        new RegExp(`/public/models/${DEFAULT_MODEL_NAMES[kind]}\\.streaming\\.onnx$`),
       );
     }
   });

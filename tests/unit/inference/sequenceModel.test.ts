@@ -6,10 +6,15 @@ import { readdirSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { afterAll, describe, expect, it, vi } from 'vitest';
 import { analyzeRawAudio, createFapStream } from '../../../src/inference/analyzeAudio.ts';
-import { loadModel, type LoadedModel, type ModelSource } from '../../../src/inference/loadModel.ts';
-import type { ModelFrame } from '../../../src/inference/fapStream.ts';
+import {
+  loadModel,
+  type LoadedModel,
+  type ModelLoadingSeams,
+  type ModelSource,
+} from '../../../src/inference/loadModel.ts';
 import { startStubServer } from './helpers/stubServer.ts';
 import { decodeArray, type StoredArray } from './helpers/goldenArrays.ts';
+import { fapMatrix, goldenFapExcess, runOfFrames, streamInChunks, worstScaledDifference } from './helpers/modelRuns.ts';
 
 vi.setConfig({ testTimeout: 60_000 });
 
@@ -36,6 +41,7 @@ const sidecar = JSON.parse(readFileSync(join(MODELS, 'random-default.json'), 'ut
 };
 const [, WINDOW_FRAMES, DIMENSION] = sidecar.input.shape;
 const STEP = sidecar.sequence.framesPerOutput;
+const SHAPE = { windowFrames: WINDOW_FRAMES, dimension: DIMENSION, step: STEP };
 
 function fixtureModel(sequence: boolean): Promise<LoadedModel> {
   return loadModel({
@@ -52,39 +58,6 @@ afterAll(async () => {
   await (await batchModel).dispose();
 });
 
-/** Consecutive windows `[N, T, D]`, STEP frames apart → the run of frames they cover, `[T + STEP·(N − 1), D]`. */
-function runOfFrames(windows: Float32Array, count: number): Float32Array {
-  const size = WINDOW_FRAMES * DIMENSION;
-  const frames = new Float32Array((WINDOW_FRAMES + STEP * (count - 1)) * DIMENSION);
-  frames.set(windows.subarray(0, size));
-  for (let n = 1; n < count; n += 1)
-    frames.set(
-      windows.subarray(n * size + (WINDOW_FRAMES - STEP) * DIMENSION, (n + 1) * size),
-      (WINDOW_FRAMES + STEP * (n - 1)) * DIMENSION,
-    );
-  return frames;
-}
-
-/** Largest |actual − expected| / (1 + rms_k) over `[N, K]` outputs. */
-function worstScaledDifference(actual: Float32Array, expected: Float32Array, outputs: number): number {
-  const frames = expected.length / outputs;
-  let worst = 0;
-  for (let k = 0; k < outputs; k += 1) {
-    let squares = 0;
-    for (let n = 0; n < frames; n += 1) squares += expected[n * outputs + k]! ** 2;
-    const scale = 1 + Math.sqrt(squares / frames);
-    for (let n = 0; n < frames; n += 1)
-      worst = Math.max(worst, Math.abs(actual[n * outputs + k]! - expected[n * outputs + k]!) / scale);
-  }
-  return worst;
-}
-
-function fapMatrix(frames: ModelFrame[], fapIds: number[]): Float32Array {
-  const values = new Float32Array(frames.length * fapIds.length);
-  frames.forEach((frame, n) => fapIds.forEach((fap, k) => (values[n * fapIds.length + k] = frame.values[fap]!)));
-  return values;
-}
-
 const goldenFiles = readdirSync(GOLDEN).filter((name) => /^model-default-.*\.json$/.test(name));
 
 describe('the sequence model on the golden vectors', () => {
@@ -99,7 +72,7 @@ describe('the sequence model on the golden vectors', () => {
 
     it(`${name}: one call on the run of stored windows gives Python onnxruntime's batch outputs`, async () => {
       const model = await sequenceModel;
-      const frames = runOfFrames(decodeArray(golden.windows), golden.outputFrameCount);
+      const frames = runOfFrames(decodeArray(golden.windows), golden.outputFrameCount, SHAPE);
       const outputs = await model.runSequence!(frames, frames.length / DIMENSION);
       const worst = worstScaledDifference(outputs, decodeArray(golden.outputs), model.decoder.outputDimension);
       console.log(`${name}: max |sequence − batch| / (1 + rms) = ${worst.toExponential(2)}`);
@@ -114,18 +87,9 @@ describe('the sequence model on the golden vectors', () => {
       };
       const samples = decodeArray(features.samples);
       expect(features.sampleRateHz).toBe(model.timing.sampleRateHz);
-      const stream = createFapStream(model);
-      const frames: ModelFrame[] = [];
-      for (let start = 0; start < samples.length; start += 160)
-        frames.push(...(await stream.push(samples.subarray(start, start + 160))));
-      frames.push(...(await stream.flush()));
+      const frames = await streamInChunks(createFapStream(model), samples, 160);
       expect(frames.length).toBe(golden.outputFrameCount);
-      const { relative, absolute } = golden.tolerance.windowsAndFapsFromSamples;
-      const expected = decodeArray(golden.faps);
-      const actual = fapMatrix(frames, golden.fapIds);
-      expected.forEach((value, i) =>
-        expect(Math.abs(actual[i]! - value)).toBeLessThanOrEqual(relative * Math.abs(value) + absolute),
-      );
+      expect(goldenFapExcess(frames, golden)).toBeLessThanOrEqual(0);
     });
   }
 
@@ -150,13 +114,16 @@ describe('loading a model with a sequence model by URL', () => {
     '/renamed/seq-1234.onnx': readFileSync(join(MODELS, sidecar.sequence.modelFile)),
   };
   /** Loads `source(server URL)` from a stub server of the fixture files; its framesPerOutput and the requests. */
-  async function loadServed(source: (url: string) => ModelSource): Promise<[number | undefined, string[]]> {
+  async function loadServed(
+    source: (url: string) => ModelSource,
+    options: ModelLoadingSeams = {},
+  ): Promise<[number | undefined, string[]]> {
     const server = await startStubServer((request, response) => {
       const body = files[request.url ?? ''];
       response.writeHead(body ? 200 : 404).end(body);
     });
     try {
-      const model = await loadModel(source(server.url));
+      const model = await loadModel(source(server.url), options);
       await model.dispose();
       return [model.sequenceFramesPerOutput, server.requests];
     } finally {
@@ -164,8 +131,8 @@ describe('loading a model with a sequence model by URL', () => {
     }
   }
 
-  it('fetches the sequence model next to the sidecar, not the batch model', async () => {
-    expect(await loadServed((url) => `${url}m/random-default.json`)).toEqual([
+  it('fetches the sequence model next to the sidecar, not the batch model (streaming model declined)', async () => {
+    expect(await loadServed((url) => `${url}m/random-default.json`, { noStreamingModel: true })).toEqual([
       STEP,
       ['GET /m/random-default.json', 'GET /m/random-default.sequence.onnx'],
     ]);

@@ -9,6 +9,7 @@ import { analyzeRawAudio, createFapStream } from '../../../src/inference/analyze
 import type { ModelFrame } from '../../../src/inference/fapStream.ts';
 import { decodeArray, type StoredArray } from './helpers/goldenArrays.ts';
 import { ModelFiles } from './helpers/modelFiles.ts';
+import { streamInChunks } from './helpers/modelRuns.ts';
 
 vi.setConfig({ testTimeout: 60_000 });
 
@@ -86,12 +87,7 @@ describe('the shipped models against the Python reference runtime', () => {
     it(`${name}: the stream, pushed 10 ms at a time, gives the stored FAP frames`, async () => {
       const model = await models.get(join(ROOT, golden.modelPath), golden.modelPath);
       const { samples, sampleRateHz } = storedSamples(golden);
-      const stream = createFapStream(model);
-      const step = Math.round(sampleRateHz / 100);
-      const frames: ModelFrame[] = [];
-      for (let start = 0; start < samples.length; start += step)
-        frames.push(...(await stream.push(samples.subarray(start, start + step))));
-      frames.push(...(await stream.flush()));
+      const frames = await streamInChunks(createFapStream(model), samples, Math.round(sampleRateHz / 100));
       expect(frames.length).toBe(golden.outputFrameCount);
       expect(worstExcess(frames, golden, `${name}, streamed`)).toBeLessThanOrEqual(0);
     });

@@ -23,6 +23,15 @@ describe('sidecar parsing', () => {
     expect(() => parseSidecar(json)).toThrow(/"input.shape".*expected \["batch", 5, 4\]/);
   });
 
+  it('reads a streaming model entry and refuses one whose state shape is not [positions, channels]', () => {
+    const streaming = { modelFile: 'tiny.streaming.onnx', framesPerOutput: 4, stateShape: [14, 64] };
+    expect(parseSidecar({ ...tinyModel('tiny-direct').sidecar, streaming }).streaming).toEqual(streaming);
+    const flat = { ...streaming, stateShape: [896] };
+    expect(() => parseSidecar({ ...tinyModel('tiny-direct').sidecar, streaming: flat }, 'x.json')).toThrow(
+      /x\.json: "streaming.stateShape" has 1 sizes; it is \[positions, channels\]/,
+    );
+  });
+
   it('refuses a non-finite normalisation statistic', () => {
     const json = {
       ...tinyModel('tiny-direct').sidecar,
