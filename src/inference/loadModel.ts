@@ -188,7 +188,8 @@ export async function loadModel(source: ModelSource, options: ModelLoadingSeams 
       const perRow = data.length / (batch * outputDimension); // outputs of each batch row
       if (!Number.isInteger(perRow) || perRow < outputs)
         throw new Error(`output has ${data.length} values, expected ${batch} × ≥ ${outputs} × ${outputDimension}`);
-      if (perRow > outputs) data = lastOutputs(data, batch, perRow, outputs, outputDimension);
+      // More only from the streaming model's priming call (batch 1): its first outputs read the zero state.
+      if (perRow > outputs) data = data.subarray((perRow - outputs) * outputDimension);
       input.dispose();
       carried?.dispose();
       const nextState = results[STREAMING_STATE_OUTPUT];
@@ -254,24 +255,6 @@ export async function loadModel(source: ModelSource, options: ModelLoadingSeams 
 /** The streaming model's state, in and out (docs/contract.md, "Streaming model"). */
 const STREAMING_STATE_INPUT = 'state';
 const STREAMING_STATE_OUTPUT = 'next_state';
-
-/** `[batch, perRow, K]` → the last `outputs` of each row, `[batch · outputs, K]`. */
-function lastOutputs(
-  data: Float32Array,
-  batch: number,
-  perRow: number,
-  outputs: number,
-  outputDimension: number,
-): Float32Array {
-  if (batch === 1) return data.subarray((perRow - outputs) * outputDimension);
-  const kept = new Float32Array(batch * outputs * outputDimension);
-  for (let row = 0; row < batch; row += 1)
-    kept.set(
-      data.subarray(((row + 1) * perRow - outputs) * outputDimension, (row + 1) * perRow * outputDimension),
-      row * outputs * outputDimension,
-    );
-  return kept;
-}
 
 /**
  * Opens the ONNX session. Before onnxruntime-web's first initialisation its runtime files (from `wasmPaths`) are
@@ -346,19 +329,26 @@ function sessionMismatch(
       `has inputs ${JSON.stringify(session.inputNames)} and outputs ${JSON.stringify(session.outputNames)}; ` +
       `the sidecar's ${kind} model has ${JSON.stringify(inputs)} and ${JSON.stringify(outputs)}`
     );
-  const expected: [string, readonly Ort.InferenceSession.ValueMetadata[] | undefined, (number | string)[]][] =
-    kind === 'batch'
-      ? [
-          [input.name, session.inputMetadata, ['batch', windowFrames, sidecar.featureDimension]],
-          [output.name, session.outputMetadata, ['batch', outputDimension]],
-        ]
-      : [
-          [input.name, session.inputMetadata, ['batch', 'frames', sidecar.featureDimension]],
-          [output.name, session.outputMetadata, ['batch', 'outputs', outputDimension]],
-        ];
+  const dimension = sidecar.featureDimension;
+  const shapes: Record<RunModelKind, [(number | string)[], (number | string)[]]> = {
+    batch: [
+      ['batch', windowFrames, dimension],
+      ['batch', outputDimension],
+    ],
+    sequence: [
+      ['batch', 'frames', dimension],
+      ['batch', 'outputs', outputDimension],
+    ],
+    streaming: [
+      [1, 'frames', dimension],
+      [1, 'outputs', outputDimension],
+    ],
+  };
+  const expected: [string, readonly Ort.InferenceSession.ValueMetadata[] | undefined, (number | string)[]][] = [
+    [input.name, session.inputMetadata, shapes[kind][0]],
+    [output.name, session.outputMetadata, shapes[kind][1]],
+  ];
   if (kind === 'streaming') {
-    expected[0]![2] = [1, 'frames', sidecar.featureDimension];
-    expected[1]![2] = [1, 'outputs', outputDimension];
     const state = [1, ...sidecar.streaming!.stateShape];
     expected.push(
       [STREAMING_STATE_INPUT, session.inputMetadata, state],

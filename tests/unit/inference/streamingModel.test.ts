@@ -118,6 +118,16 @@ describe('the streaming model on the golden vectors', () => {
   });
 });
 
+describe('a streaming model file that is another network', () => {
+  it('is refused at load with MODEL_INCOMPATIBLE naming the inputs it lacks', async () => {
+    const batchBytes = readFileSync(join(MODELS, sidecar.modelFile));
+    const loading = loadModel({ sidecar, onnx: batchBytes, streamingOnnx: batchBytes, label: 'swapped.json' });
+    await expect(loading).rejects.toThrow(
+      /MODEL_INCOMPATIBLE: .*the sidecar's streaming model has \["features","state"\]/,
+    );
+  });
+});
+
 describe('the shipped live model streamed', () => {
   it('gives its batch model frames on 3 s of GRID speech pushed 10 ms at a time', async () => {
     const folder = join(ROOT, 'public/models');
