@@ -6,7 +6,7 @@ output frame per call: each call is one window, all 30 frames again, the trunk c
 residual block, the last `2·dilation` positions of its input (kernel 3, dilation d), concatenated along time into one
 tensor, so a call has two inputs and two outputs (each tensor costs onnxruntime-web about 10 µs a call). Its
 convolutions are matrix products over their taps, time-major: onnxruntime-web's Conv kernel costs 30–60 µs a call at
-these sizes where a Gemm costs 2–3 (measured in Node, 2026-12-21), and the state then needs no transposes.
+these sizes where a Gemm costs 2–3 (measured in Node, 2026-12-22), and the state then needs no transposes.
 
 - Batch 1 only (a stream's calls), every other size fixed but the frame count: onnxruntime then runs no shape
   arithmetic, which costs as much as the network at one window per call.
@@ -97,7 +97,8 @@ class StreamingNet(nn.Module):
 
     def forward(self, features: torch.Tensor, state: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         # Batch 1 and slices counted from the end: every shape in the graph is a constant but the frame count, so
-        # onnxruntime runs no shape arithmetic (each small kernel costs it ~2 µs a call, the arithmetic here ~30).
+        # onnxruntime runs no shape arithmetic (each small kernel costs onnxruntime-web ~2 µs a call: at one window
+        # per call the kernels, not the arithmetic, are the cost).
         paired = features.reshape(1, -1, self.stride * self.net.config.feature_dimension)  # (1, n, stride·D)
         hidden = self.input(paired)  # (1, n, C) the new positions
         kept = []
