@@ -121,3 +121,19 @@ export function recordOpenedStreams(): { streams: MediaStream[]; restore(): void
   };
   return { streams, restore: () => void (mediaDevices.getUserMedia = getUserMedia) };
 }
+
+/**
+ * Counts the AudioWorkletNodes constructed from now on (the capture worklet's, when the library takes that path);
+ * `restore()` puts the browser's constructor back.
+ */
+export function countAudioWorkletNodes(): { count(): number; restore(): void } {
+  const Original = window.AudioWorkletNode;
+  let nodes = 0;
+  window.AudioWorkletNode = class extends Original {
+    constructor(...args: ConstructorParameters<typeof AudioWorkletNode>) {
+      super(...args);
+      nodes += 1;
+    }
+  };
+  return { count: () => nodes, restore: () => void (window.AudioWorkletNode = Original) };
+}

@@ -242,16 +242,8 @@ describe('the live capture of a track in the Worker, in Chromium', () => {
   it('captures the microphone without an AudioWorklet by default, and with one for liveCapture "worklet"', async () => {
     const runs = await page.evaluate(async (modelUrl) => {
       const { SpeechFace, microphoneSource } = window.speechface;
-      let workletNodes = 0;
-      const Original = window.AudioWorkletNode;
-      window.AudioWorkletNode = class extends Original {
-        constructor(...args: ConstructorParameters<typeof AudioWorkletNode>) {
-          super(...args);
-          workletNodes += 1;
-        }
-      };
       const run = async (liveCapture: 'auto' | 'worklet'): Promise<MicrophoneRun> => {
-        workletNodes = 0;
+        const worklets = window.renderLoop.countAudioWorkletNodes();
         const speech = await SpeechFace.create({ model: modelUrl, loadTimeoutSeconds: Infinity, liveCapture });
         let frames = 0;
         const errors: string[] = [];
@@ -263,11 +255,10 @@ describe('the live capture of a track in the Worker, in Chromium', () => {
         const { algorithmicSeconds } = speech.latency;
         const contextRateHz = speech.context.sampleRate;
         await speech.dispose();
-        return { workletNodes, frames, errors, algorithmicSeconds, contextRateHz };
+        worklets.restore();
+        return { workletNodes: worklets.count(), frames, errors, algorithmicSeconds, contextRateHz };
       };
-      const result = { auto: await run('auto'), worklet: await run('worklet') };
-      window.AudioWorkletNode = Original;
-      return result;
+      return { auto: await run('auto'), worklet: await run('worklet') };
     }, servedPath(ENERGY_JAW_MODEL));
     expect(runs.auto).toMatchObject({ workletNodes: 0, errors: [] });
     expect(runs.auto.frames).toBeGreaterThanOrEqual(25);
@@ -282,14 +273,7 @@ describe('the live capture of a track in the Worker, in Chromium', () => {
   it("captures a page's own MediaStream through the capture worklet by default (its track read lagged)", async () => {
     const run = await page.evaluate(async (modelUrl) => {
       const { SpeechFace, mediaStreamSource } = window.speechface;
-      let workletNodes = 0;
-      const Original = window.AudioWorkletNode;
-      window.AudioWorkletNode = class extends Original {
-        constructor(...args: ConstructorParameters<typeof AudioWorkletNode>) {
-          super(...args);
-          workletNodes += 1;
-        }
-      };
+      const worklets = window.renderLoop.countAudioWorkletNodes();
       const speech = await SpeechFace.create({ model: modelUrl, loadTimeoutSeconds: Infinity });
       const destination = speech.context.createMediaStreamDestination();
       const tone = new OscillatorNode(speech.context, { frequency: 220 });
@@ -302,8 +286,8 @@ describe('the live capture of a track in the Worker, in Chromium', () => {
       while (frames < 25 && performance.now() < giveUp) await new Promise((resolve) => setTimeout(resolve, 50));
       tone.stop();
       await speech.dispose();
-      window.AudioWorkletNode = Original;
-      return { workletNodes, frames };
+      worklets.restore();
+      return { workletNodes: worklets.count(), frames };
     }, servedPath(ENERGY_JAW_MODEL));
     expect(run.workletNodes).toBe(1);
     expect(run.frames).toBeGreaterThanOrEqual(25);
