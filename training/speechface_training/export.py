@@ -22,6 +22,7 @@ from torch import nn
 from speechface_training import __version__
 from speechface_training.atomic import PARTIAL_SUFFIX, replace_atomic, write_json_atomic, write_text_atomic
 from speechface_training.decode import Smoothing, smooth_frames
+from speechface_training.sequence_export import max_scaled_difference
 from speechface_training.sidecar import SIDECAR_FORMAT, SIDECAR_FORMAT_VERSION, check_sidecar, sidecar_json_text
 
 ONNX_OPSET = 17
@@ -164,8 +165,7 @@ def max_torch_onnx_difference(
         expected = model.eval()(windows).numpy()  # (64, outputs)
     session = onnxruntime.InferenceSession(str(onnx_path), providers=["CPUExecutionProvider"])
     (actual,) = session.run([OUTPUT_NAME], {INPUT_NAME: windows.numpy()})
-    scale = 1.0 + np.sqrt(np.mean(expected.astype(np.float64) ** 2, axis=0, keepdims=True))  # (1, outputs)
-    return float(np.max(np.abs(actual - expected) / scale))
+    return max_scaled_difference(actual, expected)
 
 
 def export_model(model: nn.Module, description: ModelDescription, out_dir: Path) -> tuple[Path, Path]:

@@ -119,23 +119,46 @@ def windows_of_sequence(sequence: np.ndarray, window_frames: int, frames_per_out
     return np.stack([sequence[p * frames_per_output : p * frames_per_output + window_frames] for p in range(count)])
 
 
+def max_scaled_difference(actual: np.ndarray, expected: np.ndarray) -> float:
+    """The contract's measure of two runs of one network, (N, K) each: largest |actual − expected| / (1 + rms_k),
+    rms_k output k's RMS over `expected`."""
+    scale = 1.0 + np.sqrt(np.mean(expected.astype(np.float64) ** 2, axis=0, keepdims=True))  # (1, K)
+    return float(np.max(np.abs(actual - expected) / scale))
+
+
+def random_check_run(
+    batch_onnx: Path, *, window_frames: int, feature_dimension: int, frames_per_output: int, seed: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """A seeded random run of CHECK_OUTPUT_FRAMES windows' frames (L, D) and the batch model's outputs on its
+    windows (P, K), through onnxruntime: what another network of the same weights must reproduce."""
+    import onnxruntime
+
+    frames = window_frames + frames_per_output * (CHECK_OUTPUT_FRAMES - 1)
+    sequence = np.random.default_rng(seed).standard_normal((frames, feature_dimension)).astype(np.float32)  # (L, D)
+    windows = windows_of_sequence(sequence, window_frames, frames_per_output)  # (P, T, D)
+    batch = onnxruntime.InferenceSession(str(batch_onnx), providers=["CPUExecutionProvider"])
+    (expected,) = batch.run([OUTPUT_NAME], {INPUT_NAME: windows})  # (P, K)
+    return sequence, expected
+
+
 def max_sequence_batch_difference(
     batch_onnx: Path, sequence_onnx: Path, *, window_frames: int, feature_dimension: int, frames_per_output: int
 ) -> float:
     """Largest |sequence − batch| / (1 + rms_k) over a seeded random run of frames, both through onnxruntime."""
     import onnxruntime
 
-    frames = window_frames + frames_per_output * (CHECK_OUTPUT_FRAMES - 1)
-    sequence = np.random.default_rng(4321).standard_normal((frames, feature_dimension)).astype(np.float32)  # (L, D)
-    windows = windows_of_sequence(sequence, window_frames, frames_per_output)  # (P, T, D)
-    batch = onnxruntime.InferenceSession(str(batch_onnx), providers=["CPUExecutionProvider"])
-    (expected,) = batch.run([OUTPUT_NAME], {INPUT_NAME: windows})  # (P, K)
+    sequence, expected = random_check_run(
+        batch_onnx,
+        window_frames=window_frames,
+        feature_dimension=feature_dimension,
+        frames_per_output=frames_per_output,
+        seed=4321,
+    )
     streamed = onnxruntime.InferenceSession(str(sequence_onnx), providers=["CPUExecutionProvider"])
     (actual,) = streamed.run([OUTPUT_NAME], {INPUT_NAME: sequence[None]})  # (1, P, K)
     if actual.shape != (1, *expected.shape):
         raise SequenceExportError(f"the sequence model gave {actual.shape}, expected {(1, *expected.shape)}")
-    scale = 1.0 + np.sqrt(np.mean(expected.astype(np.float64) ** 2, axis=0, keepdims=True))  # (1, K)
-    return float(np.max(np.abs(actual[0] - expected) / scale))
+    return max_scaled_difference(actual[0], expected)
 
 
 def write_sequence_model(

@@ -40,8 +40,9 @@ from speechface_training.atomic import PARTIAL_SUFFIX, replace_atomic
 from speechface_training.sequence_export import (
     add_network,
     default_net_from_onnx,
+    max_scaled_difference,
+    random_check_run,
     sequence_frames_per_output,
-    windows_of_sequence,
 )
 
 INPUT_NAME = "features"
@@ -51,7 +52,6 @@ NEXT_STATE_NAME = "next_state"
 STREAMING_SUFFIX = ".streaming.onnx"
 # streaming ONNX vs batch ONNX: the sequence model's tolerance (float32 sums in another order), 3e-5 · (1 + rms_k)
 STREAMING_TOLERANCE = 3e-5
-CHECK_OUTPUT_FRAMES = 48  # output frames in the check's random run: one priming call, then 1 or 3 windows per call
 
 
 class StreamingExportError(RuntimeError):
@@ -184,19 +184,20 @@ def max_streaming_batch_difference(
     """Largest |streaming − batch| / (1 + rms_k) over a seeded random run of frames, both through onnxruntime."""
     import onnxruntime
 
-    frames = window_frames + frames_per_output * (CHECK_OUTPUT_FRAMES - 1)
-    sequence = np.random.default_rng(8765).standard_normal((frames, feature_dimension)).astype(np.float32)  # (L, D)
-    windows = windows_of_sequence(sequence, window_frames, frames_per_output)  # (P, T, D)
-    batch = onnxruntime.InferenceSession(str(batch_onnx), providers=["CPUExecutionProvider"])
-    (expected,) = batch.run([OUTPUT_NAME], {INPUT_NAME: windows})  # (P, K)
+    sequence, expected = random_check_run(
+        batch_onnx,
+        window_frames=window_frames,
+        feature_dimension=feature_dimension,
+        frames_per_output=frames_per_output,
+        seed=8765,
+    )
     streamed = onnxruntime.InferenceSession(str(streaming_onnx), providers=["CPUExecutionProvider"])
     actual = run_streaming(
         streamed, sequence, window_frames=window_frames, frames_per_output=frames_per_output, state_shape=state_shape
     )  # (P, K)
     if actual.shape != expected.shape:
         raise StreamingExportError(f"the streaming model gave {actual.shape}, expected {expected.shape}")
-    scale = 1.0 + np.sqrt(np.mean(expected.astype(np.float64) ** 2, axis=0, keepdims=True))  # (1, K)
-    return float(np.max(np.abs(actual - expected) / scale))
+    return max_scaled_difference(actual, expected)
 
 
 def write_streaming_model(

@@ -12,6 +12,7 @@ from speechface_training import export
 from speechface_training.golden import decode_array, shipped_sidecars
 from speechface_training.sequence_export import (
     SEQUENCE_TOLERANCE,
+    max_scaled_difference,
     max_sequence_batch_difference,
     sequence_from_windows,
 )
@@ -39,8 +40,7 @@ def test_sequence_model_gives_the_golden_outputs_of_the_batch_model(signal):
     outputs = run_sequence(FIXTURES / sidecar["sequence"]["modelFile"], frames)  # (N, K)
     expected = decode_array(golden["outputs"])  # (N, K)
     # The contract's tolerance for one network run two ways: float32 sums in another order.
-    scale = 1.0 + np.sqrt(np.mean(expected.astype(np.float64) ** 2, axis=0))  # (K,)
-    assert np.max(np.abs(outputs - expected) / scale) <= SEQUENCE_TOLERANCE
+    assert max_scaled_difference(outputs, expected) <= SEQUENCE_TOLERANCE
 
 
 # Every shipped sidecar that names a sequence model (found in public/models, not named here) and the fixture's.

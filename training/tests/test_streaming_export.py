@@ -10,7 +10,7 @@ import pytest
 
 from speechface_training import export
 from speechface_training.golden import decode_array, shipped_sidecars
-from speechface_training.sequence_export import sequence_from_windows
+from speechface_training.sequence_export import max_scaled_difference, sequence_from_windows
 from speechface_training.streaming_export import (
     STREAMING_TOLERANCE,
     max_streaming_batch_difference,
@@ -39,8 +39,7 @@ def test_streaming_model_gives_the_golden_outputs_of_the_batch_model(signal):
         state_shape=tuple(streaming["stateShape"]),
     )  # (N, K)
     expected = decode_array(golden["outputs"])  # (N, K)
-    scale = 1.0 + np.sqrt(np.mean(expected.astype(np.float64) ** 2, axis=0))  # (K,)
-    assert np.max(np.abs(outputs - expected) / scale) <= STREAMING_TOLERANCE
+    assert max_scaled_difference(outputs, expected) <= STREAMING_TOLERANCE
 
 
 def test_a_priming_call_gives_the_windows_of_a_whole_segment_last():
