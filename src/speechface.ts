@@ -35,7 +35,8 @@ export interface SpeechFaceOptions {
    * The model of every source (sidecar URL, `{ sidecarUrl, onnxUrl? }`, `{ sidecar, onnx }`, or a shipped model's
    * name: 'live', 'playback' or 'default'), or one per kind of source: `{ live?, playback? }` (`live`: microphone,
    * MediaStream, media element; `playback`: bufferSource, pushSource). Default: the shipped model of each kind
-   * ('live', 'playback'), next to this code (import.meta.url). `create()` loads every model it names (one named twice loads once).
+   * ('live', 'playback'), next to this code (import.meta.url). `create()` loads every model it names (one named
+   * twice loads once).
    */
   model?: ModelChoice;
   /** onnxruntime-web's wasm files: a folder URL ending in '/' or `{ wasm, mjs }`. Default: next to onnxruntime-web's module. */
